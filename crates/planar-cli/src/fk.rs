@@ -1,0 +1,94 @@
+//! `planar fk ROBOT --q Q1,...,Qn`: the end pose and every joint centre.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use planar_geometry::wrap_angle;
+use serde::Serialize;
+
+use crate::input::{load_robot, parse_q};
+use crate::output::fixed;
+use crate::{Failure, Outcome};
+
+/// Arguments of `planar fk`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// Robot file (TOML).
+    robot: PathBuf,
+    /// Joint vector, base to tip: degrees for revolute joints, lengths for
+    /// prismatic ones, comma-separated.
+    #[arg(long, value_name = "Q1,...,Qn", allow_hyphen_values = true)]
+    q: String,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    pub(crate) out: crate::OutArg,
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    robot: &'a str,
+    q: Vec<f64>,
+    end: EndPose,
+    joint_centres: Vec<[f64; 2]>,
+}
+
+#[derive(Serialize)]
+struct EndPose {
+    x: f64,
+    y: f64,
+    phi_deg: f64,
+}
+
+pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
+    let robot = load_robot(&args.robot)?;
+    let q = parse_q(&robot, &args.q)?;
+    if let Err(v) = robot.check_limits(&q, 0.0) {
+        let joint = &robot.joints()[v.index];
+        eprintln!(
+            "warning: q{} = {} is outside its limits [{}, {}]",
+            v.index + 1,
+            joint.value_to_file_units(v.value),
+            joint.value_to_file_units(v.min),
+            joint.value_to_file_units(v.max)
+        );
+    }
+    let end = robot.fk(&q);
+    let centres = robot.joint_centres(&q);
+    let report = Report {
+        robot: robot.name(),
+        q: robot.q_to_file_units(&q),
+        end: EndPose {
+            x: end.translation.x,
+            y: end.translation.y,
+            phi_deg: wrap_angle(end.angle).to_degrees(),
+        },
+        joint_centres: centres.iter().map(|p| [p.x, p.y]).collect(),
+    };
+    if args.json {
+        let mut text = serde_json::to_string_pretty(&report)
+            .map_err(|e| Failure::io(format!("cannot encode JSON: {e}")))?;
+        text.push('\n');
+        return Ok(Outcome::ok(text));
+    }
+    let mut text = String::new();
+    let _ = writeln!(text, "robot: {} ({} joints)", report.robot, robot.dof());
+    let _ = writeln!(
+        text,
+        "end: x = {}, y = {}, phi = {} deg",
+        fixed(report.end.x, 6),
+        fixed(report.end.y, 6),
+        fixed(report.end.phi_deg, 6)
+    );
+    let _ = writeln!(text, "joint centres (x, y):");
+    for (i, p) in report.joint_centres.iter().enumerate() {
+        let label = if i + 1 == report.joint_centres.len() {
+            "end".to_string()
+        } else {
+            format!("j{}", i + 1)
+        };
+        let _ = writeln!(text, "  {label:>4}  {}  {}", fixed(p[0], 6), fixed(p[1], 6));
+    }
+    Ok(Outcome::ok(text))
+}

@@ -1,0 +1,124 @@
+//! `planar`: the command line of the planar workspace.
+//!
+//! Every subcommand reads the files it is given, writes its result to
+//! standard output (or `--out FILE`) and diagnostics to standard error. Exit
+//! codes follow `interfaces.md`: 0 on success, 2 on invalid input (one line
+//! on stderr naming the file and the field at fault, no partial output), 3
+//! when the input is valid but the job has no answer.
+
+mod check;
+mod demo;
+mod fk;
+mod input;
+mod output;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Command-line interface of the planar manipulator toolkit.
+#[derive(Debug, Parser)]
+#[command(name = "planar", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Forward kinematics: the end pose and every joint centre at `--q`.
+    Fk(fk::Args),
+    /// Validate a robot file and summarise it.
+    Check(check::Args),
+    /// The paper's worked example, on the embedded paper robot.
+    Demo(demo::Args),
+}
+
+/// Why a command stopped: the exit code and the one line for stderr.
+#[derive(Debug)]
+pub(crate) struct Failure {
+    code: u8,
+    message: String,
+}
+
+impl Failure {
+    /// Invalid input (exit 2).
+    pub(crate) fn input(message: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: 2,
+            message: one_line(&message.to_string()),
+        }
+    }
+
+    /// A failure of the environment, e.g. an unwritable output (exit 1).
+    pub(crate) fn io(message: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: 1,
+            message: one_line(&message.to_string()),
+        }
+    }
+}
+
+fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The `--out FILE` option every subcommand that prints a result takes.
+#[derive(Debug, clap::Args)]
+pub(crate) struct OutArg {
+    /// Write the result to FILE instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) out: Option<PathBuf>,
+}
+
+/// What a successful command hands back: its output and exit code.
+pub(crate) struct Outcome {
+    pub(crate) text: String,
+    pub(crate) code: u8,
+}
+
+impl Outcome {
+    pub(crate) fn ok(text: String) -> Outcome {
+        Outcome { text, code: 0 }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                let _ = e.print();
+                return ExitCode::from(2);
+            }
+            // clap's message runs until the first blank line (then usage):
+            // keep that part, on one line.
+            let rendered = e.to_string();
+            let message: Vec<&str> = rendered
+                .lines()
+                .take_while(|line| !line.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            eprintln!("{} (see `planar --help`)", message.join(" "));
+            return ExitCode::from(2);
+        }
+    };
+    let (result, out) = match &cli.command {
+        Command::Fk(args) => (fk::run(args), &args.out),
+        Command::Check(args) => (check::run(args), &args.out),
+        Command::Demo(args) => (demo::run(args), &args.out),
+    };
+    match result.and_then(|outcome| output::emit(out.out.as_deref(), outcome)) {
+        Ok(code) => ExitCode::from(code),
+        Err(failure) => {
+            eprintln!("error: {}", failure.message);
+            ExitCode::from(failure.code)
+        }
+    }
+}

@@ -1,0 +1,234 @@
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn planar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planar"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+/// A temporary robot file with `text`, named after the test.
+fn temp_robot(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("planar-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const GOOD: &str = r#"
+name = "two"
+[[joints]]
+type = "revolute"
+link = 50.0
+limits_deg = [-70.0, 70.0]
+[[joints]]
+type = "prismatic"
+angle_deg = 0.0
+limits = [20.0, 45.0]
+"#;
+
+/// Exit 2, exactly one line on stderr that contains every `needle`, nothing
+/// on stdout.
+fn assert_input_error(out: &Output, needles: &[&str]) {
+    assert_eq!(out.status.code(), Some(2), "stderr: {}", stderr(out));
+    let err = stderr(out);
+    assert_eq!(err.lines().count(), 1, "one line on stderr: {err:?}");
+    for needle in needles {
+        assert!(err.contains(needle), "{err:?} should name {needle:?}");
+    }
+    assert!(
+        out.stdout.is_empty(),
+        "no partial result: {:?}",
+        stdout(out)
+    );
+}
+
+#[test]
+fn fk_paper_table2() {
+    let out = planar(&[
+        "fk",
+        "configs/robots/paper-5dof.toml",
+        "--q",
+        "47.51,23.56,-46.29,-72.82,-1.97",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let x = v["end"]["x"].as_f64().unwrap();
+    let y = v["end"]["y"].as_f64().unwrap();
+    let phi = v["end"]["phi_deg"].as_f64().unwrap();
+    assert!(
+        (x - 83.89).abs() < 0.01 && (y - 76.01).abs() < 0.01,
+        "{x} {y}"
+    );
+    assert!((phi + 50.01).abs() < 1e-9);
+    assert_eq!(v["joint_centres"].as_array().unwrap().len(), 6);
+    assert_eq!(v["joint_centres"][0][0].as_f64(), Some(0.0));
+}
+
+#[test]
+fn fk_text_and_out_file() {
+    let dir = std::env::temp_dir().join(format!("planar-cli-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("fk.txt");
+    let out = planar(&[
+        "fk",
+        "configs/robots/planar-2r.toml",
+        "--q",
+        "0,0",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(out.stdout.is_empty());
+    let text = std::fs::read_to_string(&file).unwrap();
+    // base (0.5, -0.25) at 15 degrees, links 1.0 + 0.7 straight.
+    let x = 0.5 + 1.7 * 15f64.to_radians().cos();
+    assert!(text.contains(&format!("x = {x:.6}")), "{text}");
+    assert!(text.contains("phi = 15.000000 deg"), "{text}");
+}
+
+#[test]
+fn fk_negative_values_and_limit_warning() {
+    let out = planar(&["fk", "configs/robots/paper-5dof.toml", "--q", "-80,0,0,0,0"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        stderr(&out).contains("warning: q1 = -80"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn fk_wrong_q_length_is_input_error() {
+    let out = planar(&["fk", "configs/robots/paper-5dof.toml", "--q", "1,2,3"]);
+    assert_input_error(&out, &["--q", "5 joints", "3 values"]);
+    let out = planar(&["fk", "configs/robots/paper-5dof.toml", "--q", "1,2,x,4,5"]);
+    assert_input_error(&out, &["--q", "value 3", "`x`"]);
+    let out = planar(&["fk", "configs/robots/paper-5dof.toml", "--q", "1,2,nan,4,5"]);
+    assert_input_error(&out, &["--q", "value 3"]);
+}
+
+#[test]
+fn check_good_files() {
+    for entry in std::fs::read_dir(root().join("configs/robots")).unwrap() {
+        let path = entry.unwrap().path();
+        let out = planar(&["check", path.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}: {}",
+            path.display(),
+            stderr(&out)
+        );
+        assert!(stdout(&out).starts_with("ok: robot"));
+    }
+}
+
+/// Each bad-input case of the robot file: exit 2, one line naming the file,
+/// the joint and the field.
+#[test]
+fn check_bad_robot_files() {
+    let cases: &[(&str, String, &[&str])] = &[
+        (
+            "unknown-key",
+            GOOD.replace("link = 50.0", "lenk = 50.0"),
+            &["joint 1", "`lenk`"],
+        ),
+        (
+            "min-above-max",
+            GOOD.replace("[-70.0, 70.0]", "[80.0, 70.0]"),
+            &["joint 1", "`limits_deg`", "80", "70"],
+        ),
+        (
+            "negative-length",
+            GOOD.replace("link = 50.0", "link = -1.0"),
+            &["joint 1", "`link`", "negative"],
+        ),
+        (
+            "nan",
+            GOOD.replace("link = 50.0", "link = nan"),
+            &["joint 1", "`link`", "finite"],
+        ),
+        (
+            "infinite",
+            GOOD.replace("[20.0, 45.0]", "[20.0, inf]"),
+            &["joint 2", "`limits`", "finite"],
+        ),
+        (
+            "outside-360",
+            GOOD.replace("[-70.0, 70.0]", "[-400.0, 70.0]"),
+            &["joint 1", "`limits_deg`", "-400"],
+        ),
+        (
+            "no-joints",
+            "name = \"x\"\njoints = []\n".to_string(),
+            &["joints"],
+        ),
+        (
+            "wrong-type",
+            GOOD.replace("\"prismatic\"", "\"telescopic\""),
+            &["joint 2", "telescopic"],
+        ),
+        (
+            "syntax",
+            GOOD.replace("link = 50.0", "link = = 50.0"),
+            &["line 5"],
+        ),
+        (
+            "zero-velocity",
+            GOOD.replace(
+                "limits = [20.0, 45.0]",
+                "limits = [20.0, 45.0]\nmax_velocity = 0",
+            ),
+            &["joint 2", "`max_velocity`"],
+        ),
+    ];
+    for (name, text, needles) in cases {
+        let path = temp_robot(name, text);
+        let out = planar(&["check", path.to_str().unwrap()]);
+        let mut all = needles.to_vec();
+        let shown = path.display().to_string();
+        all.push(&shown);
+        assert_input_error(&out, &all);
+        let out = planar(&["fk", path.to_str().unwrap(), "--q", "0,30"]);
+        assert_input_error(&out, &all);
+    }
+}
+
+#[test]
+fn missing_file_and_bad_arguments() {
+    let out = planar(&["check", "no/such/robot.toml"]);
+    assert_input_error(&out, &["no/such/robot.toml"]);
+    let out = planar(&["fk", "configs/robots/paper-5dof.toml"]);
+    assert_input_error(&out, &["--q"]);
+    let out = planar(&["frobnicate"]);
+    assert_input_error(&out, &["frobnicate"]);
+}
+
+#[test]
+fn demo_shows_table2_misses_eq5() {
+    let out = planar(&["demo"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(
+        text.contains("FK of Table 2: x = 83.8867, y = 76.0135, phi = -50.0100 deg"),
+        "{text}"
+    );
+    assert!(text.contains("does not reach its own target"), "{text}");
+}

@@ -1,0 +1,5 @@
+//! End-to-end tests of the `planar` binary: outputs, exit codes, and the
+//! one-line errors of `interfaces.md`.
+#![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
+
+mod cli;

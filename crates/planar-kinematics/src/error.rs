@@ -1,0 +1,187 @@
+//! Typed errors for building and loading robots.
+//!
+//! Every error names what is at fault: the key, the joint (numbered from 1,
+//! base to tip, as in the paper) and the field, and the offending value in
+//! the units of the robot file (degrees for revolute angles).
+
+use std::path::PathBuf;
+
+/// A problem with one joint of a robot; wrapped in [`RobotError::Joint`],
+/// which adds the joint number.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum JointError {
+    /// A required field is absent.
+    #[error("missing field `{field}`")]
+    MissingField {
+        /// The absent field.
+        field: &'static str,
+    },
+    /// A field that no joint has (a typo, say).
+    #[error("unknown field `{field}` (a {kind} joint has: {expected})")]
+    UnknownField {
+        /// The field as written.
+        field: String,
+        /// `revolute` or `prismatic`.
+        kind: &'static str,
+        /// The fields this kind of joint accepts.
+        expected: &'static str,
+    },
+    /// A field of the other joint type, e.g. `limits` on a revolute joint.
+    #[error("field `{field}` does not apply to a {kind} joint (did you mean `{instead}`?)")]
+    WrongKindField {
+        /// The field as written.
+        field: String,
+        /// `revolute` or `prismatic`.
+        kind: &'static str,
+        /// The field this kind uses instead.
+        instead: &'static str,
+    },
+    /// `type` is neither `revolute` nor `prismatic`.
+    #[error("unknown joint type `{found}` (expected \"revolute\" or \"prismatic\")")]
+    UnknownType {
+        /// The type as written.
+        found: String,
+    },
+    /// A field has the wrong TOML type (a string where a number belongs...).
+    #[error("field `{field}` must be {expected}, found {found}")]
+    WrongType {
+        /// The field.
+        field: &'static str,
+        /// What was expected, e.g. `a number`.
+        expected: &'static str,
+        /// The TOML type found, e.g. `string`.
+        found: &'static str,
+    },
+    /// A value is NaN or infinite.
+    #[error("field `{field}` = {value} is not a finite number")]
+    NotFinite {
+        /// The field.
+        field: &'static str,
+        /// The value as given.
+        value: f64,
+    },
+    /// A length (a revolute `link`, a prismatic limit) is below zero.
+    #[error("field `{field}` = {value} is negative (lengths must be >= 0)")]
+    NegativeLength {
+        /// The field.
+        field: &'static str,
+        /// The value as given.
+        value: f64,
+    },
+    /// A limit pair with `min > max`.
+    #[error("field `{field}`: lower limit {min} exceeds upper limit {max}")]
+    MinAboveMax {
+        /// The field.
+        field: &'static str,
+        /// The lower limit as given.
+        min: f64,
+        /// The upper limit as given.
+        max: f64,
+    },
+    /// A revolute limit outside [-360, 360] degrees.
+    #[error("field `{field}` = {value} is outside [-360, 360] degrees")]
+    AngleOutOfRange {
+        /// The field.
+        field: &'static str,
+        /// The value in degrees.
+        value: f64,
+    },
+    /// `max_velocity` or `max_acceleration` is not strictly positive.
+    #[error("field `{field}` = {value} must be > 0")]
+    NotPositive {
+        /// The field.
+        field: &'static str,
+        /// The value as given.
+        value: f64,
+    },
+}
+
+/// Why a robot description is invalid.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RobotError {
+    /// The text is not valid TOML.
+    #[error("TOML syntax error at line {line}, column {column}: {message}")]
+    Syntax {
+        /// 1-based line of the error.
+        line: usize,
+        /// 1-based column of the error.
+        column: usize,
+        /// The parser's message (one line).
+        message: String,
+    },
+    /// A required top-level key is absent.
+    #[error("missing required key `{key}`")]
+    MissingKey {
+        /// The key.
+        key: &'static str,
+    },
+    /// A top-level key that robot files do not have.
+    #[error("unknown key `{key}` (a robot file has: {expected})")]
+    UnknownKey {
+        /// The key as written.
+        key: String,
+        /// The accepted keys.
+        expected: &'static str,
+    },
+    /// A top-level key has the wrong TOML type.
+    #[error("key `{key}` must be {expected}, found {found}")]
+    WrongType {
+        /// The key.
+        key: &'static str,
+        /// What was expected.
+        expected: &'static str,
+        /// The TOML type found.
+        found: &'static str,
+    },
+    /// `base` is not three finite numbers.
+    #[error("key `base` must be [x, y, angle_deg] of finite numbers: {problem}")]
+    BadBase {
+        /// What is wrong.
+        problem: String,
+    },
+    /// The robot has no joints.
+    #[error("`joints` is empty: a robot needs at least one joint")]
+    NoJoints,
+    /// A problem with one joint.
+    #[error("joint {joint}: {error}")]
+    Joint {
+        /// Joint number, 1-based, base to tip.
+        joint: usize,
+        /// What is wrong with it.
+        error: JointError,
+    },
+}
+
+/// A robot file could not be read or is invalid; names the file.
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("{}: cannot read file: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file was read but is not a valid robot.
+    #[error("{}: {source}", path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        source: RobotError,
+    },
+}
+
+impl LoadError {
+    /// The validation error, when the file was readable.
+    pub fn robot_error(&self) -> Option<&RobotError> {
+        match self {
+            LoadError::Invalid { source, .. } => Some(source),
+            LoadError::Io { .. } => None,
+        }
+    }
+}

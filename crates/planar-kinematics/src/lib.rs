@@ -1,0 +1,50 @@
+//! Planar serial manipulators: the robot model, robot files, forward
+//! kinematics (the paper's Eqs. (1)–(2)), the Jacobian, joint limits and
+//! seeded sampling.
+//!
+//! This crate knows nothing of obstacles or of inverse kinematics; it is the
+//! model every other `planar` crate builds on. Angles are radians inside;
+//! robot files and the command line use degrees, converted at the edges
+//! ([`Robot::q_from_file_units`], [`Robot::q_to_file_units`]).
+//!
+//! # Example
+//! ```
+//! use planar_kinematics::Robot;
+//!
+//! let robot = Robot::from_toml_str(r#"
+//!     name = "2r"
+//!     [[joints]]
+//!     type = "revolute"
+//!     link = 1.0
+//!     limits_deg = [-90.0, 90.0]
+//!     [[joints]]
+//!     type = "revolute"
+//!     link = 1.0
+//!     limits_deg = [-90.0, 90.0]
+//! "#)?;
+//! let q = robot.q_from_file_units(&[90.0, -90.0])?;
+//! let end = robot.fk(&q);
+//! assert!((end.translation.x - 1.0).abs() < 1e-12);
+//! assert!((end.translation.y - 1.0).abs() < 1e-12);
+//! assert!(end.angle.abs() < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod error;
+mod load;
+mod robot;
+
+pub use error::{JointError, LoadError, RobotError};
+pub use robot::{Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, seeded_rng};
+
+/// The paper's 5-DOF robot (Table 1), as embedded in the binary: links 50,
+/// 40, 30, 10, 5 cm; limits ±70, ±90, ±60, ±100, ±90 degrees.
+pub const PAPER_5DOF_TOML: &str = include_str!("../../../configs/robots/paper-5dof.toml");
+
+/// The paper's 5-DOF robot of Table 1.
+pub fn paper_robot() -> Robot {
+    match Robot::from_toml_str(PAPER_5DOF_TOML) {
+        Ok(robot) => robot,
+        Err(e) => unreachable!("the embedded paper robot is valid: {e}"),
+    }
+}

@@ -1,0 +1,321 @@
+//! Loading robots from the TOML robot file of `interfaces.md`.
+//!
+//! The file is parsed into a TOML table and then walked by hand, so that
+//! every problem is reported with the key, the joint and the field at fault
+//! (serde's derive would stop at the first unknown field without saying which
+//! joint it belongs to). Integers are accepted wherever a number is expected.
+
+use std::path::Path;
+
+use planar_geometry::{DVec2, Transform2};
+use toml::{Table, Value};
+
+use crate::error::{JointError, LoadError, RobotError};
+use crate::robot::{Joint, Robot};
+
+const ROBOT_KEYS: &str = "name, length_unit, base, joints";
+
+/// The fields of one joint type, and the other type's fields with their
+/// counterparts (for a helpful "did you mean").
+struct KindSpec {
+    name: &'static str,
+    fields: &'static [&'static str],
+    expected: &'static str,
+    other_kind: &'static [(&'static str, &'static str)],
+}
+
+const REVOLUTE: KindSpec = KindSpec {
+    name: "revolute",
+    fields: &[
+        "type",
+        "link",
+        "limits_deg",
+        "max_velocity",
+        "max_acceleration",
+    ],
+    expected: "type, link, limits_deg, max_velocity, max_acceleration",
+    other_kind: &[("angle_deg", "link"), ("limits", "limits_deg")],
+};
+
+const PRISMATIC: KindSpec = KindSpec {
+    name: "prismatic",
+    fields: &[
+        "type",
+        "angle_deg",
+        "limits",
+        "max_velocity",
+        "max_acceleration",
+    ],
+    expected: "type, angle_deg, limits, max_velocity, max_acceleration",
+    other_kind: &[("link", "angle_deg"), ("limits_deg", "limits")],
+};
+
+/// The TOML type name of a value, for error messages.
+pub(crate) fn type_name(value: &Value) -> &'static str {
+    match value {
+        Value::String(_) => "a string",
+        Value::Integer(_) => "an integer",
+        Value::Float(_) => "a float",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a datetime",
+        Value::Array(_) => "an array",
+        Value::Table(_) => "a table",
+    }
+}
+
+/// A TOML number (integer or float) as f64.
+pub(crate) fn as_number(value: &Value) -> Option<f64> {
+    match value {
+        Value::Integer(i) => Some(*i as f64),
+        Value::Float(f) => Some(*f),
+        _ => None,
+    }
+}
+
+/// Parses TOML text into a table, mapping syntax errors to a one-line
+/// [`RobotError::Syntax`] with line and column.
+pub(crate) fn parse_table(text: &str) -> Result<Table, RobotError> {
+    text.parse::<Table>().map_err(|e| {
+        let (line, column) = e
+            .span()
+            .map(|span| line_column(text, span.start))
+            .unwrap_or((1, 1));
+        RobotError::Syntax {
+            line,
+            column,
+            message: e.message().trim().replace('\n', " "),
+        }
+    })
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
+        + 1;
+    (line, column)
+}
+
+impl Robot {
+    /// Parses and validates a robot from the text of a robot file.
+    ///
+    /// # Errors
+    /// [`RobotError`] naming the key, joint and field at fault.
+    pub fn from_toml_str(text: &str) -> Result<Robot, RobotError> {
+        let table = parse_table(text)?;
+        Robot::from_toml_table(&table)
+    }
+
+    /// Validates a robot from an already parsed TOML table.
+    ///
+    /// # Errors
+    /// [`RobotError`] naming the key, joint and field at fault.
+    pub fn from_toml_table(table: &Table) -> Result<Robot, RobotError> {
+        for key in table.keys() {
+            if !matches!(key.as_str(), "name" | "length_unit" | "base" | "joints") {
+                return Err(RobotError::UnknownKey {
+                    key: key.clone(),
+                    expected: ROBOT_KEYS,
+                });
+            }
+        }
+        let name = match table.get("name") {
+            None => return Err(RobotError::MissingKey { key: "name" }),
+            Some(Value::String(s)) => s.clone(),
+            Some(other) => {
+                return Err(RobotError::WrongType {
+                    key: "name",
+                    expected: "a string",
+                    found: type_name(other),
+                });
+            }
+        };
+        let length_unit = match table.get("length_unit") {
+            None => None,
+            Some(Value::String(s)) => Some(s.clone()),
+            Some(other) => {
+                return Err(RobotError::WrongType {
+                    key: "length_unit",
+                    expected: "a string",
+                    found: type_name(other),
+                });
+            }
+        };
+        let base = match table.get("base") {
+            None => Transform2::IDENTITY,
+            Some(value) => parse_base(value)?,
+        };
+        let joints = match table.get("joints") {
+            None => return Err(RobotError::MissingKey { key: "joints" }),
+            Some(Value::Array(items)) => items
+                .iter()
+                .enumerate()
+                .map(|(i, item)| {
+                    parse_joint(item).map_err(|error| RobotError::Joint {
+                        joint: i + 1,
+                        error,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            Some(other) => {
+                return Err(RobotError::WrongType {
+                    key: "joints",
+                    expected: "an array of tables ([[joints]])",
+                    found: type_name(other),
+                });
+            }
+        };
+        let robot = Robot::new(name, base, joints)?;
+        Ok(match length_unit {
+            Some(unit) => robot.with_length_unit(unit),
+            None => robot,
+        })
+    }
+
+    /// Reads, parses and validates a robot file.
+    ///
+    /// # Errors
+    /// [`LoadError`] naming the file, and inside it the key, joint and field.
+    pub fn load(path: impl AsRef<Path>) -> Result<Robot, LoadError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Robot::from_toml_str(&text).map_err(|source| LoadError::Invalid {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+}
+
+fn parse_base(value: &Value) -> Result<Transform2, RobotError> {
+    let bad = |problem: String| RobotError::BadBase { problem };
+    let Value::Array(items) = value else {
+        return Err(bad(format!("found {}", type_name(value))));
+    };
+    if items.len() != 3 {
+        return Err(bad(format!("found {} values", items.len())));
+    }
+    let mut v = [0.0; 3];
+    for (slot, (item, label)) in v.iter_mut().zip(items.iter().zip(["x", "y", "angle_deg"])) {
+        let number = as_number(item)
+            .ok_or_else(|| bad(format!("{label} is {}, not a number", type_name(item))))?;
+        if !number.is_finite() {
+            return Err(bad(format!("{label} = {number} is not finite")));
+        }
+        *slot = number;
+    }
+    Ok(Transform2::new(v[2].to_radians(), DVec2::new(v[0], v[1])))
+}
+
+fn number_field(table: &Table, field: &'static str) -> Result<Option<f64>, JointError> {
+    match table.get(field) {
+        None => Ok(None),
+        Some(value) => as_number(value)
+            .map(Some)
+            .ok_or_else(|| JointError::WrongType {
+                field,
+                expected: "a number",
+                found: type_name(value),
+            }),
+    }
+}
+
+fn required_number(table: &Table, field: &'static str) -> Result<f64, JointError> {
+    number_field(table, field)?.ok_or(JointError::MissingField { field })
+}
+
+fn required_pair(table: &Table, field: &'static str) -> Result<[f64; 2], JointError> {
+    let value = table.get(field).ok_or(JointError::MissingField { field })?;
+    let wrong = || JointError::WrongType {
+        field,
+        expected: "an array of two numbers [min, max]",
+        found: type_name(value),
+    };
+    let Value::Array(items) = value else {
+        return Err(wrong());
+    };
+    match items.as_slice() {
+        [a, b] => match (as_number(a), as_number(b)) {
+            (Some(a), Some(b)) => Ok([a, b]),
+            _ => Err(wrong()),
+        },
+        _ => Err(JointError::WrongType {
+            field,
+            expected: "an array of two numbers [min, max]",
+            found: if items.len() < 2 {
+                "too few values"
+            } else {
+                "too many values"
+            },
+        }),
+    }
+}
+
+fn parse_joint(item: &Value) -> Result<Joint, JointError> {
+    let Value::Table(table) = item else {
+        return Err(JointError::WrongType {
+            field: "joints",
+            expected: "a table",
+            found: type_name(item),
+        });
+    };
+    let kind = match table.get("type") {
+        None => return Err(JointError::MissingField { field: "type" }),
+        Some(Value::String(s)) => s.as_str(),
+        Some(other) => {
+            return Err(JointError::WrongType {
+                field: "type",
+                expected: "a string",
+                found: type_name(other),
+            });
+        }
+    };
+    let spec = match kind {
+        "revolute" => &REVOLUTE,
+        "prismatic" => &PRISMATIC,
+        other => {
+            return Err(JointError::UnknownType {
+                found: other.to_string(),
+            });
+        }
+    };
+    for key in table.keys() {
+        if spec.fields.contains(&key.as_str()) {
+            continue;
+        }
+        if let Some(&(_, instead)) = spec.other_kind.iter().find(|(f, _)| f == key) {
+            return Err(JointError::WrongKindField {
+                field: key.clone(),
+                kind: spec.name,
+                instead,
+            });
+        }
+        return Err(JointError::UnknownField {
+            field: key.clone(),
+            kind: spec.name,
+            expected: spec.expected,
+        });
+    }
+    let mut joint = if spec.name == "revolute" {
+        Joint::revolute(
+            required_number(table, "link")?,
+            required_pair(table, "limits_deg")?,
+        )?
+    } else {
+        Joint::prismatic(
+            required_number(table, "angle_deg")?,
+            required_pair(table, "limits")?,
+        )?
+    };
+    if let Some(v) = number_field(table, "max_velocity")? {
+        joint = joint.with_max_velocity(v)?;
+    }
+    if let Some(a) = number_field(table, "max_acceleration")? {
+        joint = joint.with_max_acceleration(a)?;
+    }
+    Ok(joint)
+}

@@ -1,0 +1,560 @@
+//! The robot model: joints, limits, forward kinematics and the Jacobian.
+//!
+//! Each joint is one unit transform T(theta_i, h_i) = Rot(theta_i) Trans(h_i, 0)
+//! (the paper's Eq. (1)). A revolute joint varies theta_i with h_i (its link)
+//! fixed; a prismatic joint varies h_i with theta_i fixed. With the base pose
+//! (bx, by, b) and c_k = b + theta_1 + ... + theta_k, the end point is
+//! (bx + sum h_k cos c_k, by + sum h_k sin c_k) and the end orientation c_n
+//! (Eq. (2)).
+//!
+//! Units inside: radians for angles, the robot file's length unit for
+//! lengths. A joint vector `q` lists, base to tip, theta_i (radians) for
+//! revolute joints and h_i for prismatic ones. [`Robot::q_to_file_units`] and
+//! [`Robot::q_from_file_units`] convert to and from the degrees used in files
+//! and on the command line.
+
+use planar_geometry::{DVec2, Transform2};
+use rand::RngExt;
+
+use crate::error::{JointError, RobotError};
+
+/// What moves in a joint, and the fixed part of its unit transform.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JointKind {
+    /// theta varies; `link` is the fixed h, the distance from this joint's
+    /// centre to the next one's (length units, >= 0).
+    Revolute {
+        /// Fixed link length h_i.
+        link: f64,
+    },
+    /// h varies; `angle` is the fixed theta of the unit (radians, relative to
+    /// the previous link).
+    Prismatic {
+        /// Fixed joint angle theta_i, radians.
+        angle: f64,
+    },
+}
+
+/// One joint: its kind, limits and optional rate limits, in internal units
+/// (radians, radians/s, radians/s^2 for revolute joints; lengths, length/s,
+/// length/s^2 for prismatic ones).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Joint {
+    kind: JointKind,
+    min: f64,
+    max: f64,
+    max_velocity: Option<f64>,
+    max_acceleration: Option<f64>,
+}
+
+fn finite(field: &'static str, value: f64) -> Result<f64, JointError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(JointError::NotFinite { field, value })
+    }
+}
+
+fn ordered(field: &'static str, [min, max]: [f64; 2]) -> Result<(), JointError> {
+    finite(field, min)?;
+    finite(field, max)?;
+    if min > max {
+        return Err(JointError::MinAboveMax { field, min, max });
+    }
+    Ok(())
+}
+
+impl Joint {
+    /// A revolute joint with link length `link` and angle limits `limits_deg`
+    /// = [min, max] in degrees (inclusive, each within [-360, 360]).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `link` or `limits_deg` when a value is not
+    /// finite, the link is negative, min > max or a limit is out of range.
+    pub fn revolute(link: f64, limits_deg: [f64; 2]) -> Result<Joint, JointError> {
+        finite("link", link)?;
+        if link < 0.0 {
+            return Err(JointError::NegativeLength {
+                field: "link",
+                value: link,
+            });
+        }
+        ordered("limits_deg", limits_deg)?;
+        for value in limits_deg {
+            if !(-360.0..=360.0).contains(&value) {
+                return Err(JointError::AngleOutOfRange {
+                    field: "limits_deg",
+                    value,
+                });
+            }
+        }
+        Ok(Joint {
+            kind: JointKind::Revolute { link },
+            min: limits_deg[0].to_radians(),
+            max: limits_deg[1].to_radians(),
+            max_velocity: None,
+            max_acceleration: None,
+        })
+    }
+
+    /// A prismatic joint at fixed angle `angle_deg` (degrees) with length
+    /// limits `limits` = [min, max] (0 <= min <= max).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `angle_deg` or `limits`.
+    pub fn prismatic(angle_deg: f64, limits: [f64; 2]) -> Result<Joint, JointError> {
+        finite("angle_deg", angle_deg)?;
+        ordered("limits", limits)?;
+        if limits[0] < 0.0 {
+            return Err(JointError::NegativeLength {
+                field: "limits",
+                value: limits[0],
+            });
+        }
+        Ok(Joint {
+            kind: JointKind::Prismatic {
+                angle: angle_deg.to_radians(),
+            },
+            min: limits[0],
+            max: limits[1],
+            max_velocity: None,
+            max_acceleration: None,
+        })
+    }
+
+    /// Sets the velocity limit, given in file units (deg/s for revolute,
+    /// length/s for prismatic joints).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `max_velocity` unless the value is finite and > 0.
+    pub fn with_max_velocity(mut self, value: f64) -> Result<Joint, JointError> {
+        self.max_velocity = Some(self.rate_from_file("max_velocity", value)?);
+        Ok(self)
+    }
+
+    /// Sets the acceleration limit, given in file units (deg/s^2 for
+    /// revolute, length/s^2 for prismatic joints).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `max_acceleration` unless finite and > 0.
+    pub fn with_max_acceleration(mut self, value: f64) -> Result<Joint, JointError> {
+        self.max_acceleration = Some(self.rate_from_file("max_acceleration", value)?);
+        Ok(self)
+    }
+
+    fn rate_from_file(&self, field: &'static str, value: f64) -> Result<f64, JointError> {
+        finite(field, value)?;
+        if value <= 0.0 {
+            return Err(JointError::NotPositive { field, value });
+        }
+        Ok(self.value_from_file_units(value))
+    }
+
+    /// The joint's kind and fixed parameter.
+    pub fn kind(&self) -> JointKind {
+        self.kind
+    }
+
+    /// Whether the joint is revolute.
+    pub fn is_revolute(&self) -> bool {
+        matches!(self.kind, JointKind::Revolute { .. })
+    }
+
+    /// Lower limit of the joint variable (radians or length).
+    pub fn min(&self) -> f64 {
+        self.min
+    }
+
+    /// Upper limit of the joint variable (radians or length).
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+
+    /// Velocity limit in internal units per second, if given.
+    pub fn max_velocity(&self) -> Option<f64> {
+        self.max_velocity
+    }
+
+    /// Acceleration limit in internal units per second squared, if given.
+    pub fn max_acceleration(&self) -> Option<f64> {
+        self.max_acceleration
+    }
+
+    /// theta_i (radians) of the unit transform for joint value `q`.
+    #[inline]
+    pub fn theta(&self, q: f64) -> f64 {
+        match self.kind {
+            JointKind::Revolute { .. } => q,
+            JointKind::Prismatic { angle } => angle,
+        }
+    }
+
+    /// h_i (length) of the unit transform for joint value `q`.
+    #[inline]
+    pub fn h(&self, q: f64) -> f64 {
+        match self.kind {
+            JointKind::Revolute { link } => link,
+            JointKind::Prismatic { .. } => q,
+        }
+    }
+
+    /// The largest h_i the joint can take: its link, or its upper limit.
+    pub fn max_h(&self) -> f64 {
+        match self.kind {
+            JointKind::Revolute { link } => link,
+            JointKind::Prismatic { .. } => self.max,
+        }
+    }
+
+    /// The smallest h_i the joint can take: its link, or its lower limit.
+    pub fn min_h(&self) -> f64 {
+        match self.kind {
+            JointKind::Revolute { link } => link,
+            JointKind::Prismatic { .. } => self.min,
+        }
+    }
+
+    /// Converts a joint value from file units (degrees for revolute joints)
+    /// to internal units (radians).
+    pub fn value_from_file_units(&self, value: f64) -> f64 {
+        if self.is_revolute() {
+            value.to_radians()
+        } else {
+            value
+        }
+    }
+
+    /// Converts a joint value from internal units to file units.
+    pub fn value_to_file_units(&self, value: f64) -> f64 {
+        if self.is_revolute() {
+            value.to_degrees()
+        } else {
+            value
+        }
+    }
+
+    /// Whether `q` lies within the limits, widened by `tol` on each side.
+    pub fn within_limits(&self, q: f64, tol: f64) -> bool {
+        q >= self.min - tol && q <= self.max + tol
+    }
+}
+
+/// A joint value outside its limits, as found by [`Robot::check_limits`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitViolation {
+    /// 0-based joint index.
+    pub index: usize,
+    /// The value, internal units.
+    pub value: f64,
+    /// Lower limit, internal units.
+    pub min: f64,
+    /// Upper limit, internal units.
+    pub max: f64,
+}
+
+/// The 3 x n Jacobian of the end pose (x, y, phi) with respect to q.
+///
+/// Column j holds d(x, y, phi)/dq_j: for a revolute joint the end point's
+/// velocity about joint j's centre and dphi = 1; for a prismatic joint the
+/// unit direction of its link and dphi = 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Jacobian {
+    columns: Vec<[f64; 3]>,
+}
+
+impl Jacobian {
+    /// Number of columns (joints).
+    pub fn ncols(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// Entry at `row` (0 = x, 1 = y, 2 = phi) and column `col` (joint index).
+    ///
+    /// # Panics
+    /// If `row > 2` or `col >= ncols()`.
+    pub fn get(&self, row: usize, col: usize) -> f64 {
+        self.columns[col][row]
+    }
+
+    /// Column `col`: [dx, dy, dphi] / dq_col.
+    pub fn column(&self, col: usize) -> [f64; 3] {
+        self.columns[col]
+    }
+
+    /// All columns, base to tip.
+    pub fn columns(&self) -> &[[f64; 3]] {
+        &self.columns
+    }
+}
+
+/// A planar serial manipulator: a base pose and a chain of joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    name: String,
+    length_unit: Option<String>,
+    base: Transform2,
+    joints: Vec<Joint>,
+}
+
+impl Robot {
+    /// A robot from its parts. `base` is the pose of the base frame (angle in
+    /// radians).
+    ///
+    /// # Errors
+    /// [`RobotError::NoJoints`] for an empty chain; [`RobotError::BadBase`]
+    /// for a non-finite base.
+    pub fn new(
+        name: impl Into<String>,
+        base: Transform2,
+        joints: Vec<Joint>,
+    ) -> Result<Robot, RobotError> {
+        if joints.is_empty() {
+            return Err(RobotError::NoJoints);
+        }
+        if !(base.angle.is_finite() && base.translation.is_finite()) {
+            return Err(RobotError::BadBase {
+                problem: "values must be finite".into(),
+            });
+        }
+        Ok(Robot {
+            name: name.into(),
+            length_unit: None,
+            base,
+            joints,
+        })
+    }
+
+    /// Sets the informative length unit (e.g. `cm`).
+    pub fn with_length_unit(mut self, unit: impl Into<String>) -> Robot {
+        self.length_unit = Some(unit.into());
+        self
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The informative length unit, if the file gave one.
+    pub fn length_unit(&self) -> Option<&str> {
+        self.length_unit.as_deref()
+    }
+
+    /// The base pose (angle in radians).
+    pub fn base(&self) -> Transform2 {
+        self.base
+    }
+
+    /// The joints, base to tip.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// Number of joints n.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The maximum reach from the base: the sum of the largest h_i.
+    pub fn max_reach(&self) -> f64 {
+        self.joints.iter().map(Joint::max_h).sum()
+    }
+
+    /// End pose for joint vector `q` (internal units): position and
+    /// orientation phi = c_n (radians, not wrapped).
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn fk(&self, q: &[f64]) -> Transform2 {
+        assert_eq!(q.len(), self.dof(), "joint vector length");
+        let mut c = self.base.angle;
+        let mut p = self.base.translation;
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            c += joint.theta(qi);
+            let (s, co) = c.sin_cos();
+            p += joint.h(qi) * DVec2::new(co, s);
+        }
+        Transform2::new(c, p)
+    }
+
+    /// The joint centres for `q`: n + 1 points, the base (centre of joint 1),
+    /// the centres of joints 2..n, and the end point. Consecutive points are
+    /// the arm's segments (the paper's "topological structure line").
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn joint_centres(&self, q: &[f64]) -> Vec<DVec2> {
+        let mut out = Vec::with_capacity(self.dof() + 1);
+        self.joint_centres_into(q, &mut out);
+        out
+    }
+
+    /// As [`Robot::joint_centres`], writing into `out` (cleared first) to
+    /// avoid an allocation in loops.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn joint_centres_into(&self, q: &[f64], out: &mut Vec<DVec2>) {
+        assert_eq!(q.len(), self.dof(), "joint vector length");
+        out.clear();
+        let mut c = self.base.angle;
+        let mut p = self.base.translation;
+        out.push(p);
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            c += joint.theta(qi);
+            let (s, co) = c.sin_cos();
+            p += joint.h(qi) * DVec2::new(co, s);
+            out.push(p);
+        }
+    }
+
+    /// The Jacobian of the end pose at `q`.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn jacobian(&self, q: &[f64]) -> Jacobian {
+        let centres = self.joint_centres(q);
+        let Some(&end) = centres.last() else {
+            unreachable!("a robot has at least one joint")
+        };
+        let mut c = self.base.angle;
+        let columns = self
+            .joints
+            .iter()
+            .zip(q)
+            .enumerate()
+            .map(|(i, (joint, &qi))| {
+                c += joint.theta(qi);
+                match joint.kind {
+                    JointKind::Revolute { .. } => {
+                        let r = end - centres[i];
+                        [-r.y, r.x, 1.0]
+                    }
+                    JointKind::Prismatic { .. } => [c.cos(), c.sin(), 0.0],
+                }
+            })
+            .collect();
+        Jacobian { columns }
+    }
+
+    /// The first joint value outside its limits widened by `tol`, if any.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn check_limits(&self, q: &[f64], tol: f64) -> Result<(), LimitViolation> {
+        assert_eq!(q.len(), self.dof(), "joint vector length");
+        for (index, (joint, &value)) in self.joints.iter().zip(q).enumerate() {
+            if !joint.within_limits(value, tol) {
+                return Err(LimitViolation {
+                    index,
+                    value,
+                    min: joint.min,
+                    max: joint.max,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether every joint value is within its limits widened by `tol`.
+    pub fn within_limits(&self, q: &[f64], tol: f64) -> bool {
+        q.len() == self.dof() && self.check_limits(q, tol).is_ok()
+    }
+
+    /// `q` with every value clamped into its limits.
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn clamp(&self, q: &[f64]) -> Vec<f64> {
+        assert_eq!(q.len(), self.dof(), "joint vector length");
+        self.joints
+            .iter()
+            .zip(q)
+            .map(|(j, &v)| v.clamp(j.min, j.max))
+            .collect()
+    }
+
+    /// A joint vector drawn uniformly within the limits.
+    pub fn sample<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| {
+                if j.min < j.max {
+                    rng.random_range(j.min..=j.max)
+                } else {
+                    j.min
+                }
+            })
+            .collect()
+    }
+
+    /// `count` joint vectors drawn uniformly within the limits from a
+    /// deterministic generator seeded with `seed` (xoshiro256++, portable:
+    /// the same seed gives the same vectors on every platform).
+    pub fn sample_seeded(&self, seed: u64, count: usize) -> Vec<Vec<f64>> {
+        let mut rng = seeded_rng(seed);
+        (0..count).map(|_| self.sample(&mut rng)).collect()
+    }
+
+    /// The midpoint of every joint's limits.
+    pub fn mid_configuration(&self) -> Vec<f64> {
+        self.joints.iter().map(|j| 0.5 * (j.min + j.max)).collect()
+    }
+
+    /// Converts `q` from file units (degrees for revolute joints) to internal
+    /// units.
+    ///
+    /// # Errors
+    /// [`QLengthError`] when `q` has the wrong number of values.
+    pub fn q_from_file_units(&self, q: &[f64]) -> Result<Vec<f64>, QLengthError> {
+        self.check_len(q)?;
+        Ok(self
+            .joints
+            .iter()
+            .zip(q)
+            .map(|(j, &v)| j.value_from_file_units(v))
+            .collect())
+    }
+
+    /// Converts `q` from internal units to file units (degrees for revolute
+    /// joints).
+    ///
+    /// # Panics
+    /// If `q.len() != self.dof()`.
+    pub fn q_to_file_units(&self, q: &[f64]) -> Vec<f64> {
+        assert_eq!(q.len(), self.dof(), "joint vector length");
+        self.joints
+            .iter()
+            .zip(q)
+            .map(|(j, &v)| j.value_to_file_units(v))
+            .collect()
+    }
+
+    fn check_len(&self, q: &[f64]) -> Result<(), QLengthError> {
+        if q.len() == self.dof() {
+            Ok(())
+        } else {
+            Err(QLengthError {
+                expected: self.dof(),
+                found: q.len(),
+            })
+        }
+    }
+}
+
+/// A joint vector with the wrong number of values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("expected {expected} joint values, found {found}")]
+pub struct QLengthError {
+    /// The robot's number of joints.
+    pub expected: usize,
+    /// The number of values given.
+    pub found: usize,
+}
+
+/// The project's deterministic, portable random generator (xoshiro256++)
+/// seeded from `seed`.
+pub fn seeded_rng(seed: u64) -> rand::rngs::Xoshiro256PlusPlus {
+    use rand::SeedableRng;
+    rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed)
+}

@@ -1,0 +1,328 @@
+//! Every kind of bad robot file gives its own typed error naming the joint
+//! and field; no input panics the loader.
+
+use planar_kinematics::{JointError, LoadError, Robot, RobotError};
+use proptest::prelude::*;
+
+const GOOD: &str = r#"
+name = "two"
+base = [1.0, 2.0, 30.0]
+
+[[joints]]
+type = "revolute"
+link = 50.0
+limits_deg = [-70.0, 70.0]
+
+[[joints]]
+type = "prismatic"
+angle_deg = 10
+limits = [20.0, 45.0]
+max_velocity = 5.0
+max_acceleration = 10.0
+"#;
+
+fn err(text: &str) -> RobotError {
+    Robot::from_toml_str(text).expect_err("the text is invalid")
+}
+
+fn joint_err(text: &str) -> (usize, JointError) {
+    match err(text) {
+        RobotError::Joint { joint, error } => (joint, error),
+        other => panic!("expected a joint error, got {other:?}"),
+    }
+}
+
+#[test]
+fn good_file_loads() {
+    let robot = Robot::from_toml_str(GOOD).unwrap();
+    assert_eq!(robot.name(), "two");
+    assert_eq!(robot.dof(), 2);
+    assert!((robot.base().angle - 30f64.to_radians()).abs() < 1e-15);
+    let j = robot.joints()[1];
+    assert_eq!((j.min(), j.max()), (20.0, 45.0));
+    assert_eq!(j.max_velocity(), Some(5.0));
+    assert_eq!(robot.joints()[0].max_velocity(), None);
+}
+
+#[test]
+fn unknown_top_level_key() {
+    let e = err(&GOOD.replace("name = \"two\"", "name = \"two\"\nbsae = [0, 0, 0]"));
+    assert!(
+        matches!(&e, RobotError::UnknownKey { key, .. } if key == "bsae"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("`bsae`"));
+}
+
+#[test]
+fn unknown_joint_field() {
+    let (joint, e) = joint_err(&GOOD.replace("link = 50.0", "lenght = 50.0"));
+    assert_eq!(joint, 1);
+    assert!(
+        matches!(&e, JointError::UnknownField { field, .. } if field == "lenght"),
+        "{e}"
+    );
+}
+
+#[test]
+fn field_of_the_other_joint_type() {
+    let (joint, e) = joint_err(&GOOD.replace("limits = [20.0, 45.0]", "limits_deg = [20.0, 45.0]"));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(&e, JointError::WrongKindField { field, instead: "limits", .. } if field == "limits_deg"),
+        "{e}"
+    );
+}
+
+#[test]
+fn min_above_max() {
+    let (joint, e) = joint_err(&GOOD.replace("[-70.0, 70.0]", "[80.0, 70.0]"));
+    assert_eq!(joint, 1);
+    assert_eq!(
+        e,
+        JointError::MinAboveMax {
+            field: "limits_deg",
+            min: 80.0,
+            max: 70.0
+        }
+    );
+    let full = err(&GOOD.replace("[-70.0, 70.0]", "[80.0, 70.0]")).to_string();
+    assert_eq!(
+        full,
+        "joint 1: field `limits_deg`: lower limit 80 exceeds upper limit 70"
+    );
+}
+
+#[test]
+fn prismatic_min_above_max() {
+    let (joint, e) = joint_err(&GOOD.replace("[20.0, 45.0]", "[50.0, 45.0]"));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(
+            e,
+            JointError::MinAboveMax {
+                field: "limits",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn negative_link_length() {
+    let (joint, e) = joint_err(&GOOD.replace("link = 50.0", "link = -5.0"));
+    assert_eq!(joint, 1);
+    assert_eq!(
+        e,
+        JointError::NegativeLength {
+            field: "link",
+            value: -5.0
+        }
+    );
+}
+
+#[test]
+fn negative_prismatic_limit() {
+    let (joint, e) = joint_err(&GOOD.replace("[20.0, 45.0]", "[-1.0, 45.0]"));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(
+            e,
+            JointError::NegativeLength {
+                field: "limits",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn nan_value() {
+    let (joint, e) = joint_err(&GOOD.replace("link = 50.0", "link = nan"));
+    assert_eq!(joint, 1);
+    assert!(
+        matches!(e, JointError::NotFinite { field: "link", value } if value.is_nan()),
+        "{e}"
+    );
+}
+
+#[test]
+fn infinite_value() {
+    let (joint, e) = joint_err(&GOOD.replace("[20.0, 45.0]", "[20.0, inf]"));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(e, JointError::NotFinite { field: "limits", value } if value.is_infinite()),
+        "{e}"
+    );
+    let e = err(&GOOD.replace("[1.0, 2.0, 30.0]", "[1.0, -inf, 30.0]"));
+    assert!(matches!(e, RobotError::BadBase { .. }), "{e}");
+}
+
+#[test]
+fn limit_outside_360() {
+    let (joint, e) = joint_err(&GOOD.replace("[-70.0, 70.0]", "[-70.0, 400.0]"));
+    assert_eq!(joint, 1);
+    assert_eq!(
+        e,
+        JointError::AngleOutOfRange {
+            field: "limits_deg",
+            value: 400.0
+        }
+    );
+}
+
+#[test]
+fn no_joints() {
+    assert_eq!(err("name = \"x\"\njoints = []"), RobotError::NoJoints);
+    assert_eq!(
+        err("name = \"x\""),
+        RobotError::MissingKey { key: "joints" }
+    );
+}
+
+#[test]
+fn wrong_type_name() {
+    let (joint, e) = joint_err(&GOOD.replace("type = \"prismatic\"", "type = \"prismatik\""));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(&e, JointError::UnknownType { found } if found == "prismatik"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_fields() {
+    assert_eq!(
+        err(&GOOD.replace("name = \"two\"", "")),
+        RobotError::MissingKey { key: "name" }
+    );
+    let (joint, e) = joint_err(&GOOD.replace("link = 50.0", ""));
+    assert_eq!((joint, e), (1, JointError::MissingField { field: "link" }));
+    let (joint, e) = joint_err(&GOOD.replace("type = \"revolute\"", ""));
+    assert_eq!((joint, e), (1, JointError::MissingField { field: "type" }));
+}
+
+#[test]
+fn wrong_toml_types() {
+    let (joint, e) = joint_err(&GOOD.replace("link = 50.0", "link = \"50\""));
+    assert_eq!(joint, 1);
+    assert!(
+        matches!(
+            e,
+            JointError::WrongType {
+                field: "link",
+                found: "a string",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let (_, e) = joint_err(&GOOD.replace("[-70.0, 70.0]", "[-70.0]"));
+    assert!(
+        matches!(
+            e,
+            JointError::WrongType {
+                field: "limits_deg",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = err(&GOOD.replace("name = \"two\"", "name = 2"));
+    assert!(
+        matches!(e, RobotError::WrongType { key: "name", .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_positive_rates() {
+    let (joint, e) = joint_err(&GOOD.replace("max_velocity = 5.0", "max_velocity = 0.0"));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(
+            e,
+            JointError::NotPositive {
+                field: "max_velocity",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let (_, e) = joint_err(&GOOD.replace("max_acceleration = 10.0", "max_acceleration = -1"));
+    assert!(
+        matches!(
+            e,
+            JointError::NotPositive {
+                field: "max_acceleration",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn syntax_error_names_the_line() {
+    let e = err(&GOOD.replace("link = 50.0", "link = = 50.0"));
+    match e {
+        RobotError::Syntax { line, .. } => assert_eq!(line, 7),
+        other => panic!("expected a syntax error, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_base() {
+    let e = err(&GOOD.replace("[1.0, 2.0, 30.0]", "[1.0, 2.0]"));
+    assert!(matches!(e, RobotError::BadBase { .. }), "{e}");
+}
+
+#[test]
+fn load_names_the_file() {
+    let dir = std::env::temp_dir().join(format!("planar-kin-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, GOOD.replace("[-70.0, 70.0]", "[80.0, 70.0]")).unwrap();
+    let e = Robot::load(&path).unwrap_err();
+    assert!(matches!(e, LoadError::Invalid { .. }));
+    assert!(e.to_string().starts_with(&path.display().to_string()));
+    assert!(e.to_string().contains("joint 1"));
+    let missing = Robot::load(dir.join("missing.toml")).unwrap_err();
+    assert!(matches!(missing, LoadError::Io { .. }));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Mangled robot files (bytes deleted, replaced, inserted) never panic
+    /// the loader: they load or give an error.
+    #[test]
+    fn mangled_toml_never_panics(
+        edits in prop::collection::vec((any::<prop::sample::Index>(), 0u8..3, prop::sample::select(
+            vec!['"', '[', ']', '=', ',', '\n', '-', '.', '0', '9', 'e', 'n', 'a', 'i', ' ', '#', '{', '}'])), 1..6)
+    ) {
+        let mut text: Vec<char> = GOOD.chars().collect();
+        for (index, op, c) in edits {
+            let i = index.index(text.len().max(1));
+            match op {
+                0 if !text.is_empty() => { text.remove(i); }
+                1 if !text.is_empty() => text[i] = c,
+                _ => text.insert(i.min(text.len()), c),
+            }
+        }
+        let text: String = text.into_iter().collect();
+        match Robot::from_toml_str(&text) {
+            Ok(robot) => prop_assert!(robot.dof() >= 1),
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
+        }
+    }
+
+    /// Arbitrary text never panics the loader.
+    #[test]
+    fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+        let _ = Robot::from_toml_str(&text);
+    }
+}

@@ -1,0 +1,69 @@
+//! Regression snapshots: FK of every robot in `configs/robots/` at fixed
+//! configurations (lower limits, midpoints, upper limits, and seeded samples),
+//! rounded to 1e-9 in the report type.
+
+use planar_kinematics::Robot;
+use serde::Serialize;
+
+fn round(v: f64) -> f64 {
+    let r = (v * 1e9).round() / 1e9;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+#[derive(Serialize)]
+struct Report {
+    name: String,
+    dof: usize,
+    max_reach: f64,
+    configurations: Vec<Configuration>,
+}
+
+#[derive(Serialize)]
+struct Configuration {
+    label: String,
+    q: Vec<f64>,
+    end: [f64; 3],
+    joint_centres: Vec<[f64; 2]>,
+}
+
+fn configuration(robot: &Robot, label: &str, q: &[f64]) -> Configuration {
+    let end = robot.fk(q);
+    Configuration {
+        label: label.to_string(),
+        q: robot.q_to_file_units(q).into_iter().map(round).collect(),
+        end: [
+            round(end.translation.x),
+            round(end.translation.y),
+            round(planar_geometry::wrap_angle(end.angle).to_degrees()),
+        ],
+        joint_centres: robot
+            .joint_centres(q)
+            .iter()
+            .map(|p| [round(p.x), round(p.y)])
+            .collect(),
+    }
+}
+
+#[test]
+fn fk_of_config_robots() {
+    insta::glob!("../../../../configs/robots", "*.toml", |path| {
+        let robot = Robot::load(path).unwrap();
+        let lower: Vec<f64> = robot.joints().iter().map(|j| j.min()).collect();
+        let upper: Vec<f64> = robot.joints().iter().map(|j| j.max()).collect();
+        let mut configurations = vec![
+            configuration(&robot, "lower limits", &lower),
+            configuration(&robot, "midpoints", &robot.mid_configuration()),
+            configuration(&robot, "upper limits", &upper),
+        ];
+        for (i, q) in robot.sample_seeded(2024, 2).iter().enumerate() {
+            configurations.push(configuration(&robot, &format!("seeded sample {i}"), q));
+        }
+        let report = Report {
+            name: robot.name().to_string(),
+            dof: robot.dof(),
+            max_reach: round(robot.max_reach()),
+            configurations,
+        };
+        insta::assert_yaml_snapshot!(report);
+    });
+}

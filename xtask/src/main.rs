@@ -1,0 +1,122 @@
+//! Project tasks, run as `cargo xtask TASK` (see `.cargo/config.toml`).
+//!
+//! - `snapshots`: regenerates every insta snapshot from the files in
+//!   `configs/` and accepts the result (runs the test suite with
+//!   `INSTA_UPDATE=always`, then removes snapshots no test wrote).
+//! - `bench [ARGS]`: runs the criterion benchmarks of the `planar-benches`
+//!   package; extra arguments go to criterion (e.g. a filter).
+//!
+//! No dependencies: cargo is invoked through `$CARGO` from the workspace
+//! root.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let task = args.next();
+    let rest: Vec<String> = args.collect();
+    let result = match task.as_deref() {
+        Some("snapshots") => snapshots(),
+        Some("bench") => bench(&rest),
+        _ => {
+            eprintln!(
+                "usage: cargo xtask <task>\n\n\
+                 tasks:\n  \
+                 snapshots      regenerate and accept all insta snapshots from configs/\n  \
+                 bench [ARGS]   run the criterion benchmarks (ARGS go to criterion)"
+            );
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("xtask: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest.parent().map(Path::to_path_buf).unwrap_or(manifest)
+}
+
+fn cargo() -> Command {
+    let mut command = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    command.current_dir(root());
+    command
+}
+
+fn run(mut command: Command) -> Result<(), String> {
+    eprintln!("xtask: running {command:?}");
+    let status = command
+        .status()
+        .map_err(|e| format!("cannot start {command:?}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{command:?} failed: {status}"))
+    }
+}
+
+/// Snapshot files under `dir`, recursively.
+fn snapshot_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            if path.file_name().is_some_and(|n| n == "target") {
+                continue;
+            }
+            snapshot_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "snap") {
+            out.push(path);
+        }
+    }
+}
+
+fn snapshots() -> Result<(), String> {
+    let root = root();
+    let references = root.join("target").join("insta-references.txt");
+    let _ = std::fs::create_dir_all(root.join("target"));
+    let _ = std::fs::remove_file(&references);
+    let mut command = cargo();
+    command
+        .args(["test", "--workspace"])
+        .env("INSTA_UPDATE", "always")
+        .env("INSTA_FORCE_PASS", "1")
+        .env("INSTA_SNAPSHOT_REFERENCES_FILE", &references)
+        .env_remove("CI");
+    run(command)?;
+    // insta lists every snapshot file a test asserted against; the others
+    // belong to tests or config files that no longer exist.
+    let listed = std::fs::read_to_string(&references).unwrap_or_default();
+    let referenced: std::collections::BTreeSet<PathBuf> = listed
+        .lines()
+        .filter_map(|line| std::fs::canonicalize(line).ok())
+        .collect();
+    let mut existing = Vec::new();
+    snapshot_files(&root.join("crates"), &mut existing);
+    for path in existing {
+        let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+        if !referenced.contains(&canonical) {
+            eprintln!("xtask: removing unreferenced snapshot {}", path.display());
+            std::fs::remove_file(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+    }
+    eprintln!("xtask: snapshots regenerated; review them with `git diff`");
+    Ok(())
+}
+
+fn bench(rest: &[String]) -> Result<(), String> {
+    let mut command = cargo();
+    command.args(["bench", "--package", "planar-benches"]);
+    if !rest.is_empty() {
+        command.arg("--").args(rest);
+    }
+    run(command)
+}
