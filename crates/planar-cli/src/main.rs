@@ -9,6 +9,7 @@
 mod check;
 mod demo;
 mod fk;
+mod ik;
 mod input;
 mod output;
 
@@ -29,6 +30,8 @@ struct Cli {
 enum Command {
     /// Forward kinematics: the end pose and every joint centre at `--q`.
     Fk(fk::Args),
+    /// Inverse kinematics of a batch of targets (CSV), streamed.
+    Ik(ik::Args),
     /// Validate a robot file and summarise it.
     Check(check::Args),
     /// The paper's worked example, on the embedded paper robot.
@@ -39,7 +42,7 @@ enum Command {
 #[derive(Debug)]
 pub(crate) struct Failure {
     code: u8,
-    message: String,
+    pub(crate) message: String,
 }
 
 impl Failure {
@@ -48,6 +51,14 @@ impl Failure {
         Failure {
             code: 2,
             message: one_line(&message.to_string()),
+        }
+    }
+
+    /// Stop without a message, successfully (the reader of a pipe closed it).
+    pub(crate) fn quiet() -> Failure {
+        Failure {
+            code: 0,
+            message: String::new(),
         }
     }
 
@@ -72,15 +83,28 @@ pub(crate) struct OutArg {
     pub(crate) out: Option<PathBuf>,
 }
 
-/// What a successful command hands back: its output and exit code.
+/// What a successful command hands back: its output (unless it streamed
+/// it already) and exit code.
 pub(crate) struct Outcome {
-    pub(crate) text: String,
+    pub(crate) text: Option<String>,
     pub(crate) code: u8,
 }
 
 impl Outcome {
+    /// Success with `text` to write.
     pub(crate) fn ok(text: String) -> Outcome {
-        Outcome { text, code: 0 }
+        Outcome {
+            text: Some(text),
+            code: 0,
+        }
+    }
+
+    /// Success; the command wrote its output itself.
+    pub(crate) fn written() -> Outcome {
+        Outcome {
+            text: None,
+            code: 0,
+        }
     }
 }
 
@@ -112,12 +136,15 @@ fn main() -> ExitCode {
     let (result, out) = match &cli.command {
         Command::Fk(args) => (fk::run(args), &args.out),
         Command::Check(args) => (check::run(args), &args.out),
+        Command::Ik(args) => (ik::run(args), &args.out),
         Command::Demo(args) => (demo::run(args), &args.out),
     };
     match result.and_then(|outcome| output::emit(out.out.as_deref(), outcome)) {
         Ok(code) => ExitCode::from(code),
         Err(failure) => {
-            eprintln!("error: {}", failure.message);
+            if !failure.message.is_empty() {
+                eprintln!("error: {}", failure.message);
+            }
             ExitCode::from(failure.code)
         }
     }

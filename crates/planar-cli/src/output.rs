@@ -8,13 +8,16 @@ use crate::{Failure, Outcome};
 
 /// Writes the outcome's text and hands back its exit code.
 pub(crate) fn emit(out: Option<&Path>, outcome: Outcome) -> Result<u8, Failure> {
+    let Some(text) = outcome.text else {
+        return Ok(outcome.code);
+    };
     match out {
-        Some(path) => std::fs::write(path, &outcome.text)
+        Some(path) => std::fs::write(path, &text)
             .map_err(|e| Failure::io(format!("{}: cannot write output: {e}", path.display())))?,
         None => {
             let mut stdout = std::io::stdout().lock();
             match stdout
-                .write_all(outcome.text.as_bytes())
+                .write_all(text.as_bytes())
                 .and_then(|()| stdout.flush())
             {
                 Ok(()) => {}

@@ -43,6 +43,8 @@ pub struct Joint {
     kind: JointKind,
     min: f64,
     max: f64,
+    /// The limits exactly as given, in file units.
+    file_limits: [f64; 2],
     max_velocity: Option<f64>,
     max_acceleration: Option<f64>,
 }
@@ -92,6 +94,7 @@ impl Joint {
             kind: JointKind::Revolute { link },
             min: limits_deg[0].to_radians(),
             max: limits_deg[1].to_radians(),
+            file_limits: limits_deg,
             max_velocity: None,
             max_acceleration: None,
         })
@@ -117,6 +120,7 @@ impl Joint {
             },
             min: limits[0],
             max: limits[1],
+            file_limits: limits,
             max_velocity: None,
             max_acceleration: None,
         })
@@ -168,6 +172,12 @@ impl Joint {
     /// Upper limit of the joint variable (radians or length).
     pub fn max(&self) -> f64 {
         self.max
+    }
+
+    /// The limits exactly as given in file units (degrees for revolute
+    /// joints), free of the rounding of a radian round trip.
+    pub fn file_limits(&self) -> [f64; 2] {
+        self.file_limits
     }
 
     /// Velocity limit in internal units per second, if given.
@@ -517,7 +527,9 @@ impl Robot {
     }
 
     /// Converts `q` from internal units to file units (degrees for revolute
-    /// joints).
+    /// joints). A value within its limits stays within the limits as written
+    /// in the file (70 degrees, not 70.00000000000001 after the radian round
+    /// trip).
     ///
     /// # Panics
     /// If `q.len() != self.dof()`.
@@ -526,7 +538,14 @@ impl Robot {
         self.joints
             .iter()
             .zip(q)
-            .map(|(j, &v)| j.value_to_file_units(v))
+            .map(|(j, &v)| {
+                let out = j.value_to_file_units(v);
+                if j.within_limits(v, 0.0) {
+                    out.clamp(j.file_limits[0], j.file_limits[1])
+                } else {
+                    out
+                }
+            })
             .collect()
     }
 

@@ -1,0 +1,239 @@
+//! `planar ik`: answers re-checked by FK, exit codes and error lines.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use planar_geometry::wrap_angle;
+use planar_kinematics::Robot;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn planar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planar"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn temp(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("planar-ik-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Targets made by FK of seeded joint vectors, as CSV text.
+fn targets(robot: &Robot, pose: bool, count: usize) -> String {
+    let mut text = String::from(if pose { "x,y,phi_deg\n" } else { "x,y\n" });
+    for q in robot.sample_seeded(5, count) {
+        let end = robot.fk(&q);
+        if pose {
+            text.push_str(&format!(
+                "{},{},{}\n",
+                end.translation.x,
+                end.translation.y,
+                wrap_angle(end.angle).to_degrees()
+            ));
+        } else {
+            text.push_str(&format!("{},{}\n", end.translation.x, end.translation.y));
+        }
+    }
+    text
+}
+
+/// Parses the output and checks every `ok` row with FK and the limits as
+/// written in the file; returns the statuses.
+fn check_output(robot: &Robot, input: &str, output: &str, pose: bool) -> Vec<String> {
+    let mut lines = output.lines();
+    let header = lines.next().unwrap();
+    let expected: Vec<String> = std::iter::once("status".to_string())
+        .chain((1..=robot.dof()).map(|i| format!("q{i}")))
+        .collect();
+    assert_eq!(header, expected.join(","));
+    let mut statuses = Vec::new();
+    for (row, target) in lines.zip(input.lines().skip(1)) {
+        let fields: Vec<&str> = row.split(',').collect();
+        assert_eq!(fields.len(), robot.dof() + 1, "{row}");
+        let t: Vec<f64> = target.split(',').map(|v| v.parse().unwrap()).collect();
+        statuses.push(fields[0].to_string());
+        if fields[0] != "ok" {
+            assert!(fields[1..].iter().all(|f| f.is_empty()), "{row}");
+            continue;
+        }
+        let q_file: Vec<f64> = fields[1..].iter().map(|v| v.parse().unwrap()).collect();
+        for (j, v) in robot.joints().iter().zip(&q_file) {
+            let [lo, hi] = j.file_limits();
+            assert!(*v >= lo && *v <= hi, "{v} outside [{lo}, {hi}]");
+        }
+        let q = robot.q_from_file_units(&q_file).unwrap();
+        let end = robot.fk(&q);
+        let err = ((end.translation.x - t[0]).powi(2) + (end.translation.y - t[1]).powi(2)).sqrt();
+        assert!(err <= 1e-6, "position error {err} for {row}");
+        if pose {
+            let e = wrap_angle(end.angle - t[2].to_radians()).abs().to_degrees();
+            assert!(e <= 1e-6, "orientation error {e} deg for {row}");
+        }
+    }
+    statuses
+}
+
+#[test]
+fn batch_answers_check_with_fk_for_every_robot() {
+    for entry in std::fs::read_dir(root().join("configs/robots")).unwrap() {
+        let path = entry.unwrap().path();
+        let robot = Robot::load(&path).unwrap();
+        for pose in [true, false] {
+            let input = targets(&robot, pose, 200);
+            let file = temp(&format!("{}-{pose}.csv", robot.name()), &input);
+            let mut args = vec![
+                "ik",
+                path.to_str().unwrap(),
+                "--targets",
+                file.to_str().unwrap(),
+            ];
+            if !pose {
+                args.push("--position-only");
+            }
+            let out = planar(&args);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let statuses = check_output(
+                &robot,
+                &input,
+                &String::from_utf8(out.stdout).unwrap(),
+                pose,
+            );
+            assert_eq!(statuses.len(), 200);
+            assert!(
+                statuses.iter().all(|s| s == "ok"),
+                "{}: {statuses:?}",
+                robot.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn unreachable_rows_and_out_file() {
+    let input = "x,y,phi_deg\n81.2017,88.6496,-30\n500,0,0\n";
+    let file = temp("mixed.csv", input);
+    let out_file = temp("out.csv", "");
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        file.to_str().unwrap(),
+        "--out",
+        out_file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stdout.is_empty());
+    let robot = Robot::load(root().join("configs/robots/paper-5dof.toml")).unwrap();
+    let text = std::fs::read_to_string(&out_file).unwrap();
+    let statuses = check_output(&robot, input, &text, true);
+    assert_eq!(statuses, vec!["ok", "unreachable"]);
+    assert!(text.ends_with("unreachable,,,,,\n"));
+}
+
+#[test]
+fn seeded_and_continuous_modes() {
+    let robot = Robot::load(root().join("configs/robots/redundant-7r.toml")).unwrap();
+    let input = targets(&robot, true, 20);
+    let file = temp("seeded.csv", &input);
+    for extra in [&["--seed-q", "0,0,0,0,0,0,0"][..], &["--continuous"][..]] {
+        let mut args = vec![
+            "ik",
+            "configs/robots/redundant-7r.toml",
+            "--targets",
+            file.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = planar(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let statuses = check_output(
+            &robot,
+            &input,
+            &String::from_utf8(out.stdout).unwrap(),
+            true,
+        );
+        assert!(statuses.iter().all(|s| s == "ok"));
+    }
+}
+
+fn assert_input_error(out: &Output, needles: &[&str]) {
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr.clone()).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err:?}");
+    for n in needles {
+        assert!(err.contains(n), "{err:?} should contain {n:?}");
+    }
+    assert!(out.stdout.is_empty(), "nothing written before the error");
+}
+
+#[test]
+fn malformed_rows_name_line_and_column() {
+    let cases: &[(&str, &str, &[&str])] = &[
+        (
+            "x,y,phi_deg\n1,2,3\n4,abc,6\n",
+            "bad-number.csv",
+            &["line 3", "column 2", "abc"],
+        ),
+        (
+            "x,y,phi_deg\n1,2,3\n4,5\n",
+            "short-row.csv",
+            &["line 3", "expected 3 fields"],
+        ),
+        ("x,y,phi_deg\n1,2,nan\n", "nan.csv", &["line 2", "column 3"]),
+        ("x,y\n1,2\n", "wrong-header.csv", &["line 1", "x,y,phi_deg"]),
+    ];
+    for (text, name, needles) in cases {
+        let file = temp(name, text);
+        let out = planar(&[
+            "ik",
+            "configs/robots/paper-5dof.toml",
+            "--targets",
+            file.to_str().unwrap(),
+        ]);
+        let mut all = needles.to_vec();
+        all.push(name);
+        assert_input_error(&out, &all);
+    }
+    let file = temp("pose-header.csv", "x,y,phi_deg\n1,2,3\n");
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        file.to_str().unwrap(),
+        "--position-only",
+    ]);
+    assert_input_error(&out, &["line 1", "`x,y`"]);
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        "no/such.csv",
+    ]);
+    assert_input_error(&out, &["no/such.csv"]);
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        file.to_str().unwrap(),
+        "--seed-q",
+        "1,2",
+    ]);
+    assert_input_error(&out, &["--seed-q"]);
+}

@@ -1,0 +1,70 @@
+#![allow(missing_docs, clippy::unwrap_used)]
+//! Success rates of the solver on FK-made targets for every robot in
+//! `configs/robots/`: `cargo run --release -p planar-ik-projection --example rates [N]`.
+
+use std::time::Instant;
+
+use planar_ik_projection::{Options, Outcome, Solver, Stage, Target};
+use planar_kinematics::Robot;
+
+fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10_000);
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/robots");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    paths.sort();
+    for path in paths {
+        let robot = Robot::load(&path).unwrap();
+        for (label, options) in [("paper", Options::paper()), ("full", Options::default())] {
+            let solver = Solver::with_options(&robot, options);
+            for pose in [true, false] {
+                let qs = robot.sample_seeded(42, n);
+                let (mut ok, mut unreachable, mut failed, mut polished) = (0, 0, 0, 0);
+                let mut stages = [0usize; 3];
+                let started = Instant::now();
+                for q in &qs {
+                    let end = robot.fk(q);
+                    let target = if pose {
+                        Target::Pose {
+                            position: end.translation,
+                            phi: end.angle,
+                        }
+                    } else {
+                        Target::Position(end.translation)
+                    };
+                    match solver.solve(&target) {
+                        Outcome::Solved(s) => {
+                            ok += 1;
+                            polished += s.polished as usize;
+                            stages[match s.stage {
+                                Stage::Projection => 0,
+                                Stage::Search => 1,
+                                Stage::Fallback => 2,
+                            }] += 1;
+                        }
+                        Outcome::Unreachable(_) => unreachable += 1,
+                        Outcome::Failed => failed += 1,
+                    }
+                }
+                let us = started.elapsed().as_secs_f64() * 1e6 / n as f64;
+                println!(
+                    "{:<14} {:<5} {:<8} ok {:>8.4}%  unreachable {:>5} failed {:>5}  stages {:?} polished {} mean {:.2} us",
+                    robot.name(),
+                    label,
+                    if pose { "pose" } else { "position" },
+                    100.0 * ok as f64 / n as f64,
+                    unreachable,
+                    failed,
+                    stages,
+                    polished,
+                    us
+                );
+            }
+        }
+    }
+}

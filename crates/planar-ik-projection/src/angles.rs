@@ -1,0 +1,66 @@
+//! Joint-angle helpers: fitting an angle, known modulo 2 pi, into a joint's
+//! limits.
+
+use std::f64::consts::TAU;
+
+/// Slack allowed when fitting into limits, radians (well below the 1e-6
+/// degree output tolerance).
+pub(crate) const LIMIT_EPS: f64 = 1e-12;
+
+/// The representative of `theta + 2 pi k` within `[lo, hi]` nearest to
+/// `prefer`, if any. Values within [`LIMIT_EPS`] outside the limits are
+/// clamped onto them.
+#[inline]
+pub(crate) fn fit_angle(theta: f64, lo: f64, hi: f64, prefer: f64) -> Option<f64> {
+    if !theta.is_finite() {
+        return None;
+    }
+    // Smallest representative >= lo - eps.
+    let k = ((lo - LIMIT_EPS - theta) / TAU).ceil();
+    let first = theta + k * TAU;
+    if first > hi + LIMIT_EPS {
+        return None;
+    }
+    let mut best = first;
+    if hi - lo >= TAU - 2.0 * LIMIT_EPS {
+        // Several representatives: take the one nearest `prefer`.
+        let j = ((prefer - first) / TAU).round().max(0.0);
+        let mut candidate = first + j * TAU;
+        while candidate > hi + LIMIT_EPS {
+            candidate -= TAU;
+        }
+        best = candidate.max(first);
+    }
+    Some(best.clamp(lo, hi))
+}
+
+/// Whether an angle known modulo 2 pi lies in the arc `[lo, hi]` (possibly
+/// wider than 2 pi).
+#[inline]
+pub(crate) fn angle_fits(theta: f64, lo: f64, hi: f64) -> bool {
+    fit_angle(theta, lo, hi, lo).is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn fits_into_limits_modulo_tau() {
+        assert_eq!(fit_angle(0.5, -1.0, 1.0, 0.0), Some(0.5));
+        let v = fit_angle(0.5 + TAU, -1.0, 1.0, 0.0).unwrap();
+        assert!((v - 0.5).abs() < 1e-12);
+        assert_eq!(fit_angle(2.0, -1.0, 1.0, 0.0), None);
+        let v = fit_angle(-PI + 0.1, 0.0, 2.0 * PI, 0.0).unwrap();
+        assert!((v - (PI + 0.1)).abs() < 1e-12);
+        // Limits wider than a turn: nearest to the preference.
+        let v = fit_angle(0.0, -2.0 * PI, 2.0 * PI, 5.0).unwrap();
+        assert!((v - TAU).abs() < 1e-12);
+        let v = fit_angle(0.0, -2.0 * PI, 2.0 * PI, -5.0).unwrap();
+        assert!((v + TAU).abs() < 1e-12);
+        // Just outside by rounding: clamped.
+        assert_eq!(fit_angle(1.0 + 1e-14, -1.0, 1.0, 0.0), Some(1.0));
+        assert_eq!(fit_angle(f64::NAN, -1.0, 1.0, 0.0), None);
+    }
+}

@@ -1,0 +1,189 @@
+//! Damped least squares (Levenberg–Marquardt) with joint limits: the final
+//! Newton polish of the projection solver, its last-resort fallback, and the
+//! numeric baseline it is compared with (random restarts until a budget, in
+//! the style of KDL's NR_JL and TRAC-IK).
+//!
+//! Each step solves (J J^T + mu I) y = e and moves q by J^T y, then clamps q
+//! into its limits; mu shrinks after a step that lowers the error and grows
+//! after one that does not (which is undone). The orientation error is
+//! weighted by a characteristic length (the maximum reach) so that radians
+//! and lengths are commensurate.
+
+use std::time::{Duration, Instant};
+
+use planar_geometry::wrap_angle;
+use planar_kinematics::{Robot, seeded_rng};
+
+use crate::Target;
+
+/// Residual of `q` against `target`: (dx, dy, weighted dphi), and the
+/// unweighted (position, orientation) errors.
+fn residual(robot: &Robot, target: &Target, q: &[f64], weight: f64) -> ([f64; 3], f64, f64) {
+    let end = robot.fk(q);
+    let (p, phi) = match *target {
+        Target::Pose { position, phi } => (position, Some(phi)),
+        Target::Position(position) => (position, None),
+    };
+    let d = p - end.translation;
+    let dphi = phi.map_or(0.0, |phi| wrap_angle(phi - end.angle));
+    ([d.x, d.y, weight * dphi], d.length(), dphi.abs())
+}
+
+/// Solves the 3 x 3 (or, with `rows = 2`, 2 x 2) symmetric positive
+/// definite system `a y = e` by Cholesky.
+#[allow(clippy::needless_range_loop)] // index-heavy Cholesky reads best with indices
+fn solve_spd(a: [[f64; 3]; 3], e: [f64; 3], rows: usize) -> Option<[f64; 3]> {
+    let mut l = [[0.0; 3]; 3];
+    for i in 0..rows {
+        for j in 0..=i {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                if s <= 0.0 || !s.is_finite() {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    let mut y = [0.0; 3];
+    for i in 0..rows {
+        let mut s = e[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s / l[i][i];
+    }
+    for i in (0..rows).rev() {
+        let mut s = y[i];
+        for k in i + 1..rows {
+            s -= l[k][i] * y[k];
+        }
+        y[i] = s / l[i][i];
+    }
+    Some(y)
+}
+
+/// Runs limit-clamped Levenberg–Marquardt from `q` (modified in place) for
+/// at most `iterations` steps. Returns whether `q` meets `target` within
+/// `pos_tol` (length) and `ori_tol` (radians).
+pub(crate) fn refine(
+    robot: &Robot,
+    target: &Target,
+    q: &mut [f64],
+    iterations: usize,
+    pos_tol: f64,
+    ori_tol: f64,
+) -> bool {
+    let weight = robot.max_reach().max(1.0);
+    let rows = match target {
+        Target::Pose { .. } => 3,
+        Target::Position(_) => 2,
+    };
+    let (mut e, mut pe, mut oe) = residual(robot, target, q, weight);
+    let mut mu = 1e-6 * weight * weight;
+    let mut trial = q.to_vec();
+    for _ in 0..iterations {
+        if pe <= pos_tol && oe <= ori_tol {
+            return true;
+        }
+        let jac = robot.jacobian(q);
+        let mut a = [[0.0; 3]; 3];
+        for col in jac.columns() {
+            let w = [col[0], col[1], weight * col[2]];
+            for i in 0..rows {
+                for j in 0..rows {
+                    a[i][j] += w[i] * w[j];
+                }
+            }
+        }
+        for (i, row) in a.iter_mut().enumerate().take(rows) {
+            row[i] += mu;
+        }
+        let Some(y) = solve_spd(a, e, rows) else {
+            mu *= 10.0;
+            continue;
+        };
+        for (((t, &qi), col), joint) in trial
+            .iter_mut()
+            .zip(q.iter())
+            .zip(jac.columns())
+            .zip(robot.joints())
+        {
+            let step = col[0] * y[0] + col[1] * y[1] + weight * col[2] * y[2];
+            *t = (qi + step).clamp(joint.min(), joint.max());
+        }
+        let (e2, pe2, oe2) = residual(robot, target, &trial, weight);
+        let norm = |v: &[f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        if norm(&e2) < norm(&e) {
+            q.copy_from_slice(&trial);
+            (e, pe, oe) = (e2, pe2, oe2);
+            mu = (mu * 0.3).max(1e-14 * weight * weight);
+        } else {
+            mu *= 4.0;
+            if mu > 1e6 * weight * weight {
+                break;
+            }
+        }
+    }
+    pe <= pos_tol && oe <= ori_tol
+}
+
+/// Budget of the DLS baseline: random restarts until one succeeds, the
+/// restart count is spent, or the time budget runs out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DlsOptions {
+    /// Most restarts (the first start is the limit midpoint or the seed).
+    pub restarts: usize,
+    /// Levenberg–Marquardt iterations per start.
+    pub iterations: usize,
+    /// Wall-clock budget per solve; `None` for no time limit (deterministic).
+    pub time_budget: Option<Duration>,
+    /// Seed of the restart generator.
+    pub seed: u64,
+}
+
+impl Default for DlsOptions {
+    fn default() -> DlsOptions {
+        DlsOptions {
+            restarts: 100,
+            iterations: 60,
+            time_budget: None,
+            seed: 0x00d1_5ba5,
+        }
+    }
+}
+
+/// The numeric baseline: damped least squares with joint limits and random
+/// restarts. Returns a joint vector meeting `target` to 1e-9 (position,
+/// scaled by the reach) and 1e-9 rad, or `None` when the budget is spent.
+pub fn dls_solve(
+    robot: &Robot,
+    target: &Target,
+    start: Option<&[f64]>,
+    options: &DlsOptions,
+) -> Option<Vec<f64>> {
+    let started = Instant::now();
+    let pos_tol = 1e-9 * robot.max_reach().max(1.0);
+    let mut rng = seeded_rng(options.seed);
+    let mut q = match start {
+        Some(s) if s.len() == robot.dof() => robot.clamp(s),
+        _ => robot.mid_configuration(),
+    };
+    for attempt in 0..=options.restarts {
+        if attempt > 0 {
+            q = robot.sample(&mut rng);
+        }
+        if refine(robot, target, &mut q, options.iterations, pos_tol, 1e-9) {
+            return Some(q);
+        }
+        if options.time_budget.is_some_and(|b| started.elapsed() > b) {
+            break;
+        }
+    }
+    None
+}

@@ -1,0 +1,186 @@
+//! Reach of sub-chains: the distance range from a joint's centre to the end
+//! of a chain, used to steer the free joints (the paper's comparisons of
+//! "the length of j_{i+1} j_n" against the remaining distance), and the
+//! provable bounds used to call a target `unreachable`.
+//!
+//! The distance |C_k - C_i| spanned by joints i..k-1 does not depend on
+//! theta_i (a rotation of the whole sub-chain), only on the later joints and
+//! on the strokes of prismatic joints. Its image over the joint box is an
+//! interval (a continuous image of a connected set). The steering range is
+//! estimated by seeded sampling refined by coordinate search; it only guides
+//! choices, so an estimate is enough. The proof bounds are exact outer
+//! bounds: the sum of the largest lengths, and the longest link less all the
+//! others.
+
+use planar_geometry::DVec2;
+use planar_kinematics::{Joint, Robot, seeded_rng};
+use rand::RngExt;
+
+/// Distance ranges of the sub-chains [i, k) of one chain [0, k).
+#[derive(Debug, Clone)]
+pub(crate) struct ChainReach {
+    /// `estimate[i]` = (min, max) distance from C_i to C_k, estimated.
+    pub(crate) estimate: Vec<(f64, f64)>,
+    /// `bound[i]` = provable (lower, upper) bounds of the same distance.
+    pub(crate) bound: Vec<(f64, f64)>,
+    /// `direction[i]` = angle of C_k - C_i relative to the heading before
+    /// joint i, with joints i..k-1 at their limit midpoints: the direction in
+    /// which the sub-chain reaches most comfortably.
+    pub(crate) direction: Vec<f64>,
+}
+
+/// Distance from the centre of the first joint of `joints` to the end of the
+/// last one's unit, with the joint values `q` (internal units).
+fn span(joints: &[Joint], q: &[f64]) -> f64 {
+    span_vector(joints, q).length()
+}
+
+/// The vector from the centre of the first joint of `joints` to the end of
+/// the last one's unit, in the frame of the heading before the first joint.
+fn span_vector(joints: &[Joint], q: &[f64]) -> DVec2 {
+    let mut c = 0.0;
+    let mut p = DVec2::ZERO;
+    for (j, &v) in joints.iter().zip(q) {
+        c += j.theta(v);
+        p += j.h(v) * DVec2::new(c.cos(), c.sin());
+    }
+    p
+}
+
+/// Estimated (min, max) of [`span`] over the joint box.
+fn estimate_span(joints: &[Joint], seed: u64) -> (f64, f64) {
+    if joints.is_empty() {
+        return (0.0, 0.0);
+    }
+    let mut rng = seeded_rng(seed);
+    let sample = |rng: &mut rand::rngs::Xoshiro256PlusPlus| -> Vec<f64> {
+        joints
+            .iter()
+            .map(|j| {
+                if j.min() < j.max() {
+                    rng.random_range(j.min()..=j.max())
+                } else {
+                    j.min()
+                }
+            })
+            .collect()
+    };
+    let mut lo = (f64::INFINITY, Vec::new());
+    let mut hi = (f64::NEG_INFINITY, Vec::new());
+    let consider = |q: Vec<f64>, lo: &mut (f64, Vec<f64>), hi: &mut (f64, Vec<f64>)| {
+        let d = span(joints, &q);
+        if d < lo.0 {
+            *lo = (d, q.clone());
+        }
+        if d > hi.0 {
+            *hi = (d, q);
+        }
+    };
+    // Corners and midpoints first (extremes often sit at limits), then samples.
+    consider(
+        joints.iter().map(|j| 0.5 * (j.min() + j.max())).collect(),
+        &mut lo,
+        &mut hi,
+    );
+    consider(joints.iter().map(|j| j.min()).collect(), &mut lo, &mut hi);
+    consider(joints.iter().map(|j| j.max()).collect(), &mut lo, &mut hi);
+    consider(
+        joints
+            .iter()
+            .map(|j| 0.0f64.clamp(j.min(), j.max()))
+            .collect(),
+        &mut lo,
+        &mut hi,
+    );
+    for _ in 0..256 {
+        consider(sample(&mut rng), &mut lo, &mut hi);
+    }
+    let refine = |mut q: Vec<f64>, maximise: bool| -> f64 {
+        let mut best = span(joints, &q);
+        for round in 0..6 {
+            let steps = if round < 3 { 16 } else { 32 };
+            for i in 0..joints.len() {
+                let (a, b) = (joints[i].min(), joints[i].max());
+                if a >= b {
+                    continue;
+                }
+                // Search around the current value, narrowing with the rounds.
+                let width = (b - a) / (1 << round) as f64;
+                let (s0, s1) = ((q[i] - width).max(a), (q[i] + width).min(b));
+                let keep = q[i];
+                let mut best_v = keep;
+                for k in 0..=steps {
+                    q[i] = s0 + (s1 - s0) * k as f64 / steps as f64;
+                    let d = span(joints, &q);
+                    if (maximise && d > best) || (!maximise && d < best) {
+                        best = d;
+                        best_v = q[i];
+                    }
+                }
+                q[i] = best_v;
+            }
+        }
+        best
+    };
+    (refine(lo.1, false), refine(hi.1, true))
+}
+
+impl ChainReach {
+    /// The reach of every sub-chain [i, k) of the chain [0, k) of `robot`.
+    pub(crate) fn new(robot: &Robot, k: usize) -> ChainReach {
+        let joints = &robot.joints()[..k];
+        let mut estimate = Vec::with_capacity(k + 1);
+        let mut bound = Vec::with_capacity(k + 1);
+        let mut direction = Vec::with_capacity(k + 1);
+        for i in 0..=k {
+            let sub = &joints[i..];
+            let mid: Vec<f64> = sub.iter().map(|j| 0.5 * (j.min() + j.max())).collect();
+            let v = span_vector(sub, &mid);
+            direction.push(if v.length_squared() > 0.0 {
+                v.y.atan2(v.x)
+            } else {
+                0.0
+            });
+            estimate.push(estimate_span(
+                sub,
+                0x9e37_79b9 ^ ((i as u64) << 8) ^ k as u64,
+            ));
+            let upper: f64 = sub.iter().map(Joint::max_h).sum();
+            let lower = sub
+                .iter()
+                .map(|j| j.min_h() - (upper - j.max_h()))
+                .fold(0.0f64, f64::max);
+            bound.push((lower, upper));
+        }
+        ChainReach {
+            estimate,
+            bound,
+            direction,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_kinematics::paper_robot;
+
+    #[test]
+    fn estimates_lie_within_bounds_and_cover_samples() {
+        let robot = paper_robot();
+        let reach = ChainReach::new(&robot, robot.dof());
+        for (i, (&(lo, hi), &(blo, bhi))) in reach.estimate.iter().zip(&reach.bound).enumerate() {
+            assert!(blo <= lo + 1e-12 && hi <= bhi + 1e-12, "sub-chain {i}");
+            let joints = &robot.joints()[i..];
+            for q in robot.sample_seeded(11, 2000) {
+                let d = span(joints, &q[i..]);
+                assert!(
+                    d >= lo - 1e-3 && d <= hi + 1e-3,
+                    "sub-chain {i}: {d} not in [{lo}, {hi}]"
+                );
+            }
+        }
+        // The whole paper chain stretched straight reaches 135.
+        assert!((reach.estimate[0].1 - 135.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,764 @@
+//! The vector-projection solver (the paper's Section 2) and what makes it
+//! complete: a search over its free choices and a numeric fallback.
+//!
+//! # The paper's method, as built here
+//!
+//! 1. **Posture by the last joint** (Section 2.2): in pose mode the end
+//!    orientation phi fixes the heading of the last revolute joint o (the
+//!    last joint, unless prismatic joints follow it), so the centre of joint
+//!    o is known from the target: C_o = P - h_o u(c_o) - (strokes of the
+//!    prismatic joints after o). The first o joints then only meet that
+//!    position, with the heading c_{o-1} restricted to c_o - [min_o, max_o]
+//!    so that joint o can take up the difference.
+//! 2. **Projection constraint for the free joints** (Eqs. (3)–(4), Fig. 2):
+//!    joints 1..k-2 of the position chain are set one after the other, from
+//!    the base. For joint i the remaining distance |T - C_{i+1}| must be one
+//!    the rest of the chain can span. Pointing link i at T (the maximum
+//!    projection point) gives the smallest remaining distance, pointing it
+//!    away (the maximum inverse projection point) the largest; in between,
+//!    the law of cosines gives the angle at which the remaining distance is
+//!    a chosen value d* in the sub-chain's range [d_min, d_max]
+//!    (`d* = d_min + lambda (d_max - d_min)`). The paper keeps the rest of the
+//!    chain stretched (`lambda = 1`); limits clamp the angle.
+//! 3. **Circle construction for the last two joints** (Section 2.3 step 3):
+//!    [`crate::tail`] intersects "Round 1" and "Round 2" in closed form.
+//! 4. **Check the limits**, as the paper does after step 3.
+//!
+//! # Beyond the paper
+//!
+//! The greedy choice can fail where a solution exists (the paper "re-adjusts"
+//! without saying how). The solver then searches the free choices (lambda
+//! and the side of each free joint) with a seeded generator, and as a last
+//! resort runs limit-clamped damped least squares from random starts. Every
+//! answer is verified by forward kinematics and polished by Newton steps if
+//! it misses by more than 1e-9. A target is `unreachable` only with a proof:
+//! beyond the chain's maximum reach, inside its provable minimum, an
+//! orientation outside the sum of the revolute limits, or — where the chain
+//! has no free joint (n <= 3 in pose mode, n <= 2 in position mode) — after
+//! the closed-form enumeration of every branch.
+
+use planar_geometry::{DVec2, wrap_angle};
+use planar_kinematics::{Joint, JointKind, Robot, seeded_rng};
+use rand::RngExt;
+
+use crate::angles::fit_angle;
+use crate::dls::{self, DlsOptions};
+use crate::reach::ChainReach;
+use crate::tail::{self, DEGENERATE_TOL, Heading};
+
+/// What the end of the arm must meet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    /// Position and orientation: `phi` in radians, world frame.
+    Pose {
+        /// End point, world frame, length units.
+        position: DVec2,
+        /// End orientation c_n, radians (any representative).
+        phi: f64,
+    },
+    /// Position only; the orientation is free.
+    Position(DVec2),
+}
+
+impl Target {
+    /// The target position.
+    pub fn position(&self) -> DVec2 {
+        match *self {
+            Target::Pose { position, .. } | Target::Position(position) => position,
+        }
+    }
+}
+
+/// Which stage of the solver found the answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Stage {
+    /// The paper's projection method with its default choices, first try.
+    Projection,
+    /// The projection method with searched choices (lambda, sides).
+    Search,
+    /// The damped-least-squares fallback.
+    Fallback,
+}
+
+/// A joint vector meeting the target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Joint values, internal units (radians, lengths), within limits.
+    pub q: Vec<f64>,
+    /// |FK(q) - target| in length units.
+    pub position_error: f64,
+    /// Orientation error in radians (0 in position mode).
+    pub orientation_error: f64,
+    /// The stage that found it.
+    pub stage: Stage,
+    /// Whether the Newton polish was needed (the closed form missed by more
+    /// than 1e-9).
+    pub polished: bool,
+    /// Number of projection attempts made (1 when the first succeeded).
+    pub attempts: u32,
+}
+
+/// Why a target is provably out of reach.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Unreachable {
+    /// Farther from the base (or, in pose mode, the wrist point farther from
+    /// the base) than the chain can stretch.
+    TooFar {
+        /// Distance to be spanned.
+        distance: f64,
+        /// Provable maximum span.
+        reach: f64,
+    },
+    /// Closer than the chain can fold.
+    TooClose {
+        /// Distance to be spanned.
+        distance: f64,
+        /// Provable minimum span.
+        minimum: f64,
+    },
+    /// The orientation is outside what the revolute joints' limits allow.
+    Orientation,
+    /// No branch of the closed-form solution (complete where the chain has
+    /// no free joint) meets the target within the limits.
+    Exhaustive,
+}
+
+impl std::fmt::Display for Unreachable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Unreachable::TooFar { distance, reach } => {
+                write!(f, "distance {distance} exceeds the maximum reach {reach}")
+            }
+            Unreachable::TooClose { distance, minimum } => {
+                write!(
+                    f,
+                    "distance {distance} is below the minimum reach {minimum}"
+                )
+            }
+            Unreachable::Orientation => write!(f, "orientation outside the joint limits"),
+            Unreachable::Exhaustive => write!(f, "no closed-form branch within the limits"),
+        }
+    }
+}
+
+/// The result of one solve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// A joint vector meeting the target within limits.
+    Solved(Solution),
+    /// Proven out of reach.
+    Unreachable(Unreachable),
+    /// Not solved within the budget; reachability undecided.
+    Failed,
+}
+
+impl Outcome {
+    /// The solution, if solved.
+    pub fn solution(&self) -> Option<&Solution> {
+        match self {
+            Outcome::Solved(s) => Some(s),
+            _ => None,
+        }
+    }
+}
+
+/// Tuning of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// The paper's method alone: one projection attempt with its own choices
+    /// (`lambda = 1`, the stretched sub-chain), no search, no fallback.
+    pub paper_only: bool,
+    /// lambda of the first attempt, in [0, 1].
+    pub lambda: f64,
+    /// Searched projection attempts after the first.
+    pub search_attempts: usize,
+    /// The damped-least-squares fallback's budget.
+    pub fallback: DlsOptions,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            paper_only: false,
+            lambda: 0.6,
+            search_attempts: 400,
+            fallback: DlsOptions {
+                restarts: 200,
+                ..DlsOptions::default()
+            },
+        }
+    }
+}
+
+impl Options {
+    /// The paper's method alone (see [`Options::paper_only`]).
+    pub fn paper() -> Options {
+        Options {
+            paper_only: true,
+            lambda: 1.0,
+            ..Options::default()
+        }
+    }
+}
+
+/// Pose-mode set-up: the joint that takes up the orientation.
+#[derive(Debug, Clone)]
+struct PoseSetup {
+    /// Index of the last revolute joint.
+    o: usize,
+    /// Reach of the position chain [0, o).
+    reach: ChainReach,
+}
+
+/// The inverse-kinematics solver for one robot. Build once, solve many
+/// targets (it is `Sync`: share it across threads).
+#[derive(Debug, Clone)]
+pub struct Solver {
+    robot: Robot,
+    options: Options,
+    pose: Option<PoseSetup>,
+    position: ChainReach,
+    /// sum of the fixed angles of prismatic joints.
+    fixed_turn: f64,
+    /// (sum of lower, sum of upper) limits of the revolute joints.
+    revolute_span: (f64, f64),
+}
+
+/// Free choices of one projection attempt.
+struct Choices<'a> {
+    /// lambda per joint (free joints, and strokes after joint o).
+    lambda: &'a [f64],
+    /// Take the other side of the target, per joint.
+    flip: &'a [bool],
+    /// Set the joint to `min + lambda (max - min)` instead of steering it.
+    uniform: &'a [bool],
+    /// Keep the free joints at `prefer` instead of steering them.
+    hold: bool,
+}
+
+impl Solver {
+    /// A solver for `robot` with default options.
+    pub fn new(robot: &Robot) -> Solver {
+        Solver::with_options(robot, Options::default())
+    }
+
+    /// A solver for `robot` with `options`.
+    pub fn with_options(robot: &Robot, options: Options) -> Solver {
+        let joints = robot.joints();
+        let o = joints.iter().rposition(Joint::is_revolute);
+        let pose = o.map(|o| PoseSetup {
+            o,
+            reach: ChainReach::new(robot, o),
+        });
+        let fixed_turn = joints
+            .iter()
+            .filter_map(|j| match j.kind() {
+                JointKind::Prismatic { angle } => Some(angle),
+                JointKind::Revolute { .. } => None,
+            })
+            .sum();
+        let revolute_span = joints
+            .iter()
+            .filter(|j| j.is_revolute())
+            .fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
+        Solver {
+            robot: robot.clone(),
+            options,
+            pose,
+            position: ChainReach::new(robot, robot.dof()),
+            fixed_turn,
+            revolute_span,
+        }
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The options.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// Solves `target`, preferring joint values near the limit midpoints.
+    pub fn solve(&self, target: &Target) -> Outcome {
+        self.solve_near(target, None)
+    }
+
+    /// Seeded mode: solves `target` preferring the solution nearest `seed`
+    /// (internal units; continuity along a path). The first attempt keeps
+    /// the free joints at the seed and closes the chain with the tail.
+    pub fn solve_seeded(&self, target: &Target, seed: &[f64]) -> Outcome {
+        self.solve_near(target, Some(seed))
+    }
+
+    fn solve_near(&self, target: &Target, seed: Option<&[f64]>) -> Outcome {
+        let n = self.robot.dof();
+        if let Some(reason) = self.disprove(target) {
+            return Outcome::Unreachable(reason);
+        }
+        let prefer: Vec<f64> = match seed {
+            Some(s) if s.len() == n => self.robot.clamp(s),
+            _ => self.robot.mid_configuration(),
+        };
+        let mut q = vec![0.0; n];
+        let mut attempts = 0u32;
+        let default_lambda = vec![self.options.lambda; n];
+        let no_flip = vec![false; n];
+        // 1. The projection method, first try (held at the seed in seeded mode).
+        let first = Choices {
+            lambda: &default_lambda,
+            flip: &no_flip,
+            uniform: &no_flip,
+            hold: seed.is_some(),
+        };
+        attempts += 1;
+        let mut closed = false;
+        if self.attempt(target, &first, &prefer, &mut q) {
+            closed = true;
+            if let Some(s) = self.finish(target, &q, Stage::Projection, attempts) {
+                return Outcome::Solved(s);
+            }
+        }
+        if seed.is_some() {
+            let steer = Choices {
+                hold: false,
+                ..first
+            };
+            attempts += 1;
+            if self.attempt(target, &steer, &prefer, &mut q) {
+                if let Some(s) = self.finish(target, &q, Stage::Projection, attempts) {
+                    return Outcome::Solved(s);
+                }
+            }
+        }
+        if self.options.paper_only {
+            return Outcome::Failed;
+        }
+        if self.free_count(target) == 0 && !closed {
+            // The closed form enumerated every branch: nothing else exists.
+            return Outcome::Unreachable(Unreachable::Exhaustive);
+        }
+        // 2. Search the free choices.
+        let mut rng = seeded_rng(0x5eed_1c0f);
+        let mut lambda = vec![0.0; n];
+        let mut flip = vec![false; n];
+        let mut uniform = vec![false; n];
+        let joints = self.robot.joints();
+        for _ in 0..self.options.search_attempts {
+            for (i, ((l, f), u)) in lambda
+                .iter_mut()
+                .zip(flip.iter_mut())
+                .zip(uniform.iter_mut())
+                .enumerate()
+            {
+                *l = rng.random::<f64>();
+                *f = rng.random::<bool>();
+                // A zero-length revolute link does not change the distance:
+                // search its angle directly; others now and then too.
+                let zero_link =
+                    matches!(joints[i].kind(), JointKind::Revolute { link } if link == 0.0);
+                *u = zero_link || rng.random::<f64>() < 0.2;
+            }
+            let choices = Choices {
+                lambda: &lambda,
+                flip: &flip,
+                uniform: &uniform,
+                hold: false,
+            };
+            attempts += 1;
+            if self.attempt(target, &choices, &prefer, &mut q) {
+                if let Some(s) = self.finish(target, &q, Stage::Search, attempts) {
+                    return Outcome::Solved(s);
+                }
+            }
+        }
+        // 3. Numeric fallback.
+        if let Some(q) = dls::dls_solve(&self.robot, target, Some(&prefer), &self.options.fallback)
+        {
+            if let Some(s) = self.finish(target, &q, Stage::Fallback, attempts) {
+                return Outcome::Solved(s);
+            }
+        }
+        Outcome::Failed
+    }
+
+    /// Number of values chosen freely (not by the closed-form tail) for
+    /// targets of this kind.
+    fn free_count(&self, target: &Target) -> usize {
+        let n = self.robot.dof();
+        match (target, &self.pose) {
+            (Target::Pose { .. }, Some(p)) => (n - 1 - p.o) + p.o.saturating_sub(2),
+            _ => n.saturating_sub(2),
+        }
+    }
+
+    /// A proof that `target` is out of reach, if a cheap one exists.
+    fn disprove(&self, target: &Target) -> Option<Unreachable> {
+        let base = self.robot.base();
+        let margin = 1e-9 * (1.0 + self.robot.max_reach());
+        let span_check = |distance: f64, (lower, upper): (f64, f64)| {
+            if distance > upper + margin {
+                Some(Unreachable::TooFar {
+                    distance,
+                    reach: upper,
+                })
+            } else if distance < lower - margin {
+                Some(Unreachable::TooClose {
+                    distance,
+                    minimum: lower,
+                })
+            } else {
+                None
+            }
+        };
+        let distance = (target.position() - base.translation).length();
+        if let Some(r) = span_check(distance, self.position.bound[0]) {
+            return Some(r);
+        }
+        let Target::Pose { position, phi } = *target else {
+            return None;
+        };
+        // The revolute angles must sum to phi - base - fixed turns (mod 2 pi).
+        let need = phi - base.angle - self.fixed_turn;
+        let (lo, hi) = self.revolute_span;
+        if self.pose.is_none() {
+            if wrap_angle(need).abs() > 1e-9 {
+                return Some(Unreachable::Orientation);
+            }
+        } else if !crate::angles::angle_fits(need, lo - 1e-12, hi + 1e-12) {
+            return Some(Unreachable::Orientation);
+        }
+        // With no prismatic joint after o, the centre of joint o is fixed.
+        if let Some(p) = &self.pose {
+            if p.o + 1 == self.robot.dof() {
+                if let JointKind::Revolute { link } = self.robot.joints()[p.o].kind() {
+                    let wrist = position - link * DVec2::new(phi.cos(), phi.sin());
+                    let d = (wrist - base.translation).length();
+                    if let Some(r) = span_check(d, p.reach.bound[0]) {
+                        return Some(r);
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// Verifies `q` by FK and polishes it if it misses by more than 1e-9.
+    fn finish(&self, target: &Target, q: &[f64], stage: Stage, attempts: u32) -> Option<Solution> {
+        let tight = 1e-9 * self.robot.max_reach().max(1.0);
+        let (pe, oe) = self.errors(target, q);
+        if !self.robot.within_limits(q, 0.0) {
+            return None;
+        }
+        if pe <= tight && oe <= 1e-9 {
+            return Some(Solution {
+                q: q.to_vec(),
+                position_error: pe,
+                orientation_error: oe,
+                stage,
+                polished: false,
+                attempts,
+            });
+        }
+        let mut polished = q.to_vec();
+        dls::refine(&self.robot, target, &mut polished, 8, tight, 1e-9);
+        let (pe2, oe2) = self.errors(target, &polished);
+        let (q, pe, oe) = if pe2 + oe2 < pe + oe {
+            (polished, pe2, oe2)
+        } else {
+            (q.to_vec(), pe, oe)
+        };
+        // Over-determined targets (rounded input) may miss slightly: accept
+        // up to half the output tolerance.
+        (pe <= DEGENERATE_TOL && oe <= 0.5 * 1e-6f64.to_radians()).then_some(Solution {
+            q,
+            position_error: pe,
+            orientation_error: oe,
+            stage,
+            polished: true,
+            attempts,
+        })
+    }
+
+    /// (position error, orientation error in radians) of `q`.
+    pub fn errors(&self, target: &Target, q: &[f64]) -> (f64, f64) {
+        let end = self.robot.fk(q);
+        match *target {
+            Target::Pose { position, phi } => (
+                end.translation.distance(position),
+                wrap_angle(phi - end.angle).abs(),
+            ),
+            Target::Position(position) => (end.translation.distance(position), 0.0),
+        }
+    }
+
+    /// One projection attempt; fills `q` and reports whether the chain closed
+    /// within limits (not yet verified by FK).
+    fn attempt(
+        &self,
+        target: &Target,
+        choices: &Choices<'_>,
+        prefer: &[f64],
+        q: &mut [f64],
+    ) -> bool {
+        let joints = self.robot.joints();
+        let n = joints.len();
+        match (*target, &self.pose) {
+            (Target::Position(p), _) => self
+                .chain(n, p, None, &self.position, choices, prefer, q)
+                .is_some(),
+            (Target::Pose { position, .. }, None) => {
+                // No revolute joint: the orientation is fixed (checked in
+                // `disprove`); meet the position.
+                self.chain(n, position, None, &self.position, choices, prefer, q)
+                    .is_some()
+            }
+            (Target::Pose { position, phi }, Some(setup)) => {
+                let o = setup.o;
+                // Headings after each joint from o on, backwards from phi.
+                let later_turn: f64 = joints[o + 1..].iter().map(|j| j.theta(0.0)).sum();
+                let c_o = phi - later_turn;
+                let mut wrist = position;
+                let mut c = c_o;
+                for (k, j) in joints.iter().enumerate().skip(o + 1) {
+                    c += j.theta(0.0);
+                    let s = j.min() + choices.lambda[k] * (j.max() - j.min());
+                    let s = if choices.hold { prefer[k] } else { s };
+                    q[k] = s;
+                    wrist -= s * DVec2::new(c.cos(), c.sin());
+                }
+                let jo = &joints[o];
+                wrist -= jo.h(0.0) * DVec2::new(c_o.cos(), c_o.sin());
+                let heading: Heading = Some((c_o - jo.max(), c_o - jo.min()));
+                let Some(c_before) =
+                    self.chain(o, wrist, heading, &setup.reach, choices, prefer, q)
+                else {
+                    return false;
+                };
+                match fit_angle(c_o - c_before, jo.min(), jo.max(), prefer[o]) {
+                    Some(v) => {
+                        q[o] = v;
+                        true
+                    }
+                    None => false,
+                }
+            }
+        }
+    }
+
+    /// Solves the position chain [0, k) for its end (the centre of joint k,
+    /// or the end point) to reach `target`, with the heading after joint
+    /// k - 1 in `heading`. Returns that heading.
+    #[allow(clippy::too_many_arguments)]
+    fn chain(
+        &self,
+        k: usize,
+        target: DVec2,
+        heading: Heading,
+        reach: &ChainReach,
+        choices: &Choices<'_>,
+        prefer: &[f64],
+        q: &mut [f64],
+    ) -> Option<f64> {
+        let joints = self.robot.joints();
+        let base = self.robot.base();
+        let mut centre = base.translation;
+        let mut c = base.angle;
+        let heading_ok =
+            |h: f64| heading.is_none_or(|(lo, hi)| crate::angles::angle_fits(h, lo, hi));
+        match k {
+            0 => {
+                return ((target - centre).length() <= DEGENERATE_TOL && heading_ok(c))
+                    .then_some(c);
+            }
+            1 => return single(&joints[0], centre, c, target, heading, prefer[0], &mut q[0]),
+            _ => {}
+        }
+        for i in 0..k - 2 {
+            let joint = &joints[i];
+            let v = if choices.hold {
+                prefer[i]
+            } else if choices.uniform[i] {
+                joint.min() + choices.lambda[i] * (joint.max() - joint.min())
+            } else {
+                let (dmin, dmax) = reach.estimate[i + 1];
+                let want = dmin + choices.lambda[i] * (dmax - dmin);
+                let aim = (!self.options.paper_only).then_some(reach.direction[i + 1]);
+                steer(
+                    joint,
+                    centre,
+                    c,
+                    target,
+                    want,
+                    aim,
+                    choices.flip[i],
+                    prefer[i],
+                )
+            };
+            q[i] = v;
+            c += joint.theta(v);
+            centre += joint.h(v) * DVec2::new(c.cos(), c.sin());
+        }
+        let sols = tail::solve(
+            &joints[k - 2],
+            &joints[k - 1],
+            centre,
+            c,
+            target,
+            heading,
+            [prefer[k - 2], prefer[k - 1]],
+        );
+        let best = sols.iter().min_by(|a, b| {
+            let da = (a.qa - prefer[k - 2]).abs() + (a.qb - prefer[k - 1]).abs();
+            let db = (b.qa - prefer[k - 2]).abs() + (b.qb - prefer[k - 1]).abs();
+            da.total_cmp(&db)
+        })?;
+        q[k - 2] = best.qa;
+        q[k - 1] = best.qb;
+        Some(best.heading)
+    }
+}
+
+/// A chain of one joint reaching `target`; sets `q` and returns the heading.
+fn single(
+    joint: &Joint,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    heading: Heading,
+    prefer: f64,
+    q: &mut f64,
+) -> Option<f64> {
+    let w = target - centre;
+    let fits = |h: f64| heading.is_none_or(|(lo, hi)| crate::angles::angle_fits(h, lo, hi));
+    match joint.kind() {
+        JointKind::Revolute { link } => {
+            if (w.length() - link).abs() > DEGENERATE_TOL {
+                return None;
+            }
+            let v = if link > 0.0 && w.length() > 0.0 {
+                fit_angle(w.y.atan2(w.x) - c, joint.min(), joint.max(), prefer)?
+            } else {
+                match heading {
+                    None => prefer.clamp(joint.min(), joint.max()),
+                    // theta only turns the heading: meet the interval.
+                    Some((lo, hi)) => {
+                        tail::intersect_mod(joint.min(), joint.max(), lo, hi, c, prefer)?
+                    }
+                }
+            };
+            *q = v;
+            let h = c + v;
+            fits(h).then_some(h)
+        }
+        JointKind::Prismatic { angle } => {
+            let h = c + angle;
+            let e = DVec2::new(h.cos(), h.sin());
+            let s = w.dot(e);
+            if w.perp_dot(e).abs() > DEGENERATE_TOL
+                || s < joint.min() - DEGENERATE_TOL
+                || s > joint.max() + DEGENERATE_TOL
+            {
+                return None;
+            }
+            *q = s.clamp(joint.min(), joint.max());
+            fits(h).then_some(h)
+        }
+    }
+}
+
+/// Chooses a free joint's value so that the remaining distance |T - C_{i+1}|
+/// is as near `want` as its limits allow (Fig. 2: between the maximum
+/// projection point and the maximum inverse projection point). `flip` takes
+/// the other of the two symmetric solutions. With `aim` (the direction, relative
+/// to the new heading, in which the rest of the chain reaches most
+/// comfortably), the side is chosen to face the target that way, and a
+/// zero-length link is turned to aim the rest of the chain at the target.
+#[allow(clippy::too_many_arguments)]
+fn steer(
+    joint: &Joint,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    want: f64,
+    aim: Option<f64>,
+    flip: bool,
+    prefer: f64,
+) -> f64 {
+    let v = target - centre;
+    let dist = v.length();
+    let (lo, hi) = (joint.min(), joint.max());
+    match joint.kind() {
+        JointKind::Revolute { link } => {
+            if dist <= 0.0 {
+                return prefer.clamp(lo, hi);
+            }
+            let toward = v.y.atan2(v.x) - c;
+            if link <= 0.0 {
+                // The distance does not depend on theta: aim the rest.
+                return match aim {
+                    Some(psi) => fit_angle(toward - psi, lo, hi, prefer).unwrap_or_else(|| {
+                        let miss = |t: f64| wrap_angle(toward - psi - t).abs();
+                        if miss(lo) <= miss(hi) { lo } else { hi }
+                    }),
+                    None => prefer.clamp(lo, hi),
+                };
+            }
+            let cos =
+                ((dist * dist + link * link - want * want) / (2.0 * link * dist)).clamp(-1.0, 1.0);
+            let delta = cos.acos();
+            let a = fit_angle(toward + delta, lo, hi, prefer);
+            let b = fit_angle(toward - delta, lo, hi, prefer);
+            // How far the target, seen from C_{i+1} and relative to the new
+            // heading, is from the comfortable direction (or the preference).
+            let score = |t: f64| match aim {
+                Some(psi) => {
+                    let h = c + t;
+                    let p = centre + link * DVec2::new(h.cos(), h.sin());
+                    let r = target - p;
+                    wrap_angle(r.y.atan2(r.x) - h - psi).abs()
+                }
+                None => (t - prefer).abs(),
+            };
+            let pick = |x: f64, y: f64| {
+                let near_x = score(x) <= score(y);
+                if near_x != flip { x } else { y }
+            };
+            match (a, b) {
+                (Some(x), Some(y)) => pick(x, y),
+                (Some(x), None) | (None, Some(x)) => x,
+                (None, None) => {
+                    // Neither fits: the limit whose remaining distance is
+                    // nearest `want`.
+                    let miss = |t: f64| {
+                        let p = centre + link * DVec2::new((c + t).cos(), (c + t).sin());
+                        ((target - p).length() - want).abs()
+                    };
+                    if miss(lo) <= miss(hi) { lo } else { hi }
+                }
+            }
+        }
+        JointKind::Prismatic { angle } => {
+            let h = c + angle;
+            let e = DVec2::new(h.cos(), h.sin());
+            let along = v.dot(e);
+            let perp = v.perp_dot(e).abs();
+            let root = (want * want - perp * perp).max(0.0).sqrt();
+            let (x, y) = (along + root, along - root);
+            let miss = |s: f64| ((target - (centre + s * e)).length() - want).abs();
+            let (x, y) = (x.clamp(lo, hi), y.clamp(lo, hi));
+            let (mx, my) = (miss(x), miss(y));
+            let tie = (mx - my).abs() <= 1e-12 * (1.0 + want);
+            if tie {
+                let near_x = (x - prefer).abs() <= (y - prefer).abs();
+                if near_x != flip { x } else { y }
+            } else if mx < my {
+                x
+            } else {
+                y
+            }
+        }
+    }
+}

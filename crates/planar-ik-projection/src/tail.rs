@@ -1,0 +1,509 @@
+//! The analytic tail: two consecutive joints A, B that bring the end of B's
+//! unit onto a point, in closed form (the paper's Section 2.3 step 3, "Round
+//! 1" and "Round 2", generalised to prismatic joints).
+//!
+//! Given the centre `C` of joint A, the heading `c` of the link before it and
+//! the point `T` that the end of joint B's unit must reach:
+//!
+//! - **RR** (two revolute joints, links h_A, h_B): the elbow lies on both the
+//!   circle (C, h_A) and the circle (T, h_B); up to two solutions.
+//! - **RP** (revolute A, prismatic B at fixed angle beta): |T - C|^2 =
+//!   h_A^2 + 2 h_A s cos(beta) + s^2, a quadratic in the stroke s.
+//! - **PR** (prismatic A, revolute B): the elbow C + s u lies at distance h_B
+//!   from T: a line-circle intersection.
+//! - **PP**: a 2 x 2 linear system (a line of solutions when both slide
+//!   along the same line).
+//!
+//! Degenerate families (a zero-length link, coincident circles, parallel
+//! slides) have a free parameter; it is chosen inside the joint limits and
+//! the optional heading interval, nearest the preferred values. Only
+//! solutions within the joint limits are returned.
+
+use std::f64::consts::{PI, TAU};
+
+use planar_geometry::DVec2;
+use planar_kinematics::{Joint, JointKind};
+
+use crate::angles::{LIMIT_EPS, angle_fits, fit_angle};
+
+/// Largest residual, in length units, accepted where the tail is
+/// over-determined (a zero-length link, say): half the 1e-6 tolerance of
+/// the `ik` output.
+pub(crate) const DEGENERATE_TOL: f64 = 5e-7;
+
+/// One solution of the tail: the two joint values and the heading after B.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TailSolution {
+    pub(crate) qa: f64,
+    pub(crate) qb: f64,
+    pub(crate) heading: f64,
+}
+
+/// Up to four tail solutions, without allocation.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct TailSolutions {
+    items: [Option<TailSolution>; 4],
+    len: usize,
+}
+
+impl TailSolutions {
+    fn push(&mut self, s: TailSolution) {
+        if self.len < self.items.len() {
+            self.items[self.len] = Some(s);
+            self.len += 1;
+        }
+    }
+
+    /// The solutions found.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = TailSolution> + '_ {
+        self.items[..self.len].iter().flatten().copied()
+    }
+}
+
+/// An optional interval constraint on the heading after B (radians, modulo
+/// 2 pi).
+pub(crate) type Heading = Option<(f64, f64)>;
+
+fn heading_ok(heading: f64, constraint: Heading) -> bool {
+    constraint.is_none_or(|(lo, hi)| angle_fits(heading, lo, hi))
+}
+
+/// A point `x` of `[lo1, hi1]` with `x + offset` congruent (mod 2 pi) to a
+/// point of `[lo2, hi2]`, nearest `prefer`.
+pub(crate) fn intersect_mod(
+    lo1: f64,
+    hi1: f64,
+    lo2: f64,
+    hi2: f64,
+    offset: f64,
+    prefer: f64,
+) -> Option<f64> {
+    // x + offset + 2 pi k in [lo2, hi2]  <=>  x in [lo2 - offset - 2 pi k, hi2 - offset - 2 pi k].
+    let (a, b) = (lo2 - offset, hi2 - offset);
+    let k_min = ((a - hi1) / TAU).floor() as i64 - 1;
+    let k_max = ((b - lo1) / TAU).ceil() as i64 + 1;
+    let mut best: Option<f64> = None;
+    for k in k_min..=k_max {
+        let shift = k as f64 * TAU;
+        let lo = lo1.max(a - shift);
+        let hi = hi1.min(b - shift);
+        if lo <= hi + LIMIT_EPS {
+            let x = prefer.clamp(lo.min(hi), hi.max(lo));
+            if best.is_none_or(|bx| (x - prefer).abs() < (bx - prefer).abs()) {
+                best = Some(x);
+            }
+        }
+    }
+    best
+}
+
+/// Solves the tail; `prefer` holds the preferred values of A and B (a seed
+/// or the limit midpoints), used to pick representatives and free
+/// parameters.
+pub(crate) fn solve(
+    ja: &Joint,
+    jb: &Joint,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    heading: Heading,
+    prefer: [f64; 2],
+) -> TailSolutions {
+    let mut out = TailSolutions::default();
+    match (ja.kind(), jb.kind()) {
+        (JointKind::Revolute { link: ra }, JointKind::Revolute { link: rb }) => {
+            rr(ja, jb, ra, rb, centre, c, target, heading, prefer, &mut out)
+        }
+        (JointKind::Revolute { link: ra }, JointKind::Prismatic { angle: beta }) => rp(
+            ja, jb, ra, beta, centre, c, target, heading, prefer, &mut out,
+        ),
+        (JointKind::Prismatic { angle: alpha }, JointKind::Revolute { link: rb }) => pr(
+            ja, jb, alpha, rb, centre, c, target, heading, prefer, &mut out,
+        ),
+        (JointKind::Prismatic { angle: alpha }, JointKind::Prismatic { angle: beta }) => pp(
+            ja, jb, alpha, beta, centre, c, target, heading, prefer, &mut out,
+        ),
+    }
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn rr(
+    ja: &Joint,
+    jb: &Joint,
+    ra: f64,
+    rb: f64,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    heading: Heading,
+    prefer: [f64; 2],
+    out: &mut TailSolutions,
+) {
+    let w = target - centre;
+    let d = w.length();
+    let scale = 1.0 + ra + rb + d;
+    let tol = (1e-12 * scale).max(1e-15);
+    let (a_lo, a_hi, b_lo, b_hi) = (ja.min(), ja.max(), jb.min(), jb.max());
+    let mut emit = |theta_a: f64, theta_b: f64| {
+        let (Some(qa), Some(qb)) = (
+            fit_angle(theta_a, a_lo, a_hi, prefer[0]),
+            fit_angle(theta_b, b_lo, b_hi, prefer[1]),
+        ) else {
+            return;
+        };
+        let h = c + qa + qb;
+        if heading_ok(h, heading) {
+            out.push(TailSolution { qa, qb, heading: h });
+        }
+    };
+    if ra <= tol {
+        // The elbow is the centre: only |T - C| = h_B is reachable, and only
+        // theta_A + theta_B matters.
+        if (d - rb).abs() > DEGENERATE_TOL {
+            return;
+        }
+        if rb > tol && d > tol {
+            let sum = w.y.atan2(w.x) - c;
+            // theta_B = sum - theta_A in B's limits <=> theta_A in sum - [b_lo, b_hi].
+            if let Some(qa) = intersect_mod(a_lo, a_hi, sum - b_hi, sum - b_lo, 0.0, prefer[0]) {
+                emit(qa, sum - qa);
+            }
+        } else {
+            // Both links vanish (the target is the centre): the sum only
+            // turns the heading.
+            let (s_lo, s_hi) = (a_lo + b_lo, a_hi + b_hi);
+            let want = prefer[0] + prefer[1];
+            let sum = match heading {
+                None => Some(want.clamp(s_lo, s_hi)),
+                Some((lo, hi)) => intersect_mod(s_lo, s_hi, lo, hi, c, want),
+            };
+            if let Some(sum) = sum {
+                let qa = prefer[0].clamp(a_lo.max(sum - b_hi), a_hi.min(sum - b_lo));
+                emit(qa, sum - qa);
+            }
+        }
+        return;
+    }
+    if rb <= tol {
+        // The end is the elbow: |T - C| = h_A, theta_B only turns the heading.
+        if (d - ra).abs() > DEGENERATE_TOL {
+            return;
+        }
+        let theta_a = w.y.atan2(w.x) - c;
+        let Some(qa) = fit_angle(theta_a, a_lo, a_hi, prefer[0]) else {
+            return;
+        };
+        let qb = match heading {
+            None => Some(prefer[1].clamp(b_lo, b_hi)),
+            Some((lo, hi)) => intersect_mod(b_lo, b_hi, lo, hi, c + qa, prefer[1]),
+        };
+        if let Some(qb) = qb {
+            emit(qa, qb);
+        }
+        return;
+    }
+    if d <= tol {
+        // Target at the centre: needs h_A = h_B, elbow anywhere, theta_B = pi.
+        if (ra - rb).abs() > DEGENERATE_TOL {
+            return;
+        }
+        let Some(qb) = fit_angle(PI, b_lo, b_hi, prefer[1]) else {
+            return;
+        };
+        let qa = match heading {
+            None => Some(prefer[0].clamp(a_lo, a_hi)),
+            Some((lo, hi)) => intersect_mod(a_lo, a_hi, lo, hi, c + qb, prefer[0]),
+        };
+        if let Some(qa) = qa {
+            emit(qa, qb);
+        }
+        return;
+    }
+    // General case: circle (C, ra) meets circle (T, rb).
+    let along = (d * d + ra * ra - rb * rb) / (2.0 * d);
+    let h2 = ra * ra - along * along;
+    if h2 < 0.0 {
+        // Out of reach, unless only by rounding (a stretched or folded arm).
+        let gap = if d > ra + rb {
+            d - (ra + rb)
+        } else {
+            (ra - rb).abs() - d
+        };
+        if gap > DEGENERATE_TOL {
+            return;
+        }
+    }
+    let h = h2.max(0.0).sqrt();
+    let dir = w.y.atan2(w.x);
+    let spread = h.atan2(along);
+    for sign in [1.0, -1.0] {
+        let elbow_angle = dir + sign * spread;
+        let elbow = centre + ra * DVec2::new(elbow_angle.cos(), elbow_angle.sin());
+        let e = target - elbow;
+        let theta_b = e.y.atan2(e.x) - elbow_angle;
+        emit(elbow_angle - c, theta_b);
+        if h == 0.0 {
+            break;
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn rp(
+    ja: &Joint,
+    jb: &Joint,
+    ra: f64,
+    beta: f64,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    heading: Heading,
+    prefer: [f64; 2],
+    out: &mut TailSolutions,
+) {
+    // T - C = Rot(c + theta_A) (ra + s cos beta, s sin beta).
+    let w = target - centre;
+    let d2 = w.length_squared();
+    let cb = beta.cos();
+    let disc = ra * ra * cb * cb - ra * ra + d2;
+    let disc = if disc < 0.0 && disc > -2.0 * DEGENERATE_TOL * (1.0 + ra + d2.sqrt()) {
+        0.0
+    } else {
+        disc
+    };
+    if disc < 0.0 {
+        return;
+    }
+    let root = disc.sqrt();
+    let mut roots = [-ra * cb + root, -ra * cb - root];
+    if root == 0.0 {
+        roots[1] = f64::NAN;
+    }
+    for s in roots {
+        if !(s >= jb.min() - 1e-12 * (1.0 + s.abs()) && s <= jb.max() + 1e-12 * (1.0 + s.abs())) {
+            continue;
+        }
+        let s = s.clamp(jb.min(), jb.max());
+        let local = DVec2::new(ra + s * cb, s * beta.sin());
+        // With T = C and a zero-length arm, theta_A only sets the heading.
+        let free = local.length_squared() == 0.0 || d2 == 0.0;
+        let qa = match (free, heading) {
+            (false, _) => fit_angle(
+                w.y.atan2(w.x) - local.y.atan2(local.x) - c,
+                ja.min(),
+                ja.max(),
+                prefer[0],
+            ),
+            (true, None) => Some(prefer[0].clamp(ja.min(), ja.max())),
+            (true, Some((lo, hi))) => {
+                intersect_mod(ja.min(), ja.max(), lo, hi, c + beta, prefer[0])
+            }
+        };
+        let Some(qa) = qa else { continue };
+        let h = c + qa + beta;
+        if heading_ok(h, heading) {
+            out.push(TailSolution {
+                qa,
+                qb: s,
+                heading: h,
+            });
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pr(
+    ja: &Joint,
+    jb: &Joint,
+    alpha: f64,
+    rb: f64,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    heading: Heading,
+    prefer: [f64; 2],
+    out: &mut TailSolutions,
+) {
+    // Elbow M = C + s e, |T - M| = rb.
+    let w = target - centre;
+    let dir = c + alpha;
+    let e = DVec2::new(dir.cos(), dir.sin());
+    let along = w.dot(e);
+    // From the cross product, not |w|^2 - along^2 (which cancels).
+    let perp = w.perp_dot(e);
+    let perp2 = perp * perp;
+    let mut disc = rb * rb - perp2;
+    if disc < 0.0 {
+        let gap = perp.abs() - rb;
+        if gap > DEGENERATE_TOL {
+            return;
+        }
+        disc = 0.0;
+    }
+    let root = disc.sqrt();
+    let roots = [
+        along + root,
+        if root > 0.0 { along - root } else { f64::NAN },
+    ];
+    for s in roots {
+        if !(s >= ja.min() - 1e-12 * (1.0 + s.abs()) && s <= ja.max() + 1e-12 * (1.0 + s.abs())) {
+            continue;
+        }
+        let s = s.clamp(ja.min(), ja.max());
+        let m = centre + s * e;
+        let v = target - m;
+        let qb = if rb > 0.0 && v.length_squared() > 0.0 {
+            fit_angle(v.y.atan2(v.x) - dir, jb.min(), jb.max(), prefer[1])
+        } else {
+            // Zero-length last link: theta_B only sets the heading.
+            match heading {
+                None => Some(prefer[1].clamp(jb.min(), jb.max())),
+                Some((lo, hi)) => intersect_mod(jb.min(), jb.max(), lo, hi, dir, prefer[1]),
+            }
+        };
+        let Some(qb) = qb else { continue };
+        let h = dir + qb;
+        if heading_ok(h, heading) {
+            out.push(TailSolution {
+                qa: s,
+                qb,
+                heading: h,
+            });
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pp(
+    ja: &Joint,
+    jb: &Joint,
+    alpha: f64,
+    beta: f64,
+    centre: DVec2,
+    c: f64,
+    target: DVec2,
+    heading: Heading,
+    prefer: [f64; 2],
+    out: &mut TailSolutions,
+) {
+    let h = c + alpha + beta;
+    if !heading_ok(h, heading) {
+        return;
+    }
+    let w = target - centre;
+    let e1 = DVec2::new((c + alpha).cos(), (c + alpha).sin());
+    let e2 = DVec2::new(h.cos(), h.sin());
+    let det = e1.perp_dot(e2);
+    let in_a =
+        |s: f64| s >= ja.min() - 1e-12 * (1.0 + s.abs()) && s <= ja.max() + 1e-12 * (1.0 + s.abs());
+    let in_b =
+        |s: f64| s >= jb.min() - 1e-12 * (1.0 + s.abs()) && s <= jb.max() + 1e-12 * (1.0 + s.abs());
+    if det.abs() > 1e-9 {
+        let s1 = w.perp_dot(e2) / det;
+        let s2 = e1.perp_dot(w) / det;
+        if in_a(s1) && in_b(s2) {
+            out.push(TailSolution {
+                qa: s1.clamp(ja.min(), ja.max()),
+                qb: s2.clamp(jb.min(), jb.max()),
+                heading: h,
+            });
+        }
+        return;
+    }
+    // Both slide along one line: the target must lie on it.
+    if w.perp_dot(e1).abs() > DEGENERATE_TOL {
+        return;
+    }
+    let along = w.dot(e1);
+    let sign = e1.dot(e2).signum();
+    // s1 + sign s2 = along, s1 in A's limits, s2 in B's.
+    let (lo, hi) = if sign > 0.0 {
+        (
+            ja.min().max(along - jb.max()),
+            ja.max().min(along - jb.min()),
+        )
+    } else {
+        (
+            ja.min().max(along + jb.min()),
+            ja.max().min(along + jb.max()),
+        )
+    };
+    if lo > hi + 1e-12 {
+        return;
+    }
+    let s1 = prefer[0].clamp(lo.min(hi), hi.max(lo));
+    let s2 = ((along - s1) * sign).clamp(jb.min(), jb.max());
+    out.push(TailSolution {
+        qa: s1,
+        qb: s2,
+        heading: h,
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_geometry::Transform2;
+    use planar_kinematics::{Joint, Robot};
+
+    fn check(robot: &Robot, q: &[f64]) {
+        let n = robot.dof();
+        let centres = robot.joint_centres(q);
+        let c_before = robot.base().angle
+            + robot.joints()[..n - 2]
+                .iter()
+                .zip(q)
+                .map(|(j, &v)| j.theta(v))
+                .sum::<f64>();
+        let end = robot.fk(q);
+        let sols = solve(
+            &robot.joints()[n - 2],
+            &robot.joints()[n - 1],
+            centres[n - 2],
+            c_before,
+            end.translation,
+            None,
+            [q[n - 2], q[n - 1]],
+        );
+        assert!(sols.iter().next().is_some(), "no tail solution for {q:?}");
+        let mut best = f64::INFINITY;
+        for s in sols.iter() {
+            let mut q2 = q.to_vec();
+            q2[n - 2] = s.qa;
+            q2[n - 1] = s.qb;
+            assert!(robot.within_limits(&q2, 1e-12));
+            let e = robot.fk(&q2);
+            assert!(
+                e.translation.distance(end.translation) < 1e-9,
+                "{q:?} -> {q2:?}"
+            );
+            assert!((e.angle - s.heading).abs() < 1e-12);
+            best = best.min((q2[n - 2] - q[n - 2]).abs() + (q2[n - 1] - q[n - 1]).abs());
+        }
+        assert!(
+            best < 1e-6,
+            "the generating solution is among the tail's: {best}"
+        );
+    }
+
+    #[test]
+    fn every_pair_type_recovers_its_configuration() {
+        let r = |l: f64| Joint::revolute(l, [-170.0, 170.0]).unwrap();
+        let p = |a: f64| Joint::prismatic(a, [1.0, 5.0]).unwrap();
+        let pairs = [
+            vec![r(2.0), r(3.0), r(1.5)],
+            vec![r(2.0), r(3.0), p(30.0)],
+            vec![r(2.0), p(40.0), r(1.0)],
+            vec![r(2.0), p(40.0), p(-70.0)],
+            vec![r(2.0), r(0.0), r(1.5)],
+            vec![r(2.0), r(1.5), r(0.0)],
+        ];
+        for joints in pairs {
+            let robot = Robot::new("t", Transform2::IDENTITY, joints).unwrap();
+            for q in robot.sample_seeded(3, 200) {
+                check(&robot, &q);
+            }
+        }
+    }
+}

@@ -1,0 +1,6 @@
+//! Integration tests of planar-ik-projection: one test binary.
+#![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
+
+mod paper;
+mod roundtrip;
+mod snapshots;

@@ -1,0 +1,117 @@
+//! FK -> IK round trips on random robots (revolute and prismatic joints,
+//! tight and asymmetric limits, offset bases, zero-length links): every
+//! answer is re-checked by FK and the limits, and no reachable target is
+//! called unreachable.
+
+use planar_geometry::{DVec2, Transform2, wrap_angle};
+use planar_ik_projection::{Outcome, Solver, Target};
+use planar_kinematics::{Joint, Robot};
+use proptest::prelude::*;
+
+fn joint() -> impl Strategy<Value = Joint> {
+    prop_oneof![
+        4 => (prop_oneof![1 => Just(0.0), 6 => 0.5..60.0f64], -180.0..150.0f64, 5.0..300.0f64)
+            .prop_map(|(link, lo, w)| Joint::revolute(link, [lo, (lo + w).min(360.0)]).unwrap()),
+        1 => (-90.0..90.0f64, 0.0..30.0f64, 0.5..30.0f64)
+            .prop_map(|(a, lo, w)| Joint::prismatic(a, [lo, lo + w]).unwrap()),
+    ]
+}
+
+fn robot(max_joints: usize) -> impl Strategy<Value = Robot> {
+    (
+        prop::collection::vec(joint(), 2..=max_joints),
+        (-50.0..50.0f64, -50.0..50.0f64, -180.0..180.0f64),
+    )
+        .prop_map(|(joints, (x, y, a))| {
+            Robot::new(
+                "random",
+                Transform2::new(a.to_radians(), DVec2::new(x, y)),
+                joints,
+            )
+            .unwrap()
+        })
+}
+
+fn check(robot: &Robot, pose: bool, seed: u64, count: usize) -> Result<usize, TestCaseError> {
+    let solver = Solver::new(robot);
+    let mut failed = 0;
+    for q in robot.sample_seeded(seed, count) {
+        let end = robot.fk(&q);
+        let target = if pose {
+            Target::Pose {
+                position: end.translation,
+                phi: end.angle,
+            }
+        } else {
+            Target::Position(end.translation)
+        };
+        match solver.solve(&target) {
+            Outcome::Solved(s) => {
+                prop_assert!(robot.within_limits(&s.q, 0.0), "limits: {:?}", s.q);
+                let got = robot.fk(&s.q);
+                prop_assert!(
+                    got.translation.distance(end.translation) <= 1e-6,
+                    "position"
+                );
+                if pose {
+                    prop_assert!(wrap_angle(got.angle - end.angle).abs() <= 1e-6f64.to_radians());
+                }
+            }
+            Outcome::Unreachable(r) => {
+                return Err(TestCaseError::fail(format!(
+                    "reachable target (from q = {q:?}) called unreachable: {r}"
+                )));
+            }
+            Outcome::Failed => failed += 1,
+        }
+    }
+    Ok(failed)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn pose_round_trip(robot in robot(8), seed in any::<u64>()) {
+        let failed = check(&robot, true, seed, 50)?;
+        prop_assert!(failed <= 1, "{failed} of 50 failed");
+    }
+
+    #[test]
+    fn position_round_trip(robot in robot(8), seed in any::<u64>()) {
+        let failed = check(&robot, false, seed, 50)?;
+        prop_assert!(failed <= 1, "{failed} of 50 failed");
+    }
+
+    /// Chains of at most three joints are solved every time (closed form).
+    #[test]
+    fn small_chains_always_solve(robot in robot(3), seed in any::<u64>()) {
+        prop_assert_eq!(check(&robot, true, seed, 50)?, 0);
+        prop_assert_eq!(check(&robot, false, seed, 50)?, 0);
+    }
+
+    /// Seeded mode returns the seed itself when the seed meets the target.
+    #[test]
+    fn seeded_mode_keeps_a_solving_seed(robot in robot(8), seed in any::<u64>()) {
+        let solver = Solver::new(&robot);
+        for q in robot.sample_seeded(seed, 10) {
+            let end = robot.fk(&q);
+            let target = Target::Pose { position: end.translation, phi: end.angle };
+            let Outcome::Solved(s) = solver.solve_seeded(&target, &q) else { continue };
+            let far: f64 = s.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            prop_assert!(far < 1e-6, "seeded solution moved by {far}");
+        }
+    }
+}
+
+#[test]
+fn every_config_robot_round_trips() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/robots");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let robot = Robot::load(entry.unwrap().path()).unwrap();
+        for pose in [true, false] {
+            let failed = check(&robot, pose, 7, 300).unwrap();
+            assert_eq!(failed, 0, "{} pose={pose}", robot.name());
+        }
+    }
+}
