@@ -1,8 +1,14 @@
-//! Shared set-up for the criterion benchmarks in `benches/benches/`: the
-//! robot files of `configs/robots/`, loaded once.
+//! Shared set-up for the criterion benchmarks in `benches/benches/` (the
+//! robot files of `configs/robots/`, the seeded target sets, the solvers
+//! compared side by side) and the report that `cargo xtask bench` writes to
+//! `docs/benchmarks.md`.
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
+use std::time::Instant;
 
+use planar_ik_projection::ccd::{CcdOptions, ccd_solve};
+use planar_ik_projection::{DlsOptions, Options, Outcome, Solver, Target, dls_solve};
 use planar_kinematics::Robot;
 
 /// The workspace's `configs/` directory.
@@ -23,4 +29,206 @@ pub fn robot(name: &str) -> Robot {
         Ok(robot) => robot,
         Err(e) => panic!("benchmark robot: {e}"),
     }
+}
+
+/// Every robot in `configs/robots/`, sorted by file name.
+pub fn all_robots() -> Vec<Robot> {
+    let dir = configs_dir().join("robots");
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map(|entries| entries.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    paths.retain(|p| p.extension().is_some_and(|e| e == "toml"));
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| match Robot::load(p) {
+            Ok(r) => r,
+            Err(e) => panic!("benchmark robot: {e}"),
+        })
+        .collect()
+}
+
+/// The seeded target set of a robot: FK of `count` uniform within-limit
+/// joint vectors (seed 42), as pose or position targets.
+pub fn targets(robot: &Robot, pose: bool, count: usize) -> Vec<Target> {
+    robot
+        .sample_seeded(42, count)
+        .iter()
+        .map(|q| {
+            let end = robot.fk(q);
+            if pose {
+                Target::Pose {
+                    position: end.translation,
+                    phi: end.angle,
+                }
+            } else {
+                Target::Position(end.translation)
+            }
+        })
+        .collect()
+}
+
+/// The solvers compared side by side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Peer {
+    /// The full projection solver (paper method, search, fallback).
+    Ours,
+    /// The paper's method alone (one projection attempt).
+    Paper,
+    /// Damped least squares with limits and random restarts (the baseline).
+    Dls,
+    /// Cyclic coordinate descent with limits and restarts.
+    Ccd,
+}
+
+impl Peer {
+    /// All peers, in table order.
+    pub const ALL: [Peer; 4] = [Peer::Ours, Peer::Paper, Peer::Dls, Peer::Ccd];
+
+    /// Short name for tables and benchmark ids.
+    pub fn name(self) -> &'static str {
+        match self {
+            Peer::Ours => "ours",
+            Peer::Paper => "paper-only",
+            Peer::Dls => "dls",
+            Peer::Ccd => "ccd",
+        }
+    }
+}
+
+/// A prepared solver of one kind for one robot.
+pub struct Prepared {
+    robot: Robot,
+    peer: Peer,
+    solver: Solver,
+}
+
+impl Prepared {
+    /// Prepares `peer` for `robot` (builds the projection solver once).
+    pub fn new(robot: &Robot, peer: Peer) -> Prepared {
+        let options = if peer == Peer::Paper {
+            Options::paper()
+        } else {
+            Options::default()
+        };
+        Prepared {
+            robot: robot.clone(),
+            peer,
+            solver: Solver::with_options(robot, options),
+        }
+    }
+
+    /// Solves one target; the joint vector if solved.
+    pub fn solve(&self, target: &Target) -> Option<Vec<f64>> {
+        match self.peer {
+            Peer::Ours | Peer::Paper => match self.solver.solve(target) {
+                Outcome::Solved(s) => Some(s.q),
+                _ => None,
+            },
+            Peer::Dls => dls_solve(&self.robot, target, None, &DlsOptions::default()),
+            Peer::Ccd => ccd_solve(&self.robot, target, &CcdOptions::default()),
+        }
+    }
+
+    /// Whether `q` meets `target` (1e-6 in position and 1e-6 degrees) within
+    /// the limits: the check every peer's answers pass.
+    pub fn verify(&self, target: &Target, q: &[f64]) -> bool {
+        let (pe, oe) = self.solver.errors(target, q);
+        self.robot.within_limits(q, 1e-12) && pe <= 1e-6 && oe <= 1e-6f64.to_radians()
+    }
+}
+
+/// One row of the IK table.
+struct Row {
+    success: f64,
+    median_us: f64,
+    mean_us: f64,
+}
+
+fn measure(prepared: &Prepared, targets: &[Target]) -> Row {
+    let mut times = Vec::with_capacity(targets.len());
+    let mut solved = 0usize;
+    let started = Instant::now();
+    for t in targets {
+        let t0 = Instant::now();
+        let answer = prepared.solve(t);
+        times.push(t0.elapsed().as_secs_f64() * 1e6);
+        if let Some(q) = answer {
+            assert!(
+                prepared.verify(t, &q),
+                "{} returned a wrong answer",
+                prepared.peer.name()
+            );
+            solved += 1;
+        }
+    }
+    let total = started.elapsed().as_secs_f64() * 1e6;
+    times.sort_by(f64::total_cmp);
+    Row {
+        success: 100.0 * solved as f64 / targets.len() as f64,
+        median_us: times[times.len() / 2],
+        mean_us: total / targets.len() as f64,
+    }
+}
+
+/// Targets per robot and mode in the report.
+pub const REPORT_TARGETS: usize = 2000;
+
+/// The markdown report: success rate and time per solve for every robot x
+/// mode x solver on the same seeded targets, with ratios to DLS.
+pub fn report() -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# Benchmarks\n\n\
+         Regenerated by `cargo xtask bench` (criterion benches, then\n\
+         `cargo run --release -p planar-benches --bin bench-report`). One run, one\n\
+         core, the same seeded targets for every solver; wall-clock numbers on a\n\
+         shared machine are noisy, so read the ratios. Every answer of every solver\n\
+         is re-checked by FK and the limits before it counts.\n\n\
+         ## Inverse kinematics\n\n\
+         {REPORT_TARGETS} targets per robot and mode: FK of uniform within-limit joint\n\
+         vectors (seed 42). `ours` is the full solver, `paper-only` the paper's\n\
+         method alone (one projection attempt), `dls` damped least squares with\n\
+         limits and up to 100 random restarts (the baseline), `ccd` cyclic\n\
+         coordinate descent with limits and up to 20 restarts. Speed-up =\n\
+         DLS mean time / solver mean time (throughput ratio).\n"
+    );
+    let _ = writeln!(
+        out,
+        "| robot | mode | solver | success % | median us | mean us | speed-up vs DLS |\n\
+         |---|---|---|---:|---:|---:|---:|"
+    );
+    for robot in all_robots() {
+        for pose in [true, false] {
+            let targets = targets(&robot, pose, REPORT_TARGETS);
+            let rows: Vec<(Peer, Row)> = Peer::ALL
+                .iter()
+                .map(|&peer| (peer, measure(&Prepared::new(&robot, peer), &targets)))
+                .collect();
+            let dls_mean = rows
+                .iter()
+                .find(|(p, _)| *p == Peer::Dls)
+                .map_or(f64::NAN, |(_, r)| r.mean_us);
+            for (peer, row) in &rows {
+                let _ = writeln!(
+                    out,
+                    "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.1}x |",
+                    robot.name(),
+                    if pose { "pose" } else { "position" },
+                    peer.name(),
+                    row.success,
+                    row.median_us,
+                    row.mean_us,
+                    dls_mean / row.mean_us
+                );
+            }
+            eprintln!(
+                "bench-report: {} {}",
+                robot.name(),
+                if pose { "pose" } else { "position" }
+            );
+        }
+    }
+    out
 }

@@ -3,8 +3,10 @@
 //! - `snapshots`: regenerates every insta snapshot from the files in
 //!   `configs/` and accepts the result (runs the test suite with
 //!   `INSTA_UPDATE=always`, then removes snapshots no test wrote).
-//! - `bench [ARGS]`: runs the criterion benchmarks of the `planar-benches`
-//!   package; extra arguments go to criterion (e.g. a filter).
+//! - `bench [--report-only] [ARGS]`: runs the criterion benchmarks of the
+//!   `planar-benches` package (extra arguments go to criterion, e.g. a
+//!   filter), then regenerates `docs/benchmarks.md` with the side-by-side
+//!   success and timing tables (`--report-only` skips criterion).
 //!
 //! No dependencies: cargo is invoked through `$CARGO` from the workspace
 //! root.
@@ -24,7 +26,9 @@ fn main() -> ExitCode {
                 "usage: cargo xtask <task>\n\n\
                  tasks:\n  \
                  snapshots      regenerate and accept all insta snapshots from configs/\n  \
-                 bench [ARGS]   run the criterion benchmarks (ARGS go to criterion)"
+                 bench [--report-only] [ARGS]\n                \
+                 run the criterion benchmarks (ARGS go to criterion) and\n                \
+                 regenerate docs/benchmarks.md"
             );
             return ExitCode::from(2);
         }
@@ -113,10 +117,38 @@ fn snapshots() -> Result<(), String> {
 }
 
 fn bench(rest: &[String]) -> Result<(), String> {
-    let mut command = cargo();
-    command.args(["bench", "--package", "planar-benches"]);
-    if !rest.is_empty() {
-        command.arg("--").args(rest);
+    let report_only = rest.iter().any(|a| a == "--report-only");
+    let criterion_args: Vec<&String> = rest.iter().filter(|a| *a != "--report-only").collect();
+    if !report_only {
+        let mut command = cargo();
+        command.args(["bench", "--package", "planar-benches"]);
+        if !criterion_args.is_empty() {
+            command.arg("--").args(criterion_args);
+        }
+        run(command)?;
     }
-    run(command)
+    // The side-by-side tables: success rates and times per solve.
+    let mut command = cargo();
+    command.args([
+        "run",
+        "--release",
+        "--package",
+        "planar-benches",
+        "--bin",
+        "bench-report",
+    ]);
+    eprintln!("xtask: running {command:?}");
+    let output = command
+        .output()
+        .map_err(|e| format!("cannot start {command:?}: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "bench-report failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
+    }
+    let path = root().join("docs").join("benchmarks.md");
+    std::fs::write(&path, &output.stdout).map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!("xtask: wrote {}", path.display());
+    Ok(())
 }
