@@ -25,7 +25,7 @@ fn main() {
             for pose in [true, false] {
                 let qs = robot.sample_seeded(42, n);
                 let (mut ok, mut unreachable, mut failed, mut polished) = (0, 0, 0, 0);
-                let mut stages = [0usize; 3];
+                let mut stages = [0usize; 4];
                 let started = Instant::now();
                 for q in &qs {
                     let end = robot.fk(q);
@@ -43,8 +43,9 @@ fn main() {
                             polished += s.polished as usize;
                             stages[match s.stage {
                                 Stage::Projection => 0,
-                                Stage::Search => 1,
-                                Stage::Fallback => 2,
+                                Stage::Repair => 1,
+                                Stage::Search => 2,
+                                Stage::Fallback => 3,
                             }] += 1;
                         }
                         Outcome::Unreachable(_) => unreachable += 1,

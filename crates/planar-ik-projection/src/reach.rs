@@ -13,7 +13,7 @@
 //! others.
 
 use planar_geometry::DVec2;
-use planar_kinematics::{Joint, Robot, seeded_rng};
+use planar_kinematics::{Joint, seeded_rng};
 use rand::RngExt;
 
 /// Distance ranges of the sub-chains [i, k) of one chain [0, k).
@@ -126,9 +126,9 @@ fn estimate_span(joints: &[Joint], seed: u64) -> (f64, f64) {
 }
 
 impl ChainReach {
-    /// The reach of every sub-chain [i, k) of the chain [0, k) of `robot`.
-    pub(crate) fn new(robot: &Robot, k: usize) -> ChainReach {
-        let joints = &robot.joints()[..k];
+    /// The reach of every sub-chain [i, k) of the chain `joints[..k]`.
+    pub(crate) fn new(joints: &[Joint], k: usize) -> ChainReach {
+        let joints = &joints[..k];
         let mut estimate = Vec::with_capacity(k + 1);
         let mut bound = Vec::with_capacity(k + 1);
         let mut direction = Vec::with_capacity(k + 1);
@@ -168,7 +168,7 @@ mod tests {
     #[test]
     fn estimates_lie_within_bounds_and_cover_samples() {
         let robot = paper_robot();
-        let reach = ChainReach::new(&robot, robot.dof());
+        let reach = ChainReach::new(robot.joints(), robot.dof());
         for (i, (&(lo, hi), &(blo, bhi))) in reach.estimate.iter().zip(&reach.bound).enumerate() {
             assert!(blo <= lo + 1e-12 && hi <= bhi + 1e-12, "sub-chain {i}");
             let joints = &robot.joints()[i..];

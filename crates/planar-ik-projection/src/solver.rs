@@ -37,7 +37,7 @@
 //! has no free joint (n <= 3 in pose mode, n <= 2 in position mode) — after
 //! the closed-form enumeration of every branch.
 
-use planar_geometry::{DVec2, wrap_angle};
+use planar_geometry::{DVec2, Transform2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot, seeded_rng};
 use rand::RngExt;
 
@@ -74,6 +74,9 @@ impl Target {
 pub enum Stage {
     /// The paper's projection method with its default choices, first try.
     Projection,
+    /// A few Levenberg–Marquardt steps from the first attempt's
+    /// configuration (its free joints, the rest at the preference).
+    Repair,
     /// The projection method with searched choices (lambda, sides).
     Search,
     /// The damped-least-squares fallback.
@@ -170,6 +173,9 @@ pub struct Options {
     pub paper_only: bool,
     /// lambda of the first attempt, in [0, 1].
     pub lambda: f64,
+    /// Levenberg–Marquardt steps of the repair after a failed first attempt
+    /// (0: no repair).
+    pub repair_iterations: usize,
     /// Searched projection attempts after the first.
     pub search_attempts: usize,
     /// The damped-least-squares fallback's budget.
@@ -181,6 +187,7 @@ impl Default for Options {
         Options {
             paper_only: false,
             lambda: 0.6,
+            repair_iterations: 20,
             search_attempts: 400,
             fallback: DlsOptions {
                 restarts: 200,
@@ -208,6 +215,110 @@ struct PoseSetup {
     o: usize,
     /// Reach of the position chain [0, o).
     reach: ChainReach,
+    /// Reach of the chain [0, o - 1), for the second peel.
+    reach_peeled: Option<ChainReach>,
+}
+
+/// A chain to solve: its joints, base pose and reach estimates.
+#[derive(Clone, Copy)]
+struct Chain<'a> {
+    joints: &'a [Joint],
+    base: Transform2,
+    reach: &'a ChainReach,
+}
+
+/// The chain reversed, for pose targets: from the target frame back to the
+/// base (robots whose first joint is revolute).
+///
+/// B = E T_n^{-1} ... T_1^{-1}, and with T(theta, h)^{-1} = Trans(-h)
+/// Rot(-theta) and Trans(-h) = Rot(pi) Trans(h) Rot(-pi) this is
+/// E Rot(pi) [Trans(h_n) Rot(-theta_n) Trans(h_{n-1}) ... Trans(h_1)] Rot(-theta_1) Rot(-pi).
+/// Regrouped into units Rot(-theta_k) Trans(h_{k-1}), that is a chain from
+/// the wrist (heading phi + pi) which must reach the base with its final
+/// heading in b + pi + [min_1, max_1]: joint 1 closes the loop. A unit that
+/// would carry two variables (revolute k after prismatic k-1) is split into a
+/// zero-length revolute unit and a prismatic one; a unit with none is a
+/// prismatic unit of fixed stroke. For a long chain with a wide first joint
+/// the closing heading interval is wide, where the forward chain's (from the
+/// last joint's limits) is narrow.
+#[derive(Debug, Clone)]
+struct Reversed {
+    joints: Vec<Joint>,
+    /// Per reversed unit: the original joint it carries and the sign
+    /// (q_original = sign * q_reversed), or `None` for a fixed unit.
+    maps: Vec<Option<(usize, f64)>>,
+    /// Whether the wrist is fixed (last joint revolute) or the first
+    /// reversed unit slides from the end point.
+    wrist_fixed: bool,
+    /// Turn of dropped trailing zero-length fixed units, added to the
+    /// closing heading.
+    closing_turn: f64,
+    reach: ChainReach,
+}
+
+impl Reversed {
+    fn new(robot: &Robot) -> Option<Reversed> {
+        let joints = robot.joints();
+        let n = joints.len();
+        if n < 3 || !joints[0].is_revolute() {
+            return None;
+        }
+        let mut units = Vec::new();
+        let mut maps = Vec::new();
+        let last = &joints[n - 1];
+        let wrist_fixed = last.is_revolute();
+        if !wrist_fixed {
+            let [lo, hi] = last.file_limits();
+            units.push(Joint::prismatic(0.0, [lo, hi]).ok()?);
+            maps.push(Some((n - 1, 1.0)));
+        }
+        for k in (1..n).rev() {
+            let (jk, jprev) = (&joints[k], &joints[k - 1]);
+            match (jk.kind(), jprev.kind()) {
+                (JointKind::Revolute { .. }, JointKind::Revolute { link }) => {
+                    let [lo, hi] = jk.file_limits();
+                    units.push(Joint::revolute(link, [-hi, -lo]).ok()?);
+                    maps.push(Some((k, -1.0)));
+                }
+                (JointKind::Revolute { .. }, JointKind::Prismatic { .. }) => {
+                    let [lo, hi] = jk.file_limits();
+                    units.push(Joint::revolute(0.0, [-hi, -lo]).ok()?);
+                    maps.push(Some((k, -1.0)));
+                    units.push(Joint::prismatic(0.0, jprev.file_limits()).ok()?);
+                    maps.push(Some((k - 1, 1.0)));
+                }
+                (JointKind::Prismatic { angle }, JointKind::Revolute { link }) => {
+                    units.push(Joint::prismatic(-angle.to_degrees(), [link, link]).ok()?);
+                    maps.push(None);
+                }
+                (JointKind::Prismatic { angle }, JointKind::Prismatic { .. }) => {
+                    units.push(Joint::prismatic(-angle.to_degrees(), jprev.file_limits()).ok()?);
+                    maps.push(Some((k - 1, 1.0)));
+                }
+            }
+        }
+        // Trailing fixed units of zero length only turn the heading.
+        let mut closing_turn = 0.0;
+        while let (Some(None), Some(unit)) = (maps.last(), units.last()) {
+            if unit.max_h() > 0.0 {
+                break;
+            }
+            closing_turn += unit.theta(0.0);
+            units.pop();
+            maps.pop();
+        }
+        if units.len() < 2 {
+            return None;
+        }
+        let reach = ChainReach::new(&units, units.len());
+        Some(Reversed {
+            joints: units,
+            maps,
+            wrist_fixed,
+            closing_turn,
+            reach,
+        })
+    }
 }
 
 /// The inverse-kinematics solver for one robot. Build once, solve many
@@ -222,6 +333,11 @@ pub struct Solver {
     fixed_turn: f64,
     /// (sum of lower, sum of upper) limits of the revolute joints.
     revolute_span: (f64, f64),
+    /// The reversed chain, for pose targets of all-revolute robots.
+    reversed: Option<Reversed>,
+    /// The two best first-attempt strategies (reversed, aim first) for pose
+    /// and for position targets, ranked per robot on a small seeded sample.
+    strategies: [[(bool, bool); 2]; 2],
 }
 
 /// Free choices of one projection attempt.
@@ -234,6 +350,16 @@ struct Choices<'a> {
     uniform: &'a [bool],
     /// Keep the free joints at `prefer` instead of steering them.
     hold: bool,
+    /// Pose mode: also choose the heading after joint o - 1 (the second
+    /// peel) ...
+    peel: bool,
+    /// ... at this fraction of the interval joint o allows.
+    mu: f64,
+    /// Steer revolute joints first by direction (present the target where
+    /// the rest of the chain reaches best), then by distance.
+    aim_first: bool,
+    /// Pose mode: solve the reversed chain (see [`Reversed`]).
+    reversed: bool,
 }
 
 impl Solver {
@@ -248,7 +374,8 @@ impl Solver {
         let o = joints.iter().rposition(Joint::is_revolute);
         let pose = o.map(|o| PoseSetup {
             o,
-            reach: ChainReach::new(robot, o),
+            reach: ChainReach::new(robot.joints(), o),
+            reach_peeled: (o >= 3).then(|| ChainReach::new(robot.joints(), o - 1)),
         });
         let fixed_turn = joints
             .iter()
@@ -261,14 +388,75 @@ impl Solver {
             .iter()
             .filter(|j| j.is_revolute())
             .fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
-        Solver {
+        let mut solver = Solver {
             robot: robot.clone(),
             options,
             pose,
-            position: ChainReach::new(robot, robot.dof()),
+            position: ChainReach::new(robot.joints(), robot.dof()),
             fixed_turn,
             revolute_span,
+            reversed: Reversed::new(robot),
+            strategies: [[(false, false), (false, true)]; 2],
+        };
+        if !options.paper_only {
+            solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
         }
+        solver
+    }
+
+    /// The forward chain with reach `reach`.
+    fn forward<'a>(&'a self, reach: &'a ChainReach) -> Chain<'a> {
+        Chain {
+            joints: self.robot.joints(),
+            base: self.robot.base(),
+            reach,
+        }
+    }
+
+    /// The two strategies (reversed chain, aim first) that close the most
+    /// first attempts on 64 seeded FK targets of this robot.
+    fn rank_strategies(&self, pose: bool) -> [(bool, bool); 2] {
+        let n = self.robot.dof();
+        let prefer = self.robot.mid_configuration();
+        let lambda = vec![self.options.lambda; n];
+        let no = vec![false; n];
+        let mut q = vec![0.0; n];
+        let mut candidates = vec![(false, false), (false, true)];
+        if pose && self.reversed.is_some() {
+            candidates.extend([(true, false), (true, true)]);
+        }
+        let mut score = vec![0usize; candidates.len()];
+        for sample in self.robot.sample_seeded(0x7a11, 64) {
+            let end = self.robot.fk(&sample);
+            let target = if pose {
+                Target::Pose {
+                    position: end.translation,
+                    phi: end.angle,
+                }
+            } else {
+                Target::Position(end.translation)
+            };
+            for (k, &(reversed, aim_first)) in candidates.iter().enumerate() {
+                let choices = Choices {
+                    lambda: &lambda,
+                    flip: &no,
+                    uniform: &no,
+                    hold: false,
+                    peel: false,
+                    mu: 0.5,
+                    aim_first,
+                    reversed,
+                };
+                q.copy_from_slice(&prefer);
+                if self.attempt(&target, &choices, &prefer, &mut q) {
+                    score[k] += 1;
+                }
+            }
+        }
+        let mut order: Vec<usize> = (0..candidates.len()).collect();
+        // Stable: ties keep the forward, distance-first order.
+        order.sort_by_key(|&k| std::cmp::Reverse(score[k]));
+        [candidates[order[0]], candidates[order[1]]]
     }
 
     /// The robot.
@@ -307,18 +495,43 @@ impl Solver {
         let default_lambda = vec![self.options.lambda; n];
         let no_flip = vec![false; n];
         // 1. The projection method, first try (held at the seed in seeded mode).
+        let [(reversed, aim_first), (reversed2, aim_first2)] = match target {
+            Target::Pose { .. } => self.strategies[0],
+            Target::Position(_) => self.strategies[1],
+        };
         let first = Choices {
             lambda: &default_lambda,
             flip: &no_flip,
             uniform: &no_flip,
             hold: seed.is_some(),
+            peel: false,
+            mu: 0.5,
+            aim_first,
+            reversed: reversed && seed.is_none(),
         };
         attempts += 1;
         let mut closed = false;
+        q.copy_from_slice(&prefer);
         if self.attempt(target, &first, &prefer, &mut q) {
             closed = true;
             if let Some(s) = self.finish(target, &q, Stage::Projection, attempts) {
                 return Outcome::Solved(s);
+            }
+        }
+        if !self.options.paper_only && self.free_count(target) > 0 {
+            // The second-best strategy.
+            let other = Choices {
+                hold: false,
+                aim_first: aim_first2,
+                reversed: reversed2,
+                ..first
+            };
+            let mut q2 = prefer.clone();
+            attempts += 1;
+            if self.attempt(target, &other, &prefer, &mut q2) {
+                if let Some(s) = self.finish(target, &q2, Stage::Projection, attempts) {
+                    return Outcome::Solved(s);
+                }
             }
         }
         if seed.is_some() {
@@ -340,7 +553,23 @@ impl Solver {
             // The closed form enumerated every branch: nothing else exists.
             return Outcome::Unreachable(Unreachable::Exhaustive);
         }
-        // 2. Search the free choices.
+        // 2. Repair: the first attempt's free joints are usually close.
+        let tight = 1e-9 * self.robot.max_reach().max(1.0);
+        if self.options.repair_iterations > 0
+            && dls::refine(
+                &self.robot,
+                target,
+                &mut q,
+                self.options.repair_iterations,
+                tight,
+                1e-9,
+            )
+        {
+            if let Some(s) = self.finish(target, &q, Stage::Repair, attempts) {
+                return Outcome::Solved(s);
+            }
+        }
+        // 3. Search the free choices.
         let mut rng = seeded_rng(0x5eed_1c0f);
         let mut lambda = vec![0.0; n];
         let mut flip = vec![false; n];
@@ -366,6 +595,10 @@ impl Solver {
                 flip: &flip,
                 uniform: &uniform,
                 hold: false,
+                peel: rng.random::<f64>() < 0.7,
+                mu: rng.random::<f64>(),
+                aim_first: rng.random::<bool>(),
+                reversed: rng.random::<bool>(),
             };
             attempts += 1;
             if self.attempt(target, &choices, &prefer, &mut q) {
@@ -374,7 +607,7 @@ impl Solver {
                 }
             }
         }
-        // 3. Numeric fallback.
+        // 4. Numeric fallback.
         if let Some(q) = dls::dls_solve(&self.robot, target, Some(&prefer), &self.options.fallback)
         {
             if let Some(s) = self.finish(target, &q, Stage::Fallback, attempts) {
@@ -507,13 +740,24 @@ impl Solver {
         let n = joints.len();
         match (*target, &self.pose) {
             (Target::Position(p), _) => self
-                .chain(n, p, None, &self.position, choices, prefer, q)
+                .chain(self.forward(&self.position), n, p, None, choices, prefer, q)
                 .is_some(),
+            (Target::Pose { position, phi }, _) if choices.reversed && self.reversed.is_some() => {
+                self.attempt_reversed(position, phi, choices, prefer, q)
+            }
             (Target::Pose { position, .. }, None) => {
                 // No revolute joint: the orientation is fixed (checked in
                 // `disprove`); meet the position.
-                self.chain(n, position, None, &self.position, choices, prefer, q)
-                    .is_some()
+                self.chain(
+                    self.forward(&self.position),
+                    n,
+                    position,
+                    None,
+                    choices,
+                    prefer,
+                    q,
+                )
+                .is_some()
             }
             (Target::Pose { position, phi }, Some(setup)) => {
                 let o = setup.o;
@@ -531,11 +775,59 @@ impl Solver {
                 }
                 let jo = &joints[o];
                 wrist -= jo.h(0.0) * DVec2::new(c_o.cos(), c_o.sin());
-                let heading: Heading = Some((c_o - jo.max(), c_o - jo.min()));
-                let Some(c_before) =
-                    self.chain(o, wrist, heading, &setup.reach, choices, prefer, q)
-                else {
-                    return false;
+                let (lo, hi) = (c_o - jo.max(), c_o - jo.min());
+                let peel = choices.peel && o >= 3 && joints[o - 1].is_revolute();
+                let c_before = if peel {
+                    // Second peel: choose the heading after joint o - 1 inside
+                    // the interval joint o allows, which fixes the centre of
+                    // joint o - 1 too; the chain [0, o - 1) meets that.
+                    let j = &joints[o - 1];
+                    let eta = if choices.hold {
+                        let seeded: f64 = self.robot.base().angle
+                            + joints[..o]
+                                .iter()
+                                .zip(prefer)
+                                .map(|(j, &v)| j.theta(v))
+                                .sum::<f64>();
+                        fit_angle(seeded, lo, hi, seeded).unwrap_or(0.5 * (lo + hi))
+                    } else {
+                        lo + choices.mu * (hi - lo).min(std::f64::consts::TAU)
+                    };
+                    let inner = wrist - j.h(0.0) * DVec2::new(eta.cos(), eta.sin());
+                    let heading: Heading = Some((eta - j.max(), eta - j.min()));
+                    let Some(reach) = &setup.reach_peeled else {
+                        return false;
+                    };
+                    let Some(c) = self.chain(
+                        self.forward(reach),
+                        o - 1,
+                        inner,
+                        heading,
+                        choices,
+                        prefer,
+                        q,
+                    ) else {
+                        return false;
+                    };
+                    let Some(v) = fit_angle(eta - c, j.min(), j.max(), prefer[o - 1]) else {
+                        return false;
+                    };
+                    q[o - 1] = v;
+                    eta
+                } else {
+                    let heading: Heading = Some((lo, hi));
+                    let Some(c) = self.chain(
+                        self.forward(&setup.reach),
+                        o,
+                        wrist,
+                        heading,
+                        choices,
+                        prefer,
+                        q,
+                    ) else {
+                        return false;
+                    };
+                    c
                 };
                 match fit_angle(c_o - c_before, jo.min(), jo.max(), prefer[o]) {
                     Some(v) => {
@@ -548,22 +840,86 @@ impl Solver {
         }
     }
 
+    /// A pose attempt on the reversed chain (see [`Reversed`]).
+    fn attempt_reversed(
+        &self,
+        position: DVec2,
+        phi: f64,
+        choices: &Choices<'_>,
+        prefer: &[f64],
+        q: &mut [f64],
+    ) -> bool {
+        let Some(rev) = &self.reversed else {
+            return false;
+        };
+        let joints = self.robot.joints();
+        let n = joints.len();
+        let base = self.robot.base();
+        let start_point = if rev.wrist_fixed {
+            position - joints[n - 1].h(0.0) * DVec2::new(phi.cos(), phi.sin())
+        } else {
+            position
+        };
+        let start = Transform2::new(phi + std::f64::consts::PI, start_point);
+        let (lo, hi) = (joints[0].min(), joints[0].max());
+        let pi_b = base.angle + std::f64::consts::PI - rev.closing_turn;
+        let heading: Heading = Some((pi_b + lo, pi_b + hi));
+        let to_rev = |(k, map): (usize, &Option<(usize, f64)>)| match map {
+            Some((orig, sign)) => sign * prefer[*orig],
+            None => rev.joints[k].min(),
+        };
+        let prefer_rev: Vec<f64> = rev.maps.iter().enumerate().map(to_rev).collect();
+        let mut q_rev = prefer_rev.clone();
+        let chain = Chain {
+            joints: &rev.joints,
+            base: start,
+            reach: &rev.reach,
+        };
+        let m = rev.joints.len();
+        let Some(c) = self.chain(
+            chain,
+            m,
+            base.translation,
+            heading,
+            choices,
+            &prefer_rev,
+            &mut q_rev,
+        ) else {
+            return false;
+        };
+        for (v, map) in q_rev.iter().zip(&rev.maps) {
+            if let Some((orig, sign)) = map {
+                q[*orig] = sign * v;
+            }
+        }
+        match fit_angle(c - pi_b, lo, hi, prefer[0]) {
+            Some(v) => {
+                q[0] = v;
+                true
+            }
+            None => false,
+        }
+    }
+
     /// Solves the position chain [0, k) for its end (the centre of joint k,
     /// or the end point) to reach `target`, with the heading after joint
     /// k - 1 in `heading`. Returns that heading.
     #[allow(clippy::too_many_arguments)]
     fn chain(
         &self,
+        chain: Chain<'_>,
         k: usize,
         target: DVec2,
         heading: Heading,
-        reach: &ChainReach,
         choices: &Choices<'_>,
         prefer: &[f64],
         q: &mut [f64],
     ) -> Option<f64> {
-        let joints = self.robot.joints();
-        let base = self.robot.base();
+        let Chain {
+            joints,
+            base,
+            reach,
+        } = chain;
         let mut centre = base.translation;
         let mut c = base.angle;
         let heading_ok =
@@ -592,7 +948,9 @@ impl Solver {
                     c,
                     target,
                     want,
+                    (dmin, dmax),
                     aim,
+                    choices.aim_first,
                     choices.flip[i],
                     prefer[i],
                 )
@@ -683,7 +1041,9 @@ fn steer(
     c: f64,
     target: DVec2,
     want: f64,
+    range: (f64, f64),
     aim: Option<f64>,
+    aim_first: bool,
     flip: bool,
     prefer: f64,
 ) -> f64 {
@@ -705,6 +1065,21 @@ fn steer(
                     }),
                     None => prefer.clamp(lo, hi),
                 };
+            }
+            if let (Some(psi), true) = (aim, aim_first) {
+                // Present the target to the rest of the chain in its
+                // comfortable direction, if the distance that leaves is one
+                // it can span: |v|^2 = h^2 + 2 h r cos(psi) + r^2.
+                let disc = dist * dist - link * link * psi.sin().powi(2);
+                if disc >= 0.0 {
+                    let r = -link * psi.cos() + disc.sqrt();
+                    if r >= range.0 && r <= range.1 {
+                        let theta = toward - (r * psi.sin()).atan2(link + r * psi.cos());
+                        if let Some(t) = fit_angle(theta, lo, hi, prefer) {
+                            return t;
+                        }
+                    }
+                }
             }
             let cos =
                 ((dist * dist + link * link - want * want) / (2.0 * link * dist)).clamp(-1.0, 1.0);
