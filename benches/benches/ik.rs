@@ -1,7 +1,8 @@
 //! Inverse kinematics, side by side in one run: the full projection solver,
-//! the paper's method alone, the DLS baseline and CCD, on the same seeded
-//! targets for every robot in `configs/robots/` and both modes. Before
-//! timing, every solver's answers are checked with FK.
+//! the paper's method alone, the DLS baseline, CCD and the `k` crate's
+//! Jacobian solver, on the same seeded targets for every robot in
+//! `configs/robots/` and both modes. Before timing, every solver's answers
+//! are checked with FK.
 
 use std::hint::black_box;
 

@@ -11,6 +11,10 @@ use planar_ik_projection::ccd::{CcdOptions, ccd_solve};
 use planar_ik_projection::{DlsOptions, Options, Outcome, Solver, Target, dls_solve};
 use planar_kinematics::Robot;
 
+pub mod k_peer;
+
+use k_peer::KPeer;
+
 /// The workspace's `configs/` directory.
 pub fn configs_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -79,11 +83,13 @@ pub enum Peer {
     Dls,
     /// Cyclic coordinate descent with limits and restarts.
     Ccd,
+    /// The `k` crate's (openrr) Jacobian IK solver with random restarts.
+    K,
 }
 
 impl Peer {
     /// All peers, in table order.
-    pub const ALL: [Peer; 4] = [Peer::Ours, Peer::Paper, Peer::Dls, Peer::Ccd];
+    pub const ALL: [Peer; 5] = [Peer::Ours, Peer::Paper, Peer::Dls, Peer::Ccd, Peer::K];
 
     /// Short name for tables and benchmark ids.
     pub fn name(self) -> &'static str {
@@ -92,6 +98,7 @@ impl Peer {
             Peer::Paper => "paper-only",
             Peer::Dls => "dls",
             Peer::Ccd => "ccd",
+            Peer::K => "k",
         }
     }
 }
@@ -101,6 +108,7 @@ pub struct Prepared {
     robot: Robot,
     peer: Peer,
     solver: Solver,
+    k: Option<KPeer>,
 }
 
 impl Prepared {
@@ -115,6 +123,7 @@ impl Prepared {
             robot: robot.clone(),
             peer,
             solver: Solver::with_options(robot, options),
+            k: (peer == Peer::K).then(|| KPeer::new(robot)),
         }
     }
 
@@ -127,6 +136,10 @@ impl Prepared {
             },
             Peer::Dls => dls_solve(&self.robot, target, None, &DlsOptions::default()),
             Peer::Ccd => ccd_solve(&self.robot, target, &CcdOptions::default()),
+            Peer::K => self
+                .k
+                .as_ref()
+                .and_then(|k| k.solve(target, |q| self.verify(target, q))),
         }
     }
 
@@ -191,8 +204,10 @@ pub fn report() -> String {
          vectors (seed 42). `ours` is the full solver, `paper-only` the paper's\n\
          method alone (one projection attempt), `dls` damped least squares with\n\
          limits and up to 100 random restarts (the baseline), `ccd` cyclic\n\
-         coordinate descent with limits and up to 20 restarts. Speed-up =\n\
-         DLS mean time / solver mean time (throughput ratio).\n"
+         coordinate descent with limits and up to 20 restarts, `k` the Jacobian\n\
+         solver of the `k` crate (openrr) on the equivalent 3D chain, 30 Newton\n\
+         steps from the limit midpoint and from each of up to 100 random\n\
+         restarts. Speed-up = DLS mean time / solver mean time (throughput ratio).\n"
     );
     let _ = writeln!(
         out,
@@ -211,16 +226,18 @@ pub fn report() -> String {
                 .find(|(p, _)| *p == Peer::Dls)
                 .map_or(f64::NAN, |(_, r)| r.mean_us);
             for (peer, row) in &rows {
+                let ratio = dls_mean / row.mean_us;
+                // Two decimals below 1, so a slower solver does not read 0.0x.
+                let digits = if ratio < 1.0 { 2 } else { 1 };
                 let _ = writeln!(
                     out,
-                    "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.1}x |",
+                    "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {ratio:.digits$}x |",
                     robot.name(),
                     if pose { "pose" } else { "position" },
                     peer.name(),
                     row.success,
                     row.median_us,
                     row.mean_us,
-                    dls_mean / row.mean_us
                 );
             }
             eprintln!(

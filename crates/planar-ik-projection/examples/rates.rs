@@ -1,6 +1,9 @@
 #![allow(missing_docs, clippy::unwrap_used)]
-//! Success rates of the solver on FK-made targets for every robot in
-//! `configs/robots/`: `cargo run --release -p planar-ik-projection --example rates [N]`.
+//! Success rates of the paper's method alone and of the full solver on
+//! FK-made targets for every robot in `configs/robots/`, with the stage
+//! that solved each target (projection, repair, search, fallback) and how
+//! often the Newton polish was needed:
+//! `cargo run --release -p planar-ik-projection --example rates [N]`.
 
 use std::time::Instant;
 
@@ -25,6 +28,7 @@ fn main() {
             for pose in [true, false] {
                 let qs = robot.sample_seeded(42, n);
                 let (mut ok, mut unreachable, mut failed, mut polished) = (0, 0, 0, 0);
+                let mut max_correction = 0.0f64;
                 let mut stages = [0usize; 4];
                 let started = Instant::now();
                 for q in &qs {
@@ -41,6 +45,7 @@ fn main() {
                         Outcome::Solved(s) => {
                             ok += 1;
                             polished += s.polished as usize;
+                            max_correction = f64::max(max_correction, s.correction);
                             stages[match s.stage {
                                 Stage::Projection => 0,
                                 Stage::Repair => 1,
@@ -54,7 +59,7 @@ fn main() {
                 }
                 let us = started.elapsed().as_secs_f64() * 1e6 / n as f64;
                 println!(
-                    "{:<14} {:<5} {:<8} ok {:>8.4}%  unreachable {:>5} failed {:>5}  stages {:?} polished {} mean {:.2} us",
+                    "{:<14} {:<5} {:<8} ok {:>8.4}%  unreachable {:>5} failed {:>5}  stages {:?} polished {} (max correction {:.1e}) mean {:.2} us",
                     robot.name(),
                     label,
                     if pose { "pose" } else { "position" },
@@ -63,6 +68,7 @@ fn main() {
                     failed,
                     stages,
                     polished,
+                    max_correction,
                     us
                 );
             }

@@ -26,16 +26,19 @@
 //!
 //! # Beyond the paper
 //!
-//! The greedy choice can fail where a solution exists (the paper "re-adjusts"
-//! without saying how). The solver then searches the free choices (lambda
-//! and the side of each free joint) with a seeded generator, and as a last
-//! resort runs limit-clamped damped least squares from random starts. Every
-//! answer is verified by forward kinematics and polished by Newton steps if
-//! it misses by more than 1e-9. A target is `unreachable` only with a proof:
-//! beyond the chain's maximum reach, inside its provable minimum, an
-//! orientation outside the sum of the revolute limits, or — where the chain
-//! has no free joint (n <= 3 in pose mode, n <= 2 in position mode) — after
-//! the closed-form enumeration of every branch.
+//! The greedy choice can fail where a solution exists (the paper
+//! "re-adjusts" without saying how). The solver therefore tries two of four
+//! strategies first (forward or reversed chain, steering by distance or by
+//! direction first; ranked per robot when the solver is built), repairs the
+//! first attempt with a few Levenberg–Marquardt steps, searches the free
+//! choices with a seeded generator, and as a last resort runs limit-clamped
+//! damped least squares from random starts. Every answer is verified by
+//! forward kinematics and polished by Newton steps if it misses by more than
+//! 1e-9. A target is `unreachable` only with a proof: beyond the chain's
+//! maximum reach, inside its provable minimum, an orientation outside the
+//! sum of the revolute limits, or — where the chain has no free joint (n <= 3
+//! in pose mode, n <= 2 in position mode) — after the closed-form enumeration
+//! of every branch. `docs/ik-projection.md` has the details.
 
 use planar_geometry::{DVec2, Transform2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot, seeded_rng};
@@ -97,6 +100,9 @@ pub struct Solution {
     /// Whether the Newton polish was needed (the closed form missed by more
     /// than 1e-9).
     pub polished: bool,
+    /// Largest change the polish made to a joint value (internal units; 0
+    /// when not polished).
+    pub correction: f64,
     /// Number of projection attempts made (1 when the first succeeded).
     pub attempts: u32,
 }
@@ -335,6 +341,12 @@ pub struct Solver {
     revolute_span: (f64, f64),
     /// The reversed chain, for pose targets of all-revolute robots.
     reversed: Option<Reversed>,
+    /// Limit midpoints: the preference without a seed.
+    mid: Vec<f64>,
+    /// `options.lambda` per joint, and `false` per joint: the first
+    /// attempt's choices, kept to avoid allocating them per solve.
+    default_lambda: Vec<f64>,
+    no_flags: Vec<bool>,
     /// The two best first-attempt strategies (reversed, aim first) for pose
     /// and for position targets, ranked per robot on a small seeded sample.
     strategies: [[(bool, bool); 2]; 2],
@@ -396,6 +408,9 @@ impl Solver {
             fixed_turn,
             revolute_span,
             reversed: Reversed::new(robot),
+            mid: robot.mid_configuration(),
+            default_lambda: vec![options.lambda; robot.dof()],
+            no_flags: vec![false; robot.dof()],
             strategies: [[(false, false), (false, true)]; 2],
         };
         if !options.paper_only {
@@ -486,23 +501,24 @@ impl Solver {
         if let Some(reason) = self.disprove(target) {
             return Outcome::Unreachable(reason);
         }
-        let prefer: Vec<f64> = match seed {
-            Some(s) if s.len() == n => self.robot.clamp(s),
-            _ => self.robot.mid_configuration(),
+        let prefer: std::borrow::Cow<'_, [f64]> = match seed {
+            Some(s) if s.len() == n => self.robot.clamp(s).into(),
+            _ => (&self.mid[..]).into(),
         };
-        let mut q = vec![0.0; n];
+        let prefer = &prefer[..];
+        let mut q = prefer.to_vec();
         let mut attempts = 0u32;
-        let default_lambda = vec![self.options.lambda; n];
-        let no_flip = vec![false; n];
+        let default_lambda = &self.default_lambda[..];
+        let no_flip = &self.no_flags[..];
         // 1. The projection method, first try (held at the seed in seeded mode).
         let [(reversed, aim_first), (reversed2, aim_first2)] = match target {
             Target::Pose { .. } => self.strategies[0],
             Target::Position(_) => self.strategies[1],
         };
         let first = Choices {
-            lambda: &default_lambda,
-            flip: &no_flip,
-            uniform: &no_flip,
+            lambda: default_lambda,
+            flip: no_flip,
+            uniform: no_flip,
             hold: seed.is_some(),
             peel: false,
             mu: 0.5,
@@ -511,10 +527,10 @@ impl Solver {
         };
         attempts += 1;
         let mut closed = false;
-        q.copy_from_slice(&prefer);
-        if self.attempt(target, &first, &prefer, &mut q) {
+        q.copy_from_slice(prefer);
+        if self.attempt(target, &first, prefer, &mut q) {
             closed = true;
-            if let Some(s) = self.finish(target, &q, Stage::Projection, attempts) {
+            if let Some(s) = self.finish(target, &mut q, Stage::Projection, attempts) {
                 return Outcome::Solved(s);
             }
         }
@@ -526,10 +542,10 @@ impl Solver {
                 reversed: reversed2,
                 ..first
             };
-            let mut q2 = prefer.clone();
+            let mut q2 = prefer.to_vec();
             attempts += 1;
-            if self.attempt(target, &other, &prefer, &mut q2) {
-                if let Some(s) = self.finish(target, &q2, Stage::Projection, attempts) {
+            if self.attempt(target, &other, prefer, &mut q2) {
+                if let Some(s) = self.finish(target, &mut q2, Stage::Projection, attempts) {
                     return Outcome::Solved(s);
                 }
             }
@@ -540,8 +556,8 @@ impl Solver {
                 ..first
             };
             attempts += 1;
-            if self.attempt(target, &steer, &prefer, &mut q) {
-                if let Some(s) = self.finish(target, &q, Stage::Projection, attempts) {
+            if self.attempt(target, &steer, prefer, &mut q) {
+                if let Some(s) = self.finish(target, &mut q, Stage::Projection, attempts) {
                     return Outcome::Solved(s);
                 }
             }
@@ -565,7 +581,7 @@ impl Solver {
                 1e-9,
             )
         {
-            if let Some(s) = self.finish(target, &q, Stage::Repair, attempts) {
+            if let Some(s) = self.finish(target, &mut q, Stage::Repair, attempts) {
                 return Outcome::Solved(s);
             }
         }
@@ -601,16 +617,17 @@ impl Solver {
                 reversed: rng.random::<bool>(),
             };
             attempts += 1;
-            if self.attempt(target, &choices, &prefer, &mut q) {
-                if let Some(s) = self.finish(target, &q, Stage::Search, attempts) {
+            if self.attempt(target, &choices, prefer, &mut q) {
+                if let Some(s) = self.finish(target, &mut q, Stage::Search, attempts) {
                     return Outcome::Solved(s);
                 }
             }
         }
         // 4. Numeric fallback.
-        if let Some(q) = dls::dls_solve(&self.robot, target, Some(&prefer), &self.options.fallback)
+        if let Some(mut q) =
+            dls::dls_solve(&self.robot, target, Some(prefer), &self.options.fallback)
         {
-            if let Some(s) = self.finish(target, &q, Stage::Fallback, attempts) {
+            if let Some(s) = self.finish(target, &mut q, Stage::Fallback, attempts) {
                 return Outcome::Solved(s);
             }
         }
@@ -679,7 +696,14 @@ impl Solver {
     }
 
     /// Verifies `q` by FK and polishes it if it misses by more than 1e-9.
-    fn finish(&self, target: &Target, q: &[f64], stage: Stage, attempts: u32) -> Option<Solution> {
+    /// On success the solution takes `q`'s buffer.
+    fn finish(
+        &self,
+        target: &Target,
+        q: &mut Vec<f64>,
+        stage: Stage,
+        attempts: u32,
+    ) -> Option<Solution> {
         let tight = 1e-9 * self.robot.max_reach().max(1.0);
         let (pe, oe) = self.errors(target, q);
         if !self.robot.within_limits(q, 0.0) {
@@ -687,21 +711,27 @@ impl Solver {
         }
         if pe <= tight && oe <= 1e-9 {
             return Some(Solution {
-                q: q.to_vec(),
+                q: std::mem::take(q),
                 position_error: pe,
                 orientation_error: oe,
                 stage,
                 polished: false,
+                correction: 0.0,
                 attempts,
             });
         }
         let mut polished = q.to_vec();
         dls::refine(&self.robot, target, &mut polished, 8, tight, 1e-9);
         let (pe2, oe2) = self.errors(target, &polished);
-        let (q, pe, oe) = if pe2 + oe2 < pe + oe {
-            (polished, pe2, oe2)
+        let correction = polished
+            .iter()
+            .zip(q.iter())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let (q, pe, oe, correction) = if pe2 + oe2 < pe + oe {
+            (polished, pe2, oe2, correction)
         } else {
-            (q.to_vec(), pe, oe)
+            (q.to_vec(), pe, oe, 0.0)
         };
         // Over-determined targets (rounded input) may miss slightly: accept
         // up to half the output tolerance.
@@ -711,6 +741,7 @@ impl Solver {
             orientation_error: oe,
             stage,
             polished: true,
+            correction,
             attempts,
         })
     }
@@ -868,22 +899,24 @@ impl Solver {
             Some((orig, sign)) => sign * prefer[*orig],
             None => rev.joints[k].min(),
         };
-        let prefer_rev: Vec<f64> = rev.maps.iter().enumerate().map(to_rev).collect();
-        let mut q_rev = prefer_rev.clone();
+        let m = rev.joints.len();
+        let mut scratch: Vec<f64> = rev.maps.iter().enumerate().map(to_rev).collect();
+        scratch.extend_from_within(..);
+        let (prefer_rev, q_rev) = scratch.split_at_mut(m);
+        let prefer_rev: &[f64] = prefer_rev;
         let chain = Chain {
             joints: &rev.joints,
             base: start,
             reach: &rev.reach,
         };
-        let m = rev.joints.len();
         let Some(c) = self.chain(
             chain,
             m,
             base.translation,
             heading,
             choices,
-            &prefer_rev,
-            &mut q_rev,
+            prefer_rev,
+            q_rev,
         ) else {
             return false;
         };
