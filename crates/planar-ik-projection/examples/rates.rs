@@ -3,7 +3,7 @@
 //! FK-made targets for every robot in `configs/robots/`, with the stage
 //! that solved each target (projection, repair, search, fallback) and how
 //! often the Newton polish was needed:
-//! `cargo run --release -p planar-ik-projection --example rates [N]`.
+//! `cargo run --release -p planar-ik-projection --example rates [N [ROBOT]]`.
 
 use std::time::Instant;
 
@@ -11,6 +11,7 @@ use planar_ik_projection::{Options, Outcome, Solver, Stage, Target};
 use planar_kinematics::Robot;
 
 fn main() {
+    let only: Option<String> = std::env::args().nth(2);
     let n: usize = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
@@ -23,12 +24,16 @@ fn main() {
     paths.sort();
     for path in paths {
         let robot = Robot::load(&path).unwrap();
+        if only.as_deref().is_some_and(|o| o != robot.name()) {
+            continue;
+        }
         for (label, options) in [("paper", Options::paper()), ("full", Options::default())] {
             let solver = Solver::with_options(&robot, options);
             for pose in [true, false] {
                 let qs = robot.sample_seeded(42, n);
                 let (mut ok, mut unreachable, mut failed, mut polished) = (0, 0, 0, 0);
                 let mut max_correction = 0.0f64;
+                let mut attempts = 0u64;
                 let mut stages = [0usize; 4];
                 let started = Instant::now();
                 for q in &qs {
@@ -45,6 +50,7 @@ fn main() {
                         Outcome::Solved(s) => {
                             ok += 1;
                             polished += s.polished as usize;
+                            attempts += u64::from(s.attempts);
                             max_correction = f64::max(max_correction, s.correction);
                             stages[match s.stage {
                                 Stage::Projection => 0,
@@ -59,7 +65,7 @@ fn main() {
                 }
                 let us = started.elapsed().as_secs_f64() * 1e6 / n as f64;
                 println!(
-                    "{:<14} {:<5} {:<8} ok {:>8.4}%  unreachable {:>5} failed {:>5}  stages {:?} polished {} (max correction {:.1e}) mean {:.2} us",
+                    "{:<14} {:<5} {:<8} ok {:>8.4}%  unreachable {:>5} failed {:>5}  stages {:?} polished {} (max correction {:.1e}) attempts {:.3}/target mean {:.2} us",
                     robot.name(),
                     label,
                     if pose { "pose" } else { "position" },
@@ -69,6 +75,7 @@ fn main() {
                     stages,
                     polished,
                     max_correction,
+                    attempts as f64 / n as f64,
                     us
                 );
             }

@@ -87,34 +87,70 @@ pub(crate) fn refine(
     let (mut e, mut pe, mut oe) = residual(robot, target, q, weight);
     let mut mu = 1e-6 * weight * weight;
     let mut trial = q.to_vec();
+    let mut free = vec![true; q.len()];
     for _ in 0..iterations {
         if pe <= pos_tol && oe <= ori_tol {
             return true;
         }
         let jac = robot.jacobian(q);
-        let mut a = [[0.0; 3]; 3];
-        for col in jac.columns() {
-            let w = [col[0], col[1], weight * col[2]];
-            for i in 0..rows {
-                for j in 0..rows {
-                    a[i][j] += w[i] * w[j];
+        // Active set: a joint at a limit that the step would push further
+        // out is held, and the step is solved again without it (clamping
+        // alone stalls on tight limits).
+        free.iter_mut().for_each(|f| *f = true);
+        let mut y = None;
+        for _ in 0..4 {
+            let mut a = [[0.0; 3]; 3];
+            for (col, _) in jac.columns().iter().zip(&free).filter(|(_, f)| **f) {
+                let w = [col[0], col[1], weight * col[2]];
+                for i in 0..rows {
+                    for j in 0..rows {
+                        a[i][j] += w[i] * w[j];
+                    }
                 }
             }
+            for (i, row) in a.iter_mut().enumerate().take(rows) {
+                row[i] += mu;
+            }
+            y = solve_spd(a, e, rows);
+            let Some(y) = y else { break };
+            let mut changed = false;
+            for ((f, col), (joint, &qi)) in free
+                .iter_mut()
+                .zip(jac.columns())
+                .zip(robot.joints().iter().zip(q.iter()))
+            {
+                if !*f {
+                    continue;
+                }
+                let step = col[0] * y[0] + col[1] * y[1] + weight * col[2] * y[2];
+                let eps = 1e-12 * (1.0 + qi.abs());
+                if (qi <= joint.min() + eps && step < 0.0)
+                    || (qi >= joint.max() - eps && step > 0.0)
+                {
+                    *f = false;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
         }
-        for (i, row) in a.iter_mut().enumerate().take(rows) {
-            row[i] += mu;
-        }
-        let Some(y) = solve_spd(a, e, rows) else {
+        let Some(y) = y else {
             mu *= 10.0;
             continue;
         };
-        for (((t, &qi), col), joint) in trial
+        for ((((t, &qi), col), joint), &f) in trial
             .iter_mut()
             .zip(q.iter())
             .zip(jac.columns())
             .zip(robot.joints())
+            .zip(&free)
         {
-            let step = col[0] * y[0] + col[1] * y[1] + weight * col[2] * y[2];
+            let step = if f {
+                col[0] * y[0] + col[1] * y[1] + weight * col[2] * y[2]
+            } else {
+                0.0
+            };
             *t = (qi + step).clamp(joint.min(), joint.max());
         }
         let (e2, pe2, oe2) = residual(robot, target, &trial, weight);

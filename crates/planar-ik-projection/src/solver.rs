@@ -400,6 +400,13 @@ impl Solver {
             .iter()
             .filter(|j| j.is_revolute())
             .fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
+        let reversed = Reversed::new(robot);
+        // One choice slot per unit of the longest chain solved (the reversed
+        // chain may have more units than the robot has joints).
+        let slots = reversed
+            .as_ref()
+            .map_or(0, |r| r.joints.len())
+            .max(robot.dof());
         let mut solver = Solver {
             robot: robot.clone(),
             options,
@@ -407,10 +414,10 @@ impl Solver {
             position: ChainReach::new(robot.joints(), robot.dof()),
             fixed_turn,
             revolute_span,
-            reversed: Reversed::new(robot),
+            reversed,
             mid: robot.mid_configuration(),
-            default_lambda: vec![options.lambda; robot.dof()],
-            no_flags: vec![false; robot.dof()],
+            default_lambda: vec![options.lambda; slots],
+            no_flags: vec![false; slots],
             strategies: [[(false, false), (false, true)]; 2],
         };
         if !options.paper_only {
@@ -433,8 +440,8 @@ impl Solver {
     fn rank_strategies(&self, pose: bool) -> [(bool, bool); 2] {
         let n = self.robot.dof();
         let prefer = self.robot.mid_configuration();
-        let lambda = vec![self.options.lambda; n];
-        let no = vec![false; n];
+        let lambda = &self.default_lambda[..];
+        let no = &self.no_flags[..];
         let mut q = vec![0.0; n];
         let mut candidates = vec![(false, false), (false, true)];
         if pose && self.reversed.is_some() {
@@ -453,9 +460,9 @@ impl Solver {
             };
             for (k, &(reversed, aim_first)) in candidates.iter().enumerate() {
                 let choices = Choices {
-                    lambda: &lambda,
-                    flip: &no,
-                    uniform: &no,
+                    lambda,
+                    flip: no,
+                    uniform: no,
                     hold: false,
                     peel: false,
                     mu: 0.5,
@@ -587,9 +594,10 @@ impl Solver {
         }
         // 3. Search the free choices.
         let mut rng = seeded_rng(0x5eed_1c0f);
-        let mut lambda = vec![0.0; n];
-        let mut flip = vec![false; n];
-        let mut uniform = vec![false; n];
+        let slots = self.no_flags.len();
+        let mut lambda = vec![0.0; slots];
+        let mut flip = vec![false; slots];
+        let mut uniform = vec![false; slots];
         let joints = self.robot.joints();
         for _ in 0..self.options.search_attempts {
             for (i, ((l, f), u)) in lambda
@@ -602,8 +610,9 @@ impl Solver {
                 *f = rng.random::<bool>();
                 // A zero-length revolute link does not change the distance:
                 // search its angle directly; others now and then too.
-                let zero_link =
-                    matches!(joints[i].kind(), JointKind::Revolute { link } if link == 0.0);
+                let zero_link = joints.get(i).is_some_and(
+                    |j| matches!(j.kind(), JointKind::Revolute { link } if link == 0.0),
+                );
                 *u = zero_link || rng.random::<f64>() < 0.2;
             }
             let choices = Choices {
@@ -617,6 +626,7 @@ impl Solver {
                 reversed: rng.random::<bool>(),
             };
             attempts += 1;
+            q.copy_from_slice(prefer);
             if self.attempt(target, &choices, prefer, &mut q) {
                 if let Some(s) = self.finish(target, &mut q, Stage::Search, attempts) {
                     return Outcome::Solved(s);
