@@ -1131,17 +1131,24 @@ fn steer(
             let b = fit_angle(toward - delta, lo, hi, prefer);
             // How far the target, seen from C_{i+1} and relative to the new
             // heading, is from the comfortable direction (or the preference).
-            let score = |t: f64| match aim {
-                Some(psi) => {
-                    let h = c + t;
-                    let p = centre + link * DVec2::new(h.cos(), h.sin());
-                    let r = target - p;
-                    wrap_angle(r.y.atan2(r.x) - h - psi).abs()
+            // The link's direction for toward +- delta is the direction to
+            // the target turned by +-delta: no trigonometry needed.
+            let u = v / dist;
+            let sin = (1.0 - cos * cos).max(0.0).sqrt();
+            let aim_unit = aim.map(|psi| DVec2::new(psi.cos(), psi.sin()));
+            let score = |t: f64, side: f64| match aim_unit {
+                Some(w) => {
+                    let d = DVec2::new(u.x * cos - side * u.y * sin, u.y * cos + side * u.x * sin);
+                    let r = v - link * d;
+                    // -cos of the angle between r and the comfortable
+                    // direction d rotated by psi.
+                    let comfy = DVec2::new(d.x * w.x - d.y * w.y, d.x * w.y + d.y * w.x);
+                    -r.dot(comfy) / r.length().max(f64::MIN_POSITIVE)
                 }
                 None => (t - prefer).abs(),
             };
             let pick = |x: f64, y: f64| {
-                let near_x = score(x) <= score(y);
+                let near_x = score(x, 1.0) <= score(y, -1.0);
                 if near_x != flip { x } else { y }
             };
             match (a, b) {

@@ -237,11 +237,15 @@ fn rr(
     let h = h2.max(0.0).sqrt();
     let dir = w.y.atan2(w.x);
     let spread = h.atan2(along);
+    let u = w / d;
+    let across = DVec2::new(-u.y, u.x);
     for sign in [1.0, -1.0] {
         let elbow_angle = dir + sign * spread;
-        let elbow = centre + ra * DVec2::new(elbow_angle.cos(), elbow_angle.sin());
-        let e = target - elbow;
-        let theta_b = e.y.atan2(e.x) - elbow_angle;
+        // The elbow from the construction itself (no trigonometry): along
+        // the centre line, then across it.
+        let m = along * u + sign * h * across;
+        let e = target - (centre + m);
+        let theta_b = m.perp_dot(e).atan2(m.dot(e));
         emit(elbow_angle - c, theta_b);
         if h == 0.0 {
             break;
