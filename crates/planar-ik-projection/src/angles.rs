@@ -12,21 +12,27 @@ pub(crate) const LIMIT_EPS: f64 = 1e-12;
 /// clamped onto them.
 #[inline]
 pub(crate) fn fit_angle(theta: f64, lo: f64, hi: f64, prefer: f64) -> Option<f64> {
+    fit_angle_eps(theta, lo, hi, prefer, LIMIT_EPS)
+}
+
+/// As [`fit_angle`], with `eps` in place of [`LIMIT_EPS`].
+#[inline]
+pub(crate) fn fit_angle_eps(theta: f64, lo: f64, hi: f64, prefer: f64, eps: f64) -> Option<f64> {
     if !theta.is_finite() {
         return None;
     }
     // Smallest representative >= lo - eps.
-    let k = ((lo - LIMIT_EPS - theta) / TAU).ceil();
+    let k = ((lo - eps - theta) / TAU).ceil();
     let first = theta + k * TAU;
-    if first > hi + LIMIT_EPS {
+    if first > hi + eps {
         return None;
     }
     let mut best = first;
-    if hi - lo >= TAU - 2.0 * LIMIT_EPS {
+    if hi - lo >= TAU - 2.0 * eps {
         // Several representatives: take the one nearest `prefer`.
         let j = ((prefer - first) / TAU).round().max(0.0);
         let mut candidate = first + j * TAU;
-        while candidate > hi + LIMIT_EPS {
+        while candidate > hi + eps {
             candidate -= TAU;
         }
         best = candidate.max(first);
@@ -39,6 +45,40 @@ pub(crate) fn fit_angle(theta: f64, lo: f64, hi: f64, prefer: f64) -> Option<f64
 #[inline]
 pub(crate) fn angle_fits(theta: f64, lo: f64, hi: f64) -> bool {
     fit_angle(theta, lo, hi, lo).is_some()
+}
+
+/// As [`angle_fits`], with slack `eps`.
+#[inline]
+pub(crate) fn angle_fits_eps(theta: f64, lo: f64, hi: f64, eps: f64) -> bool {
+    fit_angle_eps(theta, lo, hi, lo, eps).is_some()
+}
+
+/// Slacks of one closed-form evaluation: how far outside a limit (radians,
+/// or relative for strokes) and how far off an over-determined distance
+/// (length units) still counts as met. The exact pass uses the tight
+/// values; the loose pass, which decides `unreachable` where nothing is
+/// free, uses slacks wider than the 1e-6 output tolerance so that a target
+/// rounded in its last printed digit is never called out of reach (the
+/// answer is then polished and verified like any other).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Tol {
+    /// Angle slack, radians.
+    pub(crate) angle: f64,
+    /// Length slack, length units.
+    pub(crate) length: f64,
+}
+
+impl Tol {
+    /// The exact pass.
+    pub(crate) const TIGHT: Tol = Tol {
+        angle: LIMIT_EPS,
+        length: 5e-7,
+    };
+    /// The loose pass.
+    pub(crate) const LOOSE: Tol = Tol {
+        angle: 1e-6,
+        length: 1e-5,
+    };
 }
 
 #[cfg(test)]

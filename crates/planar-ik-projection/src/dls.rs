@@ -79,7 +79,28 @@ pub(crate) fn refine(
     pos_tol: f64,
     ori_tol: f64,
 ) -> bool {
-    let weight = robot.max_reach().max(1.0);
+    refine_weighted(
+        robot,
+        target,
+        q,
+        iterations,
+        pos_tol,
+        ori_tol,
+        robot.max_reach().max(1.0),
+    )
+}
+
+/// As [`refine`], with the orientation error weighted by `weight` (length
+/// units per radian).
+pub(crate) fn refine_weighted(
+    robot: &Robot,
+    target: &Target,
+    q: &mut [f64],
+    iterations: usize,
+    pos_tol: f64,
+    ori_tol: f64,
+    weight: f64,
+) -> bool {
     let rows = match target {
         Target::Pose { .. } => 3,
         Target::Position(_) => 2,
@@ -196,7 +217,8 @@ impl Default for DlsOptions {
 
 /// The numeric baseline: damped least squares with joint limits and random
 /// restarts. Returns a joint vector meeting `target` to 1e-9 (position,
-/// scaled by the reach) and 1e-9 rad, or `None` when the budget is spent.
+/// scaled by the reach, 1e-7 at most) and 1e-9 rad, or `None` when the
+/// budget is spent.
 pub fn dls_solve(
     robot: &Robot,
     target: &Target,
@@ -204,7 +226,7 @@ pub fn dls_solve(
     options: &DlsOptions,
 ) -> Option<Vec<f64>> {
     let started = Instant::now();
-    let pos_tol = 1e-9 * robot.max_reach().max(1.0);
+    let pos_tol = crate::solver::tight_position_tolerance(robot);
     let mut rng = seeded_rng(options.seed);
     let mut q = match start {
         Some(s) if s.len() == robot.dof() => robot.clamp(s),

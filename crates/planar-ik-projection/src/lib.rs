@@ -46,4 +46,6 @@ pub mod solver;
 mod tail;
 
 pub use dls::{DlsOptions, dls_solve};
-pub use solver::{Options, Outcome, Solution, Solver, Stage, Target, Unreachable};
+pub use solver::{
+    OUTPUT_TOLERANCE, Options, Outcome, Solution, Solver, Stage, Target, Unreachable,
+};

@@ -45,9 +45,22 @@ use planar_kinematics::{Joint, JointKind, Robot, seeded_rng};
 use rand::RngExt;
 
 use crate::angles::fit_angle;
+use crate::angles::{Tol, fit_angle_eps};
 use crate::dls::{self, DlsOptions};
 use crate::reach::ChainReach;
-use crate::tail::{self, DEGENERATE_TOL, Heading};
+use crate::tail::{self, Heading};
+
+/// The output tolerance of `interfaces.md`: 1e-6 length units and 1e-6
+/// degrees. Proofs of unreachability leave at least this much room, so a
+/// target rounded in its last digit is never called out of reach.
+pub const OUTPUT_TOLERANCE: (f64, f64) = (1e-6, 1e-6 * std::f64::consts::PI / 180.0);
+
+/// The position tolerance answers are polished to: 1e-9 scaled by the
+/// reach, but never looser than 1e-7 absolute (well inside the output
+/// tolerance for robots of any size).
+pub(crate) fn tight_position_tolerance(robot: &Robot) -> f64 {
+    (1e-9 * robot.max_reach().max(1.0)).min(1e-7)
+}
 
 /// What the end of the arm must meet.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -266,7 +279,7 @@ impl Reversed {
     fn new(robot: &Robot) -> Option<Reversed> {
         let joints = robot.joints();
         let n = joints.len();
-        if n < 3 || !joints[0].is_revolute() {
+        if n < 2 || !joints[0].is_revolute() {
             return None;
         }
         let mut units = Vec::new();
@@ -372,6 +385,8 @@ struct Choices<'a> {
     aim_first: bool,
     /// Pose mode: solve the reversed chain (see [`Reversed`]).
     reversed: bool,
+    /// Slacks of the closed form (tight, or loose to decide `unreachable`).
+    tol: Tol,
 }
 
 impl Solver {
@@ -468,6 +483,7 @@ impl Solver {
                     mu: 0.5,
                     aim_first,
                     reversed,
+                    tol: Tol::TIGHT,
                 };
                 q.copy_from_slice(&prefer);
                 if self.attempt(&target, &choices, &prefer, &mut q) {
@@ -531,6 +547,7 @@ impl Solver {
             mu: 0.5,
             aim_first,
             reversed: reversed && seed.is_none(),
+            tol: Tol::TIGHT,
         };
         attempts += 1;
         let mut closed = false;
@@ -572,24 +589,47 @@ impl Solver {
         if self.options.paper_only {
             return Outcome::Failed;
         }
-        if self.free_count(target) == 0 && !closed {
-            // The closed form enumerated every branch: nothing else exists.
+        // A loose pass: slacks wider than the output tolerance, so that a
+        // target rounded in its last digit, or made with a joint at its
+        // limit, is met within tolerance (polished, then verified).
+        let loose = Choices {
+            hold: false,
+            reversed: false,
+            tol: Tol::LOOSE,
+            ..first
+        };
+        let mut q3 = prefer.to_vec();
+        attempts += 1;
+        let loose_closed = self.attempt(target, &loose, prefer, &mut q3);
+        if loose_closed {
+            if let Some(s) = self.finish(target, &mut q3, Stage::Projection, attempts) {
+                return Outcome::Solved(s);
+            }
+        }
+        if self.free_count(target) == 0 && !closed && !loose_closed {
+            // The closed form enumerated every branch, even with slack:
+            // nothing within limits meets the target within tolerance.
             return Outcome::Unreachable(Unreachable::Exhaustive);
         }
         // 2. Repair: the first attempt's free joints are usually close.
-        let tight = 1e-9 * self.robot.max_reach().max(1.0);
-        if self.options.repair_iterations > 0
-            && dls::refine(
+        let tight = tight_position_tolerance(&self.robot);
+        if self.options.repair_iterations > 0 {
+            let met = dls::refine(
                 &self.robot,
                 target,
                 &mut q,
                 self.options.repair_iterations,
                 tight,
                 1e-9,
-            )
-        {
-            if let Some(s) = self.finish(target, &mut q, Stage::Repair, attempts) {
-                return Outcome::Solved(s);
+            );
+            // Over-determined targets have no exact solution: when the
+            // repair came close, let `finish` balance the errors.
+            let (pe, oe) = self.errors(target, &q);
+            let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
+            if met || (pe <= 10.0 * pos_tol && oe <= 10.0 * ori_tol) {
+                if let Some(s) = self.finish(target, &mut q, Stage::Repair, attempts) {
+                    return Outcome::Solved(s);
+                }
             }
         }
         // 3. Search the free choices.
@@ -624,6 +664,7 @@ impl Solver {
                 mu: rng.random::<f64>(),
                 aim_first: rng.random::<bool>(),
                 reversed: rng.random::<bool>(),
+                tol: Tol::TIGHT,
             };
             attempts += 1;
             q.copy_from_slice(prefer);
@@ -657,7 +698,10 @@ impl Solver {
     /// A proof that `target` is out of reach, if a cheap one exists.
     fn disprove(&self, target: &Target) -> Option<Unreachable> {
         let base = self.robot.base();
-        let margin = 1e-9 * (1.0 + self.robot.max_reach());
+        // Room for the output tolerance: a target beyond the reach by less
+        // than 1e-6 is still met within tolerance by the stretched arm.
+        let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
+        let margin = 2.0 * pos_tol + 1e-9 * (1.0 + self.robot.max_reach());
         let span_check = |distance: f64, (lower, upper): (f64, f64)| {
             if distance > upper + margin {
                 Some(Unreachable::TooFar {
@@ -684,10 +728,10 @@ impl Solver {
         let need = phi - base.angle - self.fixed_turn;
         let (lo, hi) = self.revolute_span;
         if self.pose.is_none() {
-            if wrap_angle(need).abs() > 1e-9 {
+            if wrap_angle(need).abs() > 2.0 * ori_tol {
                 return Some(Unreachable::Orientation);
             }
-        } else if !crate::angles::angle_fits(need, lo - 1e-12, hi + 1e-12) {
+        } else if !crate::angles::angle_fits(need, lo - 2.0 * ori_tol, hi + 2.0 * ori_tol) {
             return Some(Unreachable::Orientation);
         }
         // With no prismatic joint after o, the centre of joint o is fixed.
@@ -696,7 +740,10 @@ impl Solver {
                 if let JointKind::Revolute { link } = self.robot.joints()[p.o].kind() {
                     let wrist = position - link * DVec2::new(phi.cos(), phi.sin());
                     let d = (wrist - base.translation).length();
-                    if let Some(r) = span_check(d, p.reach.bound[0]) {
+                    // phi's tolerance moves the wrist too.
+                    let slack = 2.0 * ori_tol * link;
+                    let (lower, upper) = p.reach.bound[0];
+                    if let Some(r) = span_check(d, (lower - slack, upper + slack)) {
                         return Some(r);
                     }
                 }
@@ -705,8 +752,8 @@ impl Solver {
         None
     }
 
-    /// Verifies `q` by FK and polishes it if it misses by more than 1e-9.
-    /// On success the solution takes `q`'s buffer.
+    /// Verifies `q` by FK and polishes it if it misses by more than 1e-9
+    /// (1e-7 absolute at most). On success the solution takes `q`'s buffer.
     fn finish(
         &self,
         target: &Target,
@@ -714,11 +761,11 @@ impl Solver {
         stage: Stage,
         attempts: u32,
     ) -> Option<Solution> {
-        let tight = 1e-9 * self.robot.max_reach().max(1.0);
-        let (pe, oe) = self.errors(target, q);
+        let tight = tight_position_tolerance(&self.robot);
         if !self.robot.within_limits(q, 0.0) {
             return None;
         }
+        let (pe, oe) = self.errors(target, q);
         if pe <= tight && oe <= 1e-9 {
             return Some(Solution {
                 q: std::mem::take(q),
@@ -731,21 +778,40 @@ impl Solver {
             });
         }
         let mut polished = q.to_vec();
-        dls::refine(&self.robot, target, &mut polished, 8, tight, 1e-9);
+        let weight = self.robot.max_reach().max(1.0);
+        let mut met =
+            dls::refine_weighted(&self.robot, target, &mut polished, 8, tight, 1e-9, weight);
+        if !met {
+            // An over-determined target (rounded input, a zero-length link)
+            // has no exact solution: balance its position and orientation
+            // errors against the output tolerance (1e-6 length = 1e-6 deg).
+            let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
+            met = dls::refine_weighted(
+                &self.robot,
+                target,
+                &mut polished,
+                20,
+                0.5 * pos_tol,
+                0.5 * ori_tol,
+                pos_tol / ori_tol,
+            );
+        }
         let (pe2, oe2) = self.errors(target, &polished);
         let correction = polished
             .iter()
             .zip(q.iter())
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        let (q, pe, oe, correction) = if pe2 + oe2 < pe + oe {
+        let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
+        // Up to the output tolerance, less a margin for the checker's own
+        // rounding.
+        let within = |pe: f64, oe: f64| pe <= 0.95 * pos_tol && oe <= 0.95 * ori_tol;
+        let (q, pe, oe, correction) = if met || within(pe2, oe2) {
             (polished, pe2, oe2, correction)
         } else {
             (q.to_vec(), pe, oe, 0.0)
         };
-        // Over-determined targets (rounded input) may miss slightly: accept
-        // up to half the output tolerance.
-        (pe <= DEGENERATE_TOL && oe <= 0.5 * 1e-6f64.to_radians()).then_some(Solution {
+        within(pe, oe).then_some(Solution {
             q,
             position_error: pe,
             orientation_error: oe,
@@ -850,7 +916,9 @@ impl Solver {
                     ) else {
                         return false;
                     };
-                    let Some(v) = fit_angle(eta - c, j.min(), j.max(), prefer[o - 1]) else {
+                    let Some(v) =
+                        fit_angle_eps(eta - c, j.min(), j.max(), prefer[o - 1], choices.tol.angle)
+                    else {
                         return false;
                     };
                     q[o - 1] = v;
@@ -870,7 +938,13 @@ impl Solver {
                     };
                     c
                 };
-                match fit_angle(c_o - c_before, jo.min(), jo.max(), prefer[o]) {
+                match fit_angle_eps(
+                    c_o - c_before,
+                    jo.min(),
+                    jo.max(),
+                    prefer[o],
+                    choices.tol.angle,
+                ) {
                     Some(v) => {
                         q[o] = v;
                         true
@@ -935,7 +1009,7 @@ impl Solver {
                 q[*orig] = sign * v;
             }
         }
-        match fit_angle(c - pi_b, lo, hi, prefer[0]) {
+        match fit_angle_eps(c - pi_b, lo, hi, prefer[0], choices.tol.angle) {
             Some(v) => {
                 q[0] = v;
                 true
@@ -965,14 +1039,27 @@ impl Solver {
         } = chain;
         let mut centre = base.translation;
         let mut c = base.angle;
-        let heading_ok =
-            |h: f64| heading.is_none_or(|(lo, hi)| crate::angles::angle_fits(h, lo, hi));
+        let heading_ok = |h: f64| {
+            heading
+                .is_none_or(|(lo, hi)| crate::angles::angle_fits_eps(h, lo, hi, choices.tol.angle))
+        };
         match k {
             0 => {
-                return ((target - centre).length() <= DEGENERATE_TOL && heading_ok(c))
+                return ((target - centre).length() <= choices.tol.length && heading_ok(c))
                     .then_some(c);
             }
-            1 => return single(&joints[0], centre, c, target, heading, prefer[0], &mut q[0]),
+            1 => {
+                return single(
+                    &joints[0],
+                    centre,
+                    c,
+                    target,
+                    heading,
+                    prefer[0],
+                    choices.tol,
+                    &mut q[0],
+                );
+            }
             _ => {}
         }
         for i in 0..k - 2 {
@@ -1010,6 +1097,7 @@ impl Solver {
             target,
             heading,
             [prefer[k - 2], prefer[k - 1]],
+            choices.tol,
         );
         let best = sols.iter().min_by(|a, b| {
             let da = (a.qa - prefer[k - 2]).abs() + (a.qb - prefer[k - 1]).abs();
@@ -1023,6 +1111,7 @@ impl Solver {
 }
 
 /// A chain of one joint reaching `target`; sets `q` and returns the heading.
+#[allow(clippy::too_many_arguments)]
 fn single(
     joint: &Joint,
     centre: DVec2,
@@ -1030,23 +1119,31 @@ fn single(
     target: DVec2,
     heading: Heading,
     prefer: f64,
+    tol: Tol,
     q: &mut f64,
 ) -> Option<f64> {
     let w = target - centre;
-    let fits = |h: f64| heading.is_none_or(|(lo, hi)| crate::angles::angle_fits(h, lo, hi));
+    let fits =
+        |h: f64| heading.is_none_or(|(lo, hi)| crate::angles::angle_fits_eps(h, lo, hi, tol.angle));
     match joint.kind() {
         JointKind::Revolute { link } => {
-            if (w.length() - link).abs() > DEGENERATE_TOL {
+            if (w.length() - link).abs() > tol.length {
                 return None;
             }
             let v = if link > 0.0 && w.length() > 0.0 {
-                fit_angle(w.y.atan2(w.x) - c, joint.min(), joint.max(), prefer)?
+                fit_angle_eps(
+                    w.y.atan2(w.x) - c,
+                    joint.min(),
+                    joint.max(),
+                    prefer,
+                    tol.angle,
+                )?
             } else {
                 match heading {
                     None => prefer.clamp(joint.min(), joint.max()),
                     // theta only turns the heading: meet the interval.
                     Some((lo, hi)) => {
-                        tail::intersect_mod(joint.min(), joint.max(), lo, hi, c, prefer)?
+                        tail::intersect_mod(joint.min(), joint.max(), lo, hi, c, prefer, tol.angle)?
                     }
                 }
             };
@@ -1058,9 +1155,9 @@ fn single(
             let h = c + angle;
             let e = DVec2::new(h.cos(), h.sin());
             let s = w.dot(e);
-            if w.perp_dot(e).abs() > DEGENERATE_TOL
-                || s < joint.min() - DEGENERATE_TOL
-                || s > joint.max() + DEGENERATE_TOL
+            if w.perp_dot(e).abs() > tol.length
+                || s < joint.min() - tol.length
+                || s > joint.max() + tol.length
             {
                 return None;
             }

@@ -24,12 +24,7 @@ use std::f64::consts::{PI, TAU};
 use planar_geometry::DVec2;
 use planar_kinematics::{Joint, JointKind};
 
-use crate::angles::{LIMIT_EPS, angle_fits, fit_angle};
-
-/// Largest residual, in length units, accepted where the tail is
-/// over-determined (a zero-length link, say): half the 1e-6 tolerance of
-/// the `ik` output.
-pub(crate) const DEGENERATE_TOL: f64 = 5e-7;
+use crate::angles::{Tol, angle_fits_eps, fit_angle_eps};
 
 /// One solution of the tail: the two joint values and the heading after B.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,8 +59,8 @@ impl TailSolutions {
 /// 2 pi).
 pub(crate) type Heading = Option<(f64, f64)>;
 
-fn heading_ok(heading: f64, constraint: Heading) -> bool {
-    constraint.is_none_or(|(lo, hi)| angle_fits(heading, lo, hi))
+fn heading_ok(heading: f64, constraint: Heading, tol: Tol) -> bool {
+    constraint.is_none_or(|(lo, hi)| angle_fits_eps(heading, lo, hi, tol.angle))
 }
 
 /// A point `x` of `[lo1, hi1]` with `x + offset` congruent (mod 2 pi) to a
@@ -77,6 +72,7 @@ pub(crate) fn intersect_mod(
     hi2: f64,
     offset: f64,
     prefer: f64,
+    eps: f64,
 ) -> Option<f64> {
     // x + offset + 2 pi k in [lo2, hi2]  <=>  x in [lo2 - offset - 2 pi k, hi2 - offset - 2 pi k].
     let (a, b) = (lo2 - offset, hi2 - offset);
@@ -87,7 +83,7 @@ pub(crate) fn intersect_mod(
         let shift = k as f64 * TAU;
         let lo = lo1.max(a - shift);
         let hi = hi1.min(b - shift);
-        if lo <= hi + LIMIT_EPS {
+        if lo <= hi + eps {
             let x = prefer.clamp(lo.min(hi), hi.max(lo));
             if best.is_none_or(|bx| (x - prefer).abs() < (bx - prefer).abs()) {
                 best = Some(x);
@@ -97,9 +93,19 @@ pub(crate) fn intersect_mod(
     best
 }
 
+/// How far outside its limits a stroke may be and still count (then clamped).
+fn stroke_slack(s: f64, tol: Tol) -> f64 {
+    (1e-12 * (1.0 + s.abs())).max(if tol.length > Tol::TIGHT.length {
+        tol.length
+    } else {
+        0.0
+    })
+}
+
 /// Solves the tail; `prefer` holds the preferred values of A and B (a seed
 /// or the limit midpoints), used to pick representatives and free
 /// parameters.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     ja: &Joint,
     jb: &Joint,
@@ -108,20 +114,21 @@ pub(crate) fn solve(
     target: DVec2,
     heading: Heading,
     prefer: [f64; 2],
+    tol: Tol,
 ) -> TailSolutions {
     let mut out = TailSolutions::default();
     match (ja.kind(), jb.kind()) {
-        (JointKind::Revolute { link: ra }, JointKind::Revolute { link: rb }) => {
-            rr(ja, jb, ra, rb, centre, c, target, heading, prefer, &mut out)
-        }
+        (JointKind::Revolute { link: ra }, JointKind::Revolute { link: rb }) => rr(
+            ja, jb, ra, rb, centre, c, target, heading, prefer, tol, &mut out,
+        ),
         (JointKind::Revolute { link: ra }, JointKind::Prismatic { angle: beta }) => rp(
-            ja, jb, ra, beta, centre, c, target, heading, prefer, &mut out,
+            ja, jb, ra, beta, centre, c, target, heading, prefer, tol, &mut out,
         ),
         (JointKind::Prismatic { angle: alpha }, JointKind::Revolute { link: rb }) => pr(
-            ja, jb, alpha, rb, centre, c, target, heading, prefer, &mut out,
+            ja, jb, alpha, rb, centre, c, target, heading, prefer, tol, &mut out,
         ),
         (JointKind::Prismatic { angle: alpha }, JointKind::Prismatic { angle: beta }) => pp(
-            ja, jb, alpha, beta, centre, c, target, heading, prefer, &mut out,
+            ja, jb, alpha, beta, centre, c, target, heading, prefer, tol, &mut out,
         ),
     }
     out
@@ -138,35 +145,44 @@ fn rr(
     target: DVec2,
     heading: Heading,
     prefer: [f64; 2],
+    tol: Tol,
     out: &mut TailSolutions,
 ) {
     let w = target - centre;
     let d = w.length();
     let scale = 1.0 + ra + rb + d;
-    let tol = (1e-12 * scale).max(1e-15);
+    let zero = (1e-12 * scale).max(1e-15);
     let (a_lo, a_hi, b_lo, b_hi) = (ja.min(), ja.max(), jb.min(), jb.max());
     let mut emit = |theta_a: f64, theta_b: f64| {
         let (Some(qa), Some(qb)) = (
-            fit_angle(theta_a, a_lo, a_hi, prefer[0]),
-            fit_angle(theta_b, b_lo, b_hi, prefer[1]),
+            fit_angle_eps(theta_a, a_lo, a_hi, prefer[0], tol.angle),
+            fit_angle_eps(theta_b, b_lo, b_hi, prefer[1], tol.angle),
         ) else {
             return;
         };
         let h = c + qa + qb;
-        if heading_ok(h, heading) {
+        if heading_ok(h, heading, tol) {
             out.push(TailSolution { qa, qb, heading: h });
         }
     };
-    if ra <= tol {
+    if ra <= zero {
         // The elbow is the centre: only |T - C| = h_B is reachable, and only
         // theta_A + theta_B matters.
-        if (d - rb).abs() > DEGENERATE_TOL {
+        if (d - rb).abs() > tol.length {
             return;
         }
-        if rb > tol && d > tol {
+        if rb > zero && d > zero {
             let sum = w.y.atan2(w.x) - c;
             // theta_B = sum - theta_A in B's limits <=> theta_A in sum - [b_lo, b_hi].
-            if let Some(qa) = intersect_mod(a_lo, a_hi, sum - b_hi, sum - b_lo, 0.0, prefer[0]) {
+            if let Some(qa) = intersect_mod(
+                a_lo,
+                a_hi,
+                sum - b_hi,
+                sum - b_lo,
+                0.0,
+                prefer[0],
+                tol.angle,
+            ) {
                 emit(qa, sum - qa);
             }
         } else {
@@ -176,7 +192,7 @@ fn rr(
             let want = prefer[0] + prefer[1];
             let sum = match heading {
                 None => Some(want.clamp(s_lo, s_hi)),
-                Some((lo, hi)) => intersect_mod(s_lo, s_hi, lo, hi, c, want),
+                Some((lo, hi)) => intersect_mod(s_lo, s_hi, lo, hi, c, want, tol.angle),
             };
             if let Some(sum) = sum {
                 let qa = prefer[0].clamp(a_lo.max(sum - b_hi), a_hi.min(sum - b_lo));
@@ -185,35 +201,35 @@ fn rr(
         }
         return;
     }
-    if rb <= tol {
+    if rb <= zero {
         // The end is the elbow: |T - C| = h_A, theta_B only turns the heading.
-        if (d - ra).abs() > DEGENERATE_TOL {
+        if (d - ra).abs() > tol.length {
             return;
         }
         let theta_a = w.y.atan2(w.x) - c;
-        let Some(qa) = fit_angle(theta_a, a_lo, a_hi, prefer[0]) else {
+        let Some(qa) = fit_angle_eps(theta_a, a_lo, a_hi, prefer[0], tol.angle) else {
             return;
         };
         let qb = match heading {
             None => Some(prefer[1].clamp(b_lo, b_hi)),
-            Some((lo, hi)) => intersect_mod(b_lo, b_hi, lo, hi, c + qa, prefer[1]),
+            Some((lo, hi)) => intersect_mod(b_lo, b_hi, lo, hi, c + qa, prefer[1], tol.angle),
         };
         if let Some(qb) = qb {
             emit(qa, qb);
         }
         return;
     }
-    if d <= tol {
+    if d <= zero {
         // Target at the centre: needs h_A = h_B, elbow anywhere, theta_B = pi.
-        if (ra - rb).abs() > DEGENERATE_TOL {
+        if (ra - rb).abs() > tol.length {
             return;
         }
-        let Some(qb) = fit_angle(PI, b_lo, b_hi, prefer[1]) else {
+        let Some(qb) = fit_angle_eps(PI, b_lo, b_hi, prefer[1], tol.angle) else {
             return;
         };
         let qa = match heading {
             None => Some(prefer[0].clamp(a_lo, a_hi)),
-            Some((lo, hi)) => intersect_mod(a_lo, a_hi, lo, hi, c + qb, prefer[0]),
+            Some((lo, hi)) => intersect_mod(a_lo, a_hi, lo, hi, c + qb, prefer[0], tol.angle),
         };
         if let Some(qa) = qa {
             emit(qa, qb);
@@ -230,7 +246,7 @@ fn rr(
         } else {
             (ra - rb).abs() - d
         };
-        if gap > DEGENERATE_TOL {
+        if gap > tol.length {
             return;
         }
     }
@@ -264,6 +280,7 @@ fn rp(
     target: DVec2,
     heading: Heading,
     prefer: [f64; 2],
+    tol: Tol,
     out: &mut TailSolutions,
 ) {
     // T - C = Rot(c + theta_A) (ra + s cos beta, s sin beta).
@@ -271,7 +288,7 @@ fn rp(
     let d2 = w.length_squared();
     let cb = beta.cos();
     let disc = ra * ra * cb * cb - ra * ra + d2;
-    let disc = if disc < 0.0 && disc > -2.0 * DEGENERATE_TOL * (1.0 + ra + d2.sqrt()) {
+    let disc = if disc < 0.0 && disc > -2.0 * tol.length * (1.0 + ra + d2.sqrt()) {
         0.0
     } else {
         disc
@@ -285,7 +302,7 @@ fn rp(
         roots[1] = f64::NAN;
     }
     for s in roots {
-        if !(s >= jb.min() - 1e-12 * (1.0 + s.abs()) && s <= jb.max() + 1e-12 * (1.0 + s.abs())) {
+        if !(s >= jb.min() - stroke_slack(s, tol) && s <= jb.max() + stroke_slack(s, tol)) {
             continue;
         }
         let s = s.clamp(jb.min(), jb.max());
@@ -293,20 +310,21 @@ fn rp(
         // With T = C and a zero-length arm, theta_A only sets the heading.
         let free = local.length_squared() == 0.0 || d2 == 0.0;
         let qa = match (free, heading) {
-            (false, _) => fit_angle(
+            (false, _) => fit_angle_eps(
                 w.y.atan2(w.x) - local.y.atan2(local.x) - c,
                 ja.min(),
                 ja.max(),
                 prefer[0],
+                tol.angle,
             ),
             (true, None) => Some(prefer[0].clamp(ja.min(), ja.max())),
             (true, Some((lo, hi))) => {
-                intersect_mod(ja.min(), ja.max(), lo, hi, c + beta, prefer[0])
+                intersect_mod(ja.min(), ja.max(), lo, hi, c + beta, prefer[0], tol.angle)
             }
         };
         let Some(qa) = qa else { continue };
         let h = c + qa + beta;
-        if heading_ok(h, heading) {
+        if heading_ok(h, heading, tol) {
             out.push(TailSolution {
                 qa,
                 qb: s,
@@ -327,6 +345,7 @@ fn pr(
     target: DVec2,
     heading: Heading,
     prefer: [f64; 2],
+    tol: Tol,
     out: &mut TailSolutions,
 ) {
     // Elbow M = C + s e, |T - M| = rb.
@@ -340,7 +359,7 @@ fn pr(
     let mut disc = rb * rb - perp2;
     if disc < 0.0 {
         let gap = perp.abs() - rb;
-        if gap > DEGENERATE_TOL {
+        if gap > tol.length {
             return;
         }
         disc = 0.0;
@@ -351,24 +370,32 @@ fn pr(
         if root > 0.0 { along - root } else { f64::NAN },
     ];
     for s in roots {
-        if !(s >= ja.min() - 1e-12 * (1.0 + s.abs()) && s <= ja.max() + 1e-12 * (1.0 + s.abs())) {
+        if !(s >= ja.min() - stroke_slack(s, tol) && s <= ja.max() + stroke_slack(s, tol)) {
             continue;
         }
         let s = s.clamp(ja.min(), ja.max());
         let m = centre + s * e;
         let v = target - m;
         let qb = if rb > 0.0 && v.length_squared() > 0.0 {
-            fit_angle(v.y.atan2(v.x) - dir, jb.min(), jb.max(), prefer[1])
+            fit_angle_eps(
+                v.y.atan2(v.x) - dir,
+                jb.min(),
+                jb.max(),
+                prefer[1],
+                tol.angle,
+            )
         } else {
             // Zero-length last link: theta_B only sets the heading.
             match heading {
                 None => Some(prefer[1].clamp(jb.min(), jb.max())),
-                Some((lo, hi)) => intersect_mod(jb.min(), jb.max(), lo, hi, dir, prefer[1]),
+                Some((lo, hi)) => {
+                    intersect_mod(jb.min(), jb.max(), lo, hi, dir, prefer[1], tol.angle)
+                }
             }
         };
         let Some(qb) = qb else { continue };
         let h = dir + qb;
-        if heading_ok(h, heading) {
+        if heading_ok(h, heading, tol) {
             out.push(TailSolution {
                 qa: s,
                 qb,
@@ -389,10 +416,11 @@ fn pp(
     target: DVec2,
     heading: Heading,
     prefer: [f64; 2],
+    tol: Tol,
     out: &mut TailSolutions,
 ) {
     let h = c + alpha + beta;
-    if !heading_ok(h, heading) {
+    if !heading_ok(h, heading, tol) {
         return;
     }
     let w = target - centre;
@@ -400,9 +428,9 @@ fn pp(
     let e2 = DVec2::new(h.cos(), h.sin());
     let det = e1.perp_dot(e2);
     let in_a =
-        |s: f64| s >= ja.min() - 1e-12 * (1.0 + s.abs()) && s <= ja.max() + 1e-12 * (1.0 + s.abs());
+        |s: f64| s >= ja.min() - stroke_slack(s, tol) && s <= ja.max() + stroke_slack(s, tol);
     let in_b =
-        |s: f64| s >= jb.min() - 1e-12 * (1.0 + s.abs()) && s <= jb.max() + 1e-12 * (1.0 + s.abs());
+        |s: f64| s >= jb.min() - stroke_slack(s, tol) && s <= jb.max() + stroke_slack(s, tol);
     if det.abs() > 1e-9 {
         let s1 = w.perp_dot(e2) / det;
         let s2 = e1.perp_dot(w) / det;
@@ -416,7 +444,7 @@ fn pp(
         return;
     }
     // Both slide along one line: the target must lie on it.
-    if w.perp_dot(e1).abs() > DEGENERATE_TOL {
+    if w.perp_dot(e1).abs() > tol.length {
         return;
     }
     let along = w.dot(e1);
@@ -469,6 +497,7 @@ mod tests {
             end.translation,
             None,
             [q[n - 2], q[n - 1]],
+            Tol::TIGHT,
         );
         assert!(sols.iter().next().is_some(), "no tail solution for {q:?}");
         let mut best = f64::INFINITY;
