@@ -7,7 +7,7 @@ use planar_geometry::wrap_angle;
 use serde::Serialize;
 
 use crate::input::{load_robot, parse_q};
-use crate::output::fixed;
+use crate::output::{fixed, short};
 use crate::{Failure, Outcome};
 
 /// Arguments of `planar fk`.
@@ -38,7 +38,10 @@ struct Report<'a> {
 struct EndPose {
     x: f64,
     y: f64,
+    /// The end orientation c_n of interfaces.md, degrees, not wrapped.
     phi_deg: f64,
+    /// The same, wrapped into (-180, 180].
+    phi_wrapped_deg: f64,
 }
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
@@ -46,12 +49,13 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     let q = parse_q(&robot, &args.q)?;
     if let Err(v) = robot.check_limits(&q, 0.0) {
         let joint = &robot.joints()[v.index];
+        let [lo, hi] = joint.file_limits();
         eprintln!(
             "warning: q{} = {} is outside its limits [{}, {}]",
             v.index + 1,
-            joint.value_to_file_units(v.value),
-            joint.value_to_file_units(v.min),
-            joint.value_to_file_units(v.max)
+            short(joint.value_to_file_units(v.value)),
+            short(lo),
+            short(hi)
         );
     }
     let end = robot.fk(&q);
@@ -62,7 +66,8 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         end: EndPose {
             x: end.translation.x,
             y: end.translation.y,
-            phi_deg: wrap_angle(end.angle).to_degrees(),
+            phi_deg: end.angle.to_degrees(),
+            phi_wrapped_deg: wrap_angle(end.angle).to_degrees(),
         },
         joint_centres: centres.iter().map(|p| [p.x, p.y]).collect(),
     };
@@ -81,6 +86,13 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         fixed(report.end.y, 6),
         fixed(report.end.phi_deg, 6)
     );
+    if (report.end.phi_deg - report.end.phi_wrapped_deg).abs() > 1e-9 {
+        let _ = writeln!(
+            text,
+            "     (phi wrapped: {} deg)",
+            fixed(report.end.phi_wrapped_deg, 6)
+        );
+    }
     let _ = writeln!(text, "joint centres (x, y):");
     for (i, p) in report.joint_centres.iter().enumerate() {
         let label = if i + 1 == report.joint_centres.len() {

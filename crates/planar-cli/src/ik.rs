@@ -51,26 +51,108 @@ pub(crate) struct Args {
     pub(crate) out: crate::OutArg,
 }
 
+/// The target file as a path that can be read twice: the file itself, or,
+/// for a pipe (`--targets /dev/stdin`, `<(...)`), a temporary copy (removed
+/// on drop), so that memory stays bounded either way.
+struct Replayable {
+    path: PathBuf,
+    temporary: bool,
+}
+
+impl Replayable {
+    fn new(path: &Path) -> Result<Replayable, Failure> {
+        let shown = path.display();
+        let meta = std::fs::metadata(path)
+            .map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
+        if meta.is_file() {
+            return Ok(Replayable {
+                path: path.to_path_buf(),
+                temporary: false,
+            });
+        }
+        if meta.is_dir() {
+            return Err(Failure::input(format!(
+                "{shown}: is a directory, not a CSV file"
+            )));
+        }
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        let copy =
+            std::env::temp_dir().join(format!("planar-ik-{}-{nanos}.csv", std::process::id()));
+        let mut source = File::open(path)
+            .map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
+        let mut sink = File::create(&copy).map_err(|e| {
+            Failure::io(format!("{}: cannot spool the targets: {e}", copy.display()))
+        })?;
+        let spooled = Replayable {
+            path: copy,
+            temporary: true,
+        };
+        std::io::copy(&mut source, &mut sink)
+            .map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
+        Ok(spooled)
+    }
+}
+
+impl Drop for Replayable {
+    fn drop(&mut self) {
+        if self.temporary {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
+}
+
 /// Opens the target file as a CSV reader.
 fn reader(path: &Path) -> Result<csv::Reader<File>, Failure> {
     let file = File::open(path)
         .map_err(|e| Failure::input(format!("{}: cannot read file: {e}", path.display())))?;
+    // Fields are trimmed in `parse_row`, not by the reader: a trimmed record
+    // loses its position, which the error messages need.
     Ok(csv::ReaderBuilder::new()
         .has_headers(true)
-        .trim(csv::Trim::All)
         .flexible(true)
         .from_reader(file))
 }
 
+/// The 1-based line of the record that starts reading at byte `offset` of
+/// `path`. The csv reader's positions point where it started reading, before
+/// any blank lines it skipped, and its line count skips blank lines: count
+/// them here (only on an error, so the extra read does not matter).
+fn line_of(path: &Path, offset: u64) -> u64 {
+    use std::io::{BufRead, BufReader, Read};
+    let Ok(file) = File::open(path) else {
+        return 0;
+    };
+    let mut reader = BufReader::new(file);
+    let mut prefix = Vec::new();
+    let _ = (&mut reader).take(offset).read_to_end(&mut prefix);
+    let mut line = 1 + prefix.iter().filter(|&&b| b == b'\n').count() as u64;
+    // Skip the blank lines before the record.
+    while let Ok(buf) = reader.fill_buf() {
+        let Some(&b) = buf.first() else { break };
+        match b {
+            b'\n' => line += 1,
+            b'\r' => {}
+            _ => break,
+        }
+        reader.consume(1);
+    }
+    line
+}
+
 /// Checks the header and every row; returns the number of rows.
-fn validate(path: &Path, columns: &[&str]) -> Result<u64, Failure> {
-    let shown = path.display();
+fn validate(path: &Path, shown_as: &Path, columns: &[&str]) -> Result<u64, Failure> {
+    let shown = shown_as.display();
     let mut rdr = reader(path)?;
     let header = rdr
         .headers()
         .map_err(|e| Failure::input(format!("{shown}: line 1: {e}")))?
         .clone();
-    let got: Vec<&str> = header.iter().collect();
+    let got: Vec<&str> = header
+        .iter()
+        .map(|h| h.trim().trim_start_matches('\u{feff}'))
+        .collect();
     if got != columns {
         return Err(Failure::input(format!(
             "{shown}: line 1: expected the header `{}`, found `{}`",
@@ -85,12 +167,15 @@ fn validate(path: &Path, columns: &[&str]) -> Result<u64, Failure> {
             Ok(false) => break,
             Ok(true) => {}
             Err(e) => {
-                let line = e.position().map_or(rows + 2, |p| p.line());
+                let line = e.position().map_or(rows + 2, |p| line_of(path, p.byte()));
                 return Err(Failure::input(format!("{shown}: line {line}: {e}")));
             }
         }
-        let line = record.position().map_or(rows + 2, |p| p.line());
         parse_row(&record, columns).map_err(|(col, msg)| {
+            // Only on error: find the line of the record's first byte.
+            let line = record
+                .position()
+                .map_or(rows + 2, |p| line_of(path, p.byte()));
             Failure::input(format!("{shown}: line {line}, column {col}: {msg}"))
         })?;
         rows += 1;
@@ -108,7 +193,7 @@ fn parse_row(record: &csv::StringRecord, columns: &[&str]) -> Result<[f64; 3], (
     }
     let mut v = [0.0; 3];
     for (i, (field, name)) in record.iter().zip(columns).enumerate() {
-        match field.parse::<f64>() {
+        match field.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => v[i] = x,
             _ => {
                 return Err((
@@ -128,6 +213,8 @@ fn format_row(robot: &Robot, outcome: &Outcome, out: &mut String) {
         Outcome::Solved(s) => {
             out.push_str("ok");
             for v in robot.q_to_file_units(&s.q) {
+                // No "-0".
+                let v = if v == 0.0 { 0.0 } else { v };
                 let _ = write!(out, ",{v}");
             }
         }
@@ -152,12 +239,21 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
             parse_q(&robot, text).map_err(|f| Failure::input(f.message.replace("--q", "--seed-q")))
         })
         .transpose()?;
+    if let Some(q) = &seed {
+        if let Err(v) = robot.check_limits(q, 0.0) {
+            eprintln!(
+                "warning: --seed-q value {} is outside its joint's limits; it is clamped",
+                v.index + 1
+            );
+        }
+    }
     let columns: &[&str] = if args.position_only {
         &["x", "y"]
     } else {
         &["x", "y", "phi_deg"]
     };
-    let total = validate(&args.targets, columns)?;
+    let replayable = Replayable::new(&args.targets)?;
+    let total = validate(&replayable.path, &args.targets, columns)?;
     let solver = Solver::new(&robot);
 
     // Open the destination only now that the input is known to be valid.
@@ -204,7 +300,7 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
             }
         }
     };
-    let mut rdr = reader(&args.targets)?;
+    let mut rdr = reader(&replayable.path)?;
     let mut record = csv::StringRecord::new();
     let mut chunk: Vec<Target> = Vec::with_capacity(CHUNK);
     let mut previous = seed.clone();

@@ -46,6 +46,9 @@ pub(crate) fn fixed(value: f64, digits: usize) -> String {
 /// Formats a number in its shortest form after rounding to 1e-9 (so that
 /// degrees converted back from radians print as given: `-90`, `0.7`).
 pub(crate) fn short(value: f64) -> String {
+    if !value.is_finite() || value.abs() >= 1e15 {
+        return format!("{value:e}");
+    }
     let rounded = (value * 1e9).round() / 1e9;
     if rounded == 0.0 {
         "0".to_string()

@@ -122,6 +122,11 @@ fn estimate_span(joints: &[Joint], seed: u64) -> (f64, f64) {
         }
         best
     };
+    // Non-finite spans (absurdly long links) leave no extreme to refine:
+    // fall back to the provable bounds, which the caller clamps to.
+    if lo.1.is_empty() || hi.1.is_empty() {
+        return (0.0, f64::INFINITY);
+    }
     (refine(lo.1, false), refine(hi.1, true))
 }
 

@@ -37,6 +37,15 @@ pub enum JointError {
         /// The field this kind uses instead.
         instead: &'static str,
     },
+    /// A top-level key (e.g. `name`) written after a `[[joints]]` header,
+    /// where TOML puts it into that joint's table.
+    #[error(
+        "field `{field}` is a top-level key: move it above the first [[joints]] table (TOML puts keys written after a table header into that table)"
+    )]
+    TopLevelKey {
+        /// The key as written.
+        field: String,
+    },
     /// `type` is neither `revolute` nor `prismatic`.
     #[error("unknown joint type `{found}` (expected \"revolute\" or \"prismatic\")")]
     UnknownType {

@@ -121,17 +121,6 @@ impl Robot {
                 });
             }
         }
-        let name = match table.get("name") {
-            None => return Err(RobotError::MissingKey { key: "name" }),
-            Some(Value::String(s)) => s.clone(),
-            Some(other) => {
-                return Err(RobotError::WrongType {
-                    key: "name",
-                    expected: "a string",
-                    found: type_name(other),
-                });
-            }
-        };
         let length_unit = match table.get("length_unit") {
             None => None,
             Some(Value::String(s)) => Some(s.clone()),
@@ -163,6 +152,19 @@ impl Robot {
                 return Err(RobotError::WrongType {
                     key: "joints",
                     expected: "an array of tables ([[joints]])",
+                    found: type_name(other),
+                });
+            }
+        };
+        // The name last: a `name` misplaced into a joint's table is reported
+        // there, with a hint, rather than as missing.
+        let name = match table.get("name") {
+            None => return Err(RobotError::MissingKey { key: "name" }),
+            Some(Value::String(s)) => s.clone(),
+            Some(other) => {
+                return Err(RobotError::WrongType {
+                    key: "name",
+                    expected: "a string",
                     found: type_name(other),
                 });
             }
@@ -241,7 +243,20 @@ fn required_pair(table: &Table, field: &'static str) -> Result<[f64; 2], JointEr
     match items.as_slice() {
         [a, b] => match (as_number(a), as_number(b)) {
             (Some(a), Some(b)) => Ok([a, b]),
-            _ => Err(wrong()),
+            _ => {
+                let bad = if as_number(a).is_none() { a } else { b };
+                Err(JointError::WrongType {
+                    field,
+                    expected: "an array of two numbers [min, max]",
+                    found: match bad {
+                        Value::String(_) => "a string in the array",
+                        Value::Boolean(_) => "a boolean in the array",
+                        Value::Array(_) => "a nested array",
+                        Value::Table(_) => "a table in the array",
+                        _ => "a non-number in the array",
+                    },
+                })
+            }
         },
         _ => Err(JointError::WrongType {
             field,
@@ -293,6 +308,9 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
                 kind: spec.name,
                 instead,
             });
+        }
+        if matches!(key.as_str(), "name" | "length_unit" | "base" | "joints") {
+            return Err(JointError::TopLevelKey { field: key.clone() });
         }
         return Err(JointError::UnknownField {
             field: key.clone(),

@@ -237,3 +237,53 @@ fn malformed_rows_name_line_and_column() {
     ]);
     assert_input_error(&out, &["--seed-q"]);
 }
+
+#[test]
+fn line_numbers_count_blank_lines_and_crlf() {
+    let file = temp("blank-lines.csv", "x,y,phi_deg\n1,2,3\n\n\n4,b,6\n");
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        file.to_str().unwrap(),
+    ]);
+    assert_input_error(&out, &["line 5", "column 2"]);
+    let file = temp("crlf.csv", "x,y,phi_deg\r\n1,2,3\r\n4,b,6\r\n");
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        file.to_str().unwrap(),
+    ]);
+    assert_input_error(&out, &["line 3", "column 2"]);
+}
+
+#[test]
+fn targets_from_a_pipe() {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_planar"))
+        .args([
+            "ik",
+            "configs/robots/paper-5dof.toml",
+            "--targets",
+            "/dev/stdin",
+        ])
+        .current_dir(root())
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"x,y,phi_deg\n81.2017,88.6496,-30\n500,0,0\n")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 3, "{text}");
+    assert!(rows[1].starts_with("ok,"));
+    assert!(rows[2].starts_with("unreachable,"));
+}

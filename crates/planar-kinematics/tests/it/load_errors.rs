@@ -326,3 +326,31 @@ proptest! {
         let _ = Robot::from_toml_str(&text);
     }
 }
+
+#[test]
+fn top_level_key_after_joints_is_hinted() {
+    let text = "[[joints]]\ntype = \"revolute\"\nlink = 1.0\nlimits_deg = [-10.0, 10.0]\nname = \"late\"\n";
+    let (joint, e) = joint_err(text);
+    assert_eq!(joint, 1);
+    assert!(
+        matches!(&e, JointError::TopLevelKey { field } if field == "name"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("above the first [[joints]]"));
+}
+
+#[test]
+fn pair_with_a_string_says_so() {
+    let (_, e) = joint_err(&GOOD.replace("[-70.0, 70.0]", "[\"a\", 70.0]"));
+    assert!(
+        matches!(
+            e,
+            JointError::WrongType {
+                field: "limits_deg",
+                found: "a string in the array",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
