@@ -239,13 +239,13 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
             parse_q(&robot, text).map_err(|f| Failure::input(f.message.replace("--q", "--seed-q")))
         })
         .transpose()?;
-    if let Some(q) = &seed {
-        if let Err(v) = robot.check_limits(q, 0.0) {
-            eprintln!(
-                "warning: --seed-q value {} is outside its joint's limits; it is clamped",
-                v.index + 1
-            );
-        }
+    if let Some(q) = &seed
+        && let Err(v) = robot.check_limits(q, 0.0)
+    {
+        eprintln!(
+            "warning: --seed-q value {} is outside its joint's limits; it is clamped",
+            v.index + 1
+        );
     }
     let columns: &[&str] = if args.position_only {
         &["x", "y"]

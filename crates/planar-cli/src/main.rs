@@ -12,6 +12,8 @@ mod fk;
 mod ik;
 mod input;
 mod output;
+mod render;
+mod svg;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,8 +34,11 @@ enum Command {
     Fk(fk::Args),
     /// Inverse kinematics of a batch of targets (CSV), streamed.
     Ik(ik::Args),
-    /// Validate a robot file and summarise it.
+    /// Validate a robot file or a scene file and summarise it (for a
+    /// scene: the start's clearance).
     Check(check::Args),
+    /// Draw a robot or a scene (obstacles, safety zones, the arm) as SVG.
+    Render(render::Args),
     /// The paper's worked example, on the embedded paper robot.
     Demo(demo::Args),
 }
@@ -134,12 +139,13 @@ fn main() -> ExitCode {
         }
     };
     let (result, out) = match &cli.command {
-        Command::Fk(args) => (fk::run(args), &args.out),
-        Command::Check(args) => (check::run(args), &args.out),
-        Command::Ik(args) => (ik::run(args), &args.out),
-        Command::Demo(args) => (demo::run(args), &args.out),
+        Command::Fk(args) => (fk::run(args), args.out.out.as_deref()),
+        Command::Check(args) => (check::run(args), args.out.out.as_deref()),
+        Command::Ik(args) => (ik::run(args), args.out.out.as_deref()),
+        Command::Demo(args) => (demo::run(args), args.out.out.as_deref()),
+        Command::Render(args) => (render::run(args), args.output()),
     };
-    match result.and_then(|outcome| output::emit(out.out.as_deref(), outcome)) {
+    match result.and_then(|outcome| output::emit(out, outcome)) {
         Ok(code) => ExitCode::from(code),
         Err(failure) => {
             if !failure.message.is_empty() {

@@ -568,10 +568,10 @@ impl Solver {
             };
             let mut q2 = prefer.to_vec();
             attempts += 1;
-            if self.attempt(target, &other, prefer, &mut q2) {
-                if let Some(s) = self.finish(target, &mut q2, Stage::Projection, attempts) {
-                    return Outcome::Solved(s);
-                }
+            if self.attempt(target, &other, prefer, &mut q2)
+                && let Some(s) = self.finish(target, &mut q2, Stage::Projection, attempts)
+            {
+                return Outcome::Solved(s);
             }
         }
         if seed.is_some() {
@@ -580,10 +580,10 @@ impl Solver {
                 ..first
             };
             attempts += 1;
-            if self.attempt(target, &steer, prefer, &mut q) {
-                if let Some(s) = self.finish(target, &mut q, Stage::Projection, attempts) {
-                    return Outcome::Solved(s);
-                }
+            if self.attempt(target, &steer, prefer, &mut q)
+                && let Some(s) = self.finish(target, &mut q, Stage::Projection, attempts)
+            {
+                return Outcome::Solved(s);
             }
         }
         if self.options.paper_only {
@@ -601,10 +601,8 @@ impl Solver {
         let mut q3 = prefer.to_vec();
         attempts += 1;
         let loose_closed = self.attempt(target, &loose, prefer, &mut q3);
-        if loose_closed {
-            if let Some(s) = self.finish(target, &mut q3, Stage::Projection, attempts) {
-                return Outcome::Solved(s);
-            }
+        if loose_closed && let Some(s) = self.finish(target, &mut q3, Stage::Projection, attempts) {
+            return Outcome::Solved(s);
         }
         if self.free_count(target) == 0 && !closed && !loose_closed {
             // The closed form enumerated every branch, even with slack:
@@ -626,10 +624,10 @@ impl Solver {
             // repair came close, let `finish` balance the errors.
             let (pe, oe) = self.errors(target, &q);
             let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
-            if met || (pe <= 10.0 * pos_tol && oe <= 10.0 * ori_tol) {
-                if let Some(s) = self.finish(target, &mut q, Stage::Repair, attempts) {
-                    return Outcome::Solved(s);
-                }
+            if (met || (pe <= 10.0 * pos_tol && oe <= 10.0 * ori_tol))
+                && let Some(s) = self.finish(target, &mut q, Stage::Repair, attempts)
+            {
+                return Outcome::Solved(s);
             }
         }
         // 3. Search the free choices.
@@ -668,19 +666,18 @@ impl Solver {
             };
             attempts += 1;
             q.copy_from_slice(prefer);
-            if self.attempt(target, &choices, prefer, &mut q) {
-                if let Some(s) = self.finish(target, &mut q, Stage::Search, attempts) {
-                    return Outcome::Solved(s);
-                }
+            if self.attempt(target, &choices, prefer, &mut q)
+                && let Some(s) = self.finish(target, &mut q, Stage::Search, attempts)
+            {
+                return Outcome::Solved(s);
             }
         }
         // 4. Numeric fallback.
         if let Some(mut q) =
             dls::dls_solve(&self.robot, target, Some(prefer), &self.options.fallback)
+            && let Some(s) = self.finish(target, &mut q, Stage::Fallback, attempts)
         {
-            if let Some(s) = self.finish(target, &mut q, Stage::Fallback, attempts) {
-                return Outcome::Solved(s);
-            }
+            return Outcome::Solved(s);
         }
         Outcome::Failed
     }
@@ -735,18 +732,17 @@ impl Solver {
             return Some(Unreachable::Orientation);
         }
         // With no prismatic joint after o, the centre of joint o is fixed.
-        if let Some(p) = &self.pose {
-            if p.o + 1 == self.robot.dof() {
-                if let JointKind::Revolute { link } = self.robot.joints()[p.o].kind() {
-                    let wrist = position - link * DVec2::new(phi.cos(), phi.sin());
-                    let d = (wrist - base.translation).length();
-                    // phi's tolerance moves the wrist too.
-                    let slack = 2.0 * ori_tol * link;
-                    let (lower, upper) = p.reach.bound[0];
-                    if let Some(r) = span_check(d, (lower - slack, upper + slack)) {
-                        return Some(r);
-                    }
-                }
+        if let Some(p) = &self.pose
+            && p.o + 1 == self.robot.dof()
+            && let JointKind::Revolute { link } = self.robot.joints()[p.o].kind()
+        {
+            let wrist = position - link * DVec2::new(phi.cos(), phi.sin());
+            let d = (wrist - base.translation).length();
+            // phi's tolerance moves the wrist too.
+            let slack = 2.0 * ori_tol * link;
+            let (lower, upper) = p.reach.bound[0];
+            if let Some(r) = span_check(d, (lower - slack, upper + slack)) {
+                return Some(r);
             }
         }
         None

@@ -4,3 +4,4 @@
 
 mod cli;
 mod ik;
+mod scenes;

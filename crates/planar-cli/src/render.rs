@@ -1,0 +1,478 @@
+//! `planar render (ROBOT | SCENE) [--q Q1,...,Qn] --svg FILE`: draws the
+//! obstacles, their safety zones and the arm as an SVG picture.
+//!
+//! The arm is drawn at `--q`, or at the scene's start, or (for a robot file)
+//! at the midpoints of its joint limits. Links within a safety zone at that
+//! configuration are drawn in red. The picture is in world units with the
+//! y axis up; its frame holds the robot's maximum-reach circle, the
+//! obstacles with their zones and the goal, with a legend beside it.
+//! `--svg -` writes the SVG to standard output.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use planar_collision::{CollisionChecker, Goal, SafetyZone, Scene, Violation};
+use planar_geometry::{DVec2, Polygon};
+use planar_kinematics::Robot;
+
+use crate::check::{FileKind, file_kind, load_scene, q_text};
+use crate::input::{load_robot, parse_q};
+use crate::output::short;
+use crate::svg::{Bounds, escape, n, polygon_points, pt, zone_path};
+use crate::{Failure, Outcome};
+
+/// Arguments of `planar render`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// Robot file or scene file (TOML).
+    file: PathBuf,
+    /// Joint vector to draw, base to tip: degrees for revolute joints,
+    /// lengths for prismatic ones, comma-separated (default: the scene's
+    /// start, or the robot's limit midpoints).
+    #[arg(long, value_name = "Q1,...,Qn", allow_hyphen_values = true)]
+    q: Option<String>,
+    /// Write the SVG picture to FILE (`-` for standard output).
+    #[arg(long, value_name = "FILE")]
+    svg: PathBuf,
+}
+
+impl Args {
+    /// Where the picture goes: a file, or standard output for `-`.
+    pub(crate) fn output(&self) -> Option<&Path> {
+        (self.svg.as_os_str() != "-").then_some(self.svg.as_path())
+    }
+}
+
+const ARM: &str = "#1f5fbf";
+const HIT: &str = "#d62728";
+const OBSTACLE: &str = "#4d4d4d";
+const ZONE: &str = "#f0a030";
+const GOAL: &str = "#2ca02c";
+const REACH: &str = "#9a9a9a";
+
+pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
+    let (robot, scene) = match file_kind(&args.file) {
+        FileKind::Robot => (load_robot(&args.file)?, None),
+        FileKind::Scene => {
+            let scene = load_scene(&args.file)?;
+            (scene.robot().clone(), Some(scene))
+        }
+    };
+    let (q, q_label) = match (&args.q, &scene) {
+        (Some(text), _) => (parse_q(&robot, text)?, "q"),
+        (None, Some(scene)) => (scene.start().to_vec(), "start q"),
+        (None, None) => (robot.mid_configuration(), "limit midpoints q"),
+    };
+    if let Err(v) = robot.check_limits(&q, 0.0) {
+        let joint = &robot.joints()[v.index];
+        eprintln!(
+            "warning: q{} = {} is outside its limits [{}, {}]",
+            v.index + 1,
+            short(joint.value_to_file_units(v.value)),
+            short(joint.value_to_file_units(v.min)),
+            short(joint.value_to_file_units(v.max))
+        );
+    }
+    let title = args.file.file_name().map_or_else(
+        || args.file.display().to_string(),
+        |f| f.to_string_lossy().into_owned(),
+    );
+    let svg = draw(&robot, scene.as_ref(), &q, q_label, &title);
+    Ok(Outcome::ok(svg))
+}
+
+/// A point inside the polygon to put its label at.
+fn label_point(polygon: &Polygon) -> DVec2 {
+    let vs = polygon.vertices();
+    let mean = vs.iter().copied().sum::<DVec2>() / vs.len() as f64;
+    if polygon.contains_point(mean) {
+        return mean;
+    }
+    // Midpoints of the diagonals from each vertex, until one is inside.
+    for i in 0..vs.len() {
+        for j in (i + 2)..vs.len() {
+            let m = 0.5 * (vs[i] + vs[j]);
+            if polygon.contains_point(m) && polygon.distance_to_point(m) == 0.0 {
+                let edge_gap = polygon
+                    .edges()
+                    .map(|e| e.distance_to_point(m))
+                    .fold(f64::INFINITY, f64::min);
+                if edge_gap > 0.0 {
+                    return m;
+                }
+            }
+        }
+    }
+    vs[0]
+}
+
+fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &str) -> String {
+    let base = robot.base().translation;
+    let reach = robot.max_reach();
+    let centres = robot.joint_centres(q);
+    let obstacles: &[Polygon] = scene.map_or(&[], |s| s.obstacles());
+    let k = scene.map_or(0.0, Scene::safety_distance);
+    let zones: Vec<SafetyZone> = scene.map(Scene::safety_zones).unwrap_or_default();
+    let checker: Option<&CollisionChecker> = scene.map(Scene::checker);
+    let hits = checker.map(|c| c.interference(q)).unwrap_or_default();
+    let goal_q = match scene.map(Scene::goal) {
+        Some(Goal::Q(g)) => Some(robot.joint_centres(g)),
+        _ => None,
+    };
+
+    // The frame: reach circle, arm, obstacles and zones, goal.
+    let mut b = Bounds::new();
+    b.add_circle(base, reach);
+    centres.iter().for_each(|&c| b.add(c));
+    for z in &zones {
+        let (lo, hi) = z.bounds();
+        b.add(lo);
+        b.add(hi);
+    }
+    obstacles
+        .iter()
+        .flat_map(|p| p.vertices())
+        .for_each(|&v| b.add(v));
+    match scene.map(Scene::goal) {
+        Some(Goal::Pose { position, .. } | Goal::Position(position)) => b.add(*position),
+        Some(Goal::Q(_)) => goal_q.iter().flatten().for_each(|&c| b.add(c)),
+        None => {}
+    }
+    let frame = b.padded(0.06);
+    let size = frame.size();
+    let unit = size.max_element();
+    let font = unit / 45.0;
+    let stroke = unit / 300.0;
+    let legend_width = 30.0 * font;
+    // viewBox in page coordinates (y flipped), the legend to the right.
+    let (vx, vy) = (frame.min.x, -frame.max.y);
+    let (vw, vh) = (size.x + legend_width, size.y);
+    let px_width = 960.0;
+    let px_height = (px_width * vh / vw).round();
+
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{} {} {} {}" width="{}" height="{}" font-family="sans-serif" font-size="{}">"#,
+        n(vx),
+        n(vy),
+        n(vw),
+        n(vh),
+        n(px_width),
+        n(px_height),
+        n(font)
+    );
+    let _ = writeln!(s, "<title>planar: {}</title>", escape(title));
+    let _ = writeln!(
+        s,
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="white"/>"#,
+        n(vx),
+        n(vy),
+        n(vw),
+        n(vh)
+    );
+
+    // Axes through the world origin, where it is in the frame.
+    let _ = writeln!(
+        s,
+        r#"<g id="axes" stroke="{REACH}" stroke-width="{}">"#,
+        n(stroke * 0.5)
+    );
+    if frame.min.y <= 0.0 && frame.max.y >= 0.0 {
+        let _ = writeln!(
+            s,
+            r#"<line x1="{}" y1="0" x2="{}" y2="0"/>"#,
+            n(frame.min.x),
+            n(frame.max.x)
+        );
+    }
+    if frame.min.x <= 0.0 && frame.max.x >= 0.0 {
+        let _ = writeln!(
+            s,
+            r#"<line x1="0" y1="{}" x2="0" y2="{}"/>"#,
+            n(-frame.max.y),
+            n(-frame.min.y)
+        );
+    }
+    let _ = writeln!(s, "</g>");
+
+    // The maximum-reach circle.
+    let _ = writeln!(
+        s,
+        r#"<circle id="reach" cx="{}" cy="{}" r="{}" fill="none" stroke="{REACH}" stroke-width="{}" stroke-dasharray="{} {}"/>"#,
+        n(base.x),
+        n(-base.y),
+        n(reach),
+        n(stroke),
+        n(4.0 * stroke),
+        n(3.0 * stroke)
+    );
+
+    // Safety zones, then obstacles on top, each labelled.
+    if k > 0.0 {
+        let _ = writeln!(
+            s,
+            r#"<g id="safety-zones" fill="{ZONE}" fill-opacity="0.35" fill-rule="evenodd" stroke="{ZONE}" stroke-width="{}">"#,
+            n(stroke)
+        );
+        for (i, z) in zones.iter().enumerate() {
+            let _ = writeln!(s, r#"<path id="zone-{}" d="{}"/>"#, i + 1, zone_path(z));
+        }
+        let _ = writeln!(s, "</g>");
+    }
+    let _ = writeln!(
+        s,
+        r#"<g id="obstacles" fill="{OBSTACLE}" stroke="black" stroke-width="{}">"#,
+        n(stroke * 0.5)
+    );
+    for (i, p) in obstacles.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            r#"<polygon id="obstacle-{}" points="{}"/>"#,
+            i + 1,
+            polygon_points(p)
+        );
+    }
+    let _ = writeln!(s, "</g>");
+    let _ = writeln!(
+        s,
+        r#"<g id="obstacle-labels" fill="white" font-size="{}" text-anchor="middle" dominant-baseline="central">"#,
+        n(font * 0.8)
+    );
+    for (i, p) in obstacles.iter().enumerate() {
+        let at = label_point(p);
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}">{}</text>"#,
+            n(at.x),
+            n(-at.y),
+            i + 1
+        );
+    }
+    let _ = writeln!(s, "</g>");
+
+    // The goal.
+    let mark = font * 0.6;
+    match scene.map(Scene::goal) {
+        Some(Goal::Pose { position, phi }) => {
+            let tip = *position + 3.0 * mark * DVec2::from_angle(*phi);
+            let _ = writeln!(
+                s,
+                r#"<g id="goal" stroke="{GOAL}" stroke-width="{}" fill="none"><circle cx="{}" cy="{}" r="{}"/><line x1="{}" y1="{}" x2="{}" y2="{}"/></g>"#,
+                n(stroke * 1.5),
+                n(position.x),
+                n(-position.y),
+                n(mark),
+                n(position.x),
+                n(-position.y),
+                n(tip.x),
+                n(-tip.y)
+            );
+        }
+        Some(Goal::Position(position)) => {
+            let (a, c) = (
+                *position + DVec2::new(-mark, -mark),
+                *position + DVec2::new(mark, mark),
+            );
+            let (d, e) = (
+                *position + DVec2::new(-mark, mark),
+                *position + DVec2::new(mark, -mark),
+            );
+            let _ = writeln!(
+                s,
+                r#"<g id="goal" stroke="{GOAL}" stroke-width="{}"><line x1="{}" y1="{}" x2="{}" y2="{}"/><line x1="{}" y1="{}" x2="{}" y2="{}"/></g>"#,
+                n(stroke * 1.5),
+                n(a.x),
+                n(-a.y),
+                n(c.x),
+                n(-c.y),
+                n(d.x),
+                n(-d.y),
+                n(e.x),
+                n(-e.y)
+            );
+        }
+        Some(Goal::Q(_)) => {
+            let points: Vec<String> = goal_q.iter().flatten().map(|&c| pt(c)).collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline id="goal" points="{}" fill="none" stroke="{GOAL}" stroke-width="{}" stroke-dasharray="{} {}" stroke-linejoin="round"/>"#,
+                points.join(" "),
+                n(stroke * 2.0),
+                n(4.0 * stroke),
+                n(2.0 * stroke)
+            );
+        }
+        None => {}
+    }
+
+    // The arm: links (red where they violate the zone), joints, base, end.
+    let _ = writeln!(
+        s,
+        r#"<g id="arm" stroke-width="{}" stroke-linecap="round">"#,
+        n(stroke * 3.0)
+    );
+    for (i, w) in centres.windows(2).enumerate() {
+        let colour = if hits.iter().any(|h| h.link == i) {
+            HIT
+        } else {
+            ARM
+        };
+        let _ = writeln!(
+            s,
+            r#"<line id="link-{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{colour}"/>"#,
+            i + 1,
+            n(w[0].x),
+            n(-w[0].y),
+            n(w[1].x),
+            n(-w[1].y)
+        );
+    }
+    let joint_r = stroke * 2.5;
+    for c in &centres[1..centres.len() - 1] {
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{}" cy="{}" r="{}" fill="white" stroke="{ARM}" stroke-width="{}"/>"#,
+            n(c.x),
+            n(-c.y),
+            n(joint_r),
+            n(stroke)
+        );
+    }
+    let half = joint_r * 1.6;
+    let _ = writeln!(
+        s,
+        r#"<rect id="base" x="{}" y="{}" width="{}" height="{}" fill="{ARM}"/>"#,
+        n(base.x - half),
+        n(-base.y - half),
+        n(2.0 * half),
+        n(2.0 * half)
+    );
+    if let Some(end) = centres.last() {
+        let _ = writeln!(
+            s,
+            r#"<circle id="end" cx="{}" cy="{}" r="{}" fill="{ARM}"/>"#,
+            n(end.x),
+            n(-end.y),
+            n(joint_r)
+        );
+    }
+    let _ = writeln!(s, "</g>");
+
+    // The legend, right of the frame.
+    let unit_text = robot
+        .length_unit()
+        .map(|u| format!(" {u}"))
+        .unwrap_or_default();
+    let lx = frame.max.x + font;
+    let mut ly = -frame.max.y + 1.5 * font;
+    let line = 1.5 * font;
+    let mut lines: Vec<(Option<(&str, &str)>, String)> = vec![
+        (None, title.to_string()),
+        (
+            None,
+            format!("robot {} ({} joints)", robot.name(), robot.dof()),
+        ),
+        (Some(("line", ARM)), format!("arm at {q_label} =")),
+        (None, format!("  {}", q_text(robot, q))),
+    ];
+    if scene.is_some() {
+        lines.push((
+            Some(("rect", OBSTACLE)),
+            format!("obstacles ({})", obstacles.len()),
+        ));
+        if k > 0.0 {
+            lines.push((
+                Some(("rect", ZONE)),
+                format!("safety zone, k = {}{unit_text}", short(k)),
+            ));
+        }
+        if let Some(c) = checker.map(|c| c.clearance(q)) {
+            match (c.first_violation, c.nearest) {
+                (Some(Violation::Obstacle(p)), _) => lines.push((
+                    Some(("line", HIT)),
+                    format!(
+                        "link {} in the zone of obstacle {}",
+                        p.link + 1,
+                        p.obstacle + 1
+                    ),
+                )),
+                (Some(v), _) => lines.push((Some(("line", HIT)), format!("{v}"))),
+                (None, Some(p)) => lines.push((
+                    None,
+                    format!(
+                        "clearance {}{unit_text} (link {}, obstacle {})",
+                        short(c.margin()),
+                        p.link + 1,
+                        p.obstacle + 1
+                    ),
+                )),
+                (None, None) => {}
+            }
+        }
+        let goal = match scene.map(Scene::goal) {
+            Some(Goal::Pose { position, phi }) => format!(
+                "goal pose ({}, {}, {} deg)",
+                short(position.x),
+                short(position.y),
+                short(phi.to_degrees())
+            ),
+            Some(Goal::Position(p)) => format!("goal position ({}, {})", short(p.x), short(p.y)),
+            Some(Goal::Q(_)) => "goal q (dashed)".to_string(),
+            None => String::new(),
+        };
+        lines.push((Some(("line", GOAL)), goal));
+    }
+    lines.push((
+        Some(("dash", REACH)),
+        format!("maximum reach {}{unit_text}", short(reach)),
+    ));
+    let _ = writeln!(s, r#"<g id="legend" fill="black">"#);
+    for (swatch, text) in lines {
+        let tx = lx + 1.6 * font;
+        if let Some((kind, colour)) = swatch {
+            let (x0, x1, y) = (lx, lx + 1.2 * font, ly - 0.35 * font);
+            let _ = match kind {
+                "rect" => writeln!(
+                    s,
+                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{colour}" fill-opacity="0.7"/>"#,
+                    n(x0),
+                    n(ly - 0.8 * font),
+                    n(1.2 * font),
+                    n(0.9 * font)
+                ),
+                "dash" => writeln!(
+                    s,
+                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{colour}" stroke-width="{}" stroke-dasharray="{} {}"/>"#,
+                    n(x0),
+                    n(y),
+                    n(x1),
+                    n(y),
+                    n(stroke),
+                    n(2.0 * stroke),
+                    n(1.5 * stroke)
+                ),
+                _ => writeln!(
+                    s,
+                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{colour}" stroke-width="{}"/>"#,
+                    n(x0),
+                    n(y),
+                    n(x1),
+                    n(y),
+                    n(stroke * 3.0)
+                ),
+            };
+        }
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}">{}</text>"#,
+            n(tx),
+            n(ly),
+            escape(&text)
+        );
+        ly += line;
+    }
+    let _ = writeln!(s, "</g>");
+    let _ = writeln!(s, "</svg>");
+    s
+}

@@ -1,0 +1,362 @@
+//! `planar check SCENE` and `planar render`: scene summaries, one-line
+//! errors naming the file and field (exit 2), and deterministic SVG.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn planar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planar"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+/// Exit 2, exactly one line on stderr that contains every `needle`, nothing
+/// on stdout.
+fn assert_input_error(out: &Output, needles: &[&str]) {
+    assert_eq!(out.status.code(), Some(2), "stderr: {}", stderr(out));
+    let err = stderr(out);
+    assert_eq!(err.lines().count(), 1, "one line on stderr: {err:?}");
+    for needle in needles {
+        assert!(err.contains(needle), "{err:?} should name {needle:?}");
+    }
+    assert!(
+        out.stdout.is_empty(),
+        "no partial result: {:?}",
+        stdout(out)
+    );
+}
+
+const SCENE: &str = r#"
+robot = "ROBOT"
+safety_distance = 2.0
+
+[[obstacles]]
+polygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]
+
+[start]
+q = [0.0, 0.0, 0.0, 0.0, 0.0]
+
+[goal]
+pose = [81.2017, 88.6496, -30.0]
+"#;
+
+/// A temporary scene file (robot path made absolute) with `from` replaced
+/// by `to`.
+fn temp_scene(name: &str, from: &str, to: &str) -> String {
+    assert!(SCENE.contains(from), "{from}");
+    let robot = root().join("configs/robots/paper-5dof.toml");
+    let text = SCENE
+        .replace(from, to)
+        .replace("ROBOT", &robot.display().to_string());
+    let dir = std::env::temp_dir().join(format!("planar-cli-scenes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn check_every_config_scene() {
+    for entry in std::fs::read_dir(root().join("configs/scenes")).unwrap() {
+        let path = entry.unwrap().path();
+        let out = planar(&["check", path.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}: {}",
+            path.display(),
+            stderr(&out)
+        );
+        let text = stdout(&out);
+        assert!(text.starts_with("ok: scene"), "{text}");
+        assert!(text.contains("start clearance:"), "{text}");
+    }
+}
+
+#[test]
+fn check_paper_scene_reports_the_clearance() {
+    let out = planar(&["check", "configs/scenes/paper.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("robot `paper-5dof`"), "{text}");
+    assert!(
+        text.contains(
+            "start clearance: 18 cm (link 2 is 20 cm from obstacle 1; safety distance 2 cm)"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("goal: pose x = 81.2017, y = 88.6496, phi = -30 deg"),
+        "{text}"
+    );
+}
+
+#[test]
+fn check_goal_in_zone_notes_it() {
+    let out = planar(&["check", "configs/scenes/goal-in-zone.toml"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(stdout(&out).contains("note: the goal point is inside the safety zone of obstacle 1"));
+}
+
+/// One bad scene: exit 2, one line naming the file and every needle.
+fn bad(name: &str, from: &str, to: &str, needles: &[&str]) {
+    let path = temp_scene(name, from, to);
+    let out = planar(&["check", &path]);
+    let mut all = vec![format!("{name}.toml")];
+    all.extend(needles.iter().map(|s| s.to_string()));
+    let all: Vec<&str> = all.iter().map(String::as_str).collect();
+    assert_input_error(&out, &all);
+    // render rejects it the same way, and writes nothing.
+    let svg =
+        std::env::temp_dir().join(format!("planar-cli-bad-{name}-{}.svg", std::process::id()));
+    let out = planar(&["render", &path, "--svg", svg.to_str().unwrap()]);
+    assert_input_error(&out, &all);
+    assert!(!svg.exists());
+}
+
+#[test]
+fn bad_unknown_key() {
+    bad(
+        "unknown-key",
+        "safety_distance = 2.0",
+        "safety_distance = 2.0\nsafety = 1",
+        &["`safety`"],
+    );
+}
+
+#[test]
+fn bad_negative_safety_distance() {
+    bad(
+        "negative-k",
+        "safety_distance = 2.0",
+        "safety_distance = -2",
+        &["`safety_distance`", "negative"],
+    );
+}
+
+#[test]
+fn bad_nan_safety_distance() {
+    bad(
+        "nan-k",
+        "safety_distance = 2.0",
+        "safety_distance = nan",
+        &["`safety_distance`", "finite"],
+    );
+}
+
+#[test]
+fn bad_too_few_vertices() {
+    bad(
+        "two-vertices",
+        "[[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]",
+        "[[60.0, 20.0], [80.0, 20.0]]",
+        &["obstacle 1", "`polygon`", "at least 3"],
+    );
+}
+
+#[test]
+fn bad_repeated_vertex() {
+    bad(
+        "repeated",
+        "[[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]",
+        "[[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 20.0]]",
+        &["obstacle 1", "vertex 4 repeats vertex 1"],
+    );
+}
+
+#[test]
+fn bad_non_finite_vertex() {
+    bad(
+        "inf-vertex",
+        "[[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]",
+        "[[60.0, 20.0], [80.0, inf], [80.0, 40.0], [60.0, 40.0]]",
+        &["obstacle 1", "vertex 2", "non-finite"],
+    );
+}
+
+#[test]
+fn bad_self_intersecting() {
+    bad(
+        "bowtie",
+        "[[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]",
+        "[[60.0, 20.0], [80.0, 40.0], [80.0, 20.0], [60.0, 40.0]]",
+        &["obstacle 1", "self-intersecting", "edge 1", "edge 3"],
+    );
+}
+
+#[test]
+fn bad_goal_two_forms() {
+    bad(
+        "two-goals",
+        "pose = [81.2017, 88.6496, -30.0]",
+        "pose = [81.2017, 88.6496, -30.0]\nposition = [1, 2]",
+        &["[goal]", "`pose` and `position`"],
+    );
+}
+
+#[test]
+fn bad_goal_no_form() {
+    bad(
+        "no-goal-form",
+        "pose = [81.2017, 88.6496, -30.0]",
+        "",
+        &["[goal]", "none"],
+    );
+}
+
+#[test]
+fn bad_start_wrong_length() {
+    bad(
+        "short-start",
+        "q = [0.0, 0.0, 0.0, 0.0, 0.0]",
+        "q = [0.0, 0.0]",
+        &["`start.q`", "2 values", "expected 5"],
+    );
+}
+
+#[test]
+fn bad_start_outside_limits() {
+    bad(
+        "start-limits",
+        "q = [0.0, 0.0, 0.0, 0.0, 0.0]",
+        "q = [0.0, 95.0, 0.0, 0.0, 0.0]",
+        &["`start.q`", "q2 = 95", "joint 2"],
+    );
+}
+
+#[test]
+fn bad_start_in_collision() {
+    bad(
+        "start-collision",
+        "q = [0.0, 0.0, 0.0, 0.0, 0.0]",
+        "q = [25.0, 0.0, 0.0, 0.0, 0.0]",
+        &["`start.q`", "link 2", "obstacle 1", "clearance -2"],
+    );
+}
+
+#[test]
+fn bad_base_in_zone() {
+    bad(
+        "base-in-zone",
+        "[[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]",
+        "[[-3.0, 1.0], [3.0, 1.0], [3.0, 5.0], [-3.0, 5.0]]",
+        &["base", "obstacle 1", "safety zone"],
+    );
+}
+
+#[test]
+fn bad_robot_path() {
+    bad(
+        "no-robot",
+        "robot = \"ROBOT\"",
+        "robot = \"nowhere/robot.toml\"",
+        &["`robot`", "nowhere/robot.toml"],
+    );
+}
+
+#[test]
+fn render_scene_is_deterministic_svg() {
+    let dir = std::env::temp_dir().join(format!("planar-cli-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let a = dir.join("a.svg");
+    let out = planar(&[
+        "render",
+        "configs/scenes/u-trap.toml",
+        "--svg",
+        a.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(out.stdout.is_empty());
+    let svg = std::fs::read_to_string(&a).unwrap();
+    assert!(
+        svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""),
+        "{svg}"
+    );
+    assert!(svg.trim_end().ends_with("</svg>"));
+    for id in [
+        "id=\"safety-zones\"",
+        "id=\"zone-1\"",
+        "id=\"obstacle-1\"",
+        "id=\"arm\"",
+        "id=\"goal\"",
+        "id=\"legend\"",
+        "id=\"link-5\"",
+    ] {
+        assert!(svg.contains(id), "{id}");
+    }
+    // The zone keeps its arcs; y is flipped (the U lies above the x axis).
+    assert!(svg.contains(" A2 2 0 0 "), "arcs of radius k = 2");
+    assert!(svg.contains("points=\"70,-30 115,-30"), "y flipped");
+    // The same picture on stdout, byte for byte.
+    let out = planar(&["render", "configs/scenes/u-trap.toml", "--svg", "-"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(stdout(&out), svg);
+}
+
+#[test]
+fn render_robot_at_midpoints_and_at_q() {
+    let out = planar(&["render", "configs/robots/planar-2r.toml", "--svg", "-"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let svg = stdout(&out);
+    assert!(svg.contains("limit midpoints q"), "{svg}");
+    assert!(!svg.contains("safety-zones"));
+    let out = planar(&[
+        "render",
+        "configs/robots/planar-2r.toml",
+        "--q",
+        "0,-30",
+        "--svg",
+        "-",
+    ]);
+    assert!(stdout(&out).contains("[0, -30]"));
+}
+
+#[test]
+fn render_marks_links_in_a_zone() {
+    let out = planar(&[
+        "render",
+        "configs/scenes/paper.toml",
+        "--q",
+        "25,0,0,0,0",
+        "--svg",
+        "-",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let svg = stdout(&out);
+    assert!(
+        svg.contains("id=\"link-2\" x1=\"45.315\" y1=\"-21.131\""),
+        "{svg}"
+    );
+    assert!(svg.contains("link 2 in the zone of obstacle 1"));
+}
+
+#[test]
+fn render_bad_q_is_input_error() {
+    let svg = std::env::temp_dir().join(format!("planar-cli-badq-{}.svg", std::process::id()));
+    let out = planar(&[
+        "render",
+        "configs/scenes/paper.toml",
+        "--q",
+        "1,2",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_input_error(&out, &["--q", "5 joints"]);
+    assert!(!svg.exists());
+    let out = planar(&["render", "configs/scenes/paper.toml"]);
+    assert_eq!(out.status.code(), Some(2), "--svg is required");
+}

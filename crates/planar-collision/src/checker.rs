@@ -1,0 +1,628 @@
+//! Arm interference: which links of a configuration come within the safety
+//! distance of which obstacle, judged link by link from the base.
+//!
+//! The arm is the chain of segments base -> joint 2 centre -> ... -> end
+//! point (the paper's "topological structure line"); link j (index `j - 1`
+//! here) joins joint j's centre to joint j + 1's. A configuration is **free**
+//! when every link keeps a distance of at least k (`safety_distance`) from
+//! every obstacle polygon, where a link lying wholly inside a polygon has
+//! distance 0; touching the expanded zone's boundary (distance exactly k) is
+//! free. With k = 0 a link may touch an obstacle's boundary, or run along
+//! it, but not enter its interior. A zero-length link is a point and is
+//! judged as one.
+//!
+//! # Broad phase
+//!
+//! Each obstacle edge is a leaf of a bounding-volume tree (parry's [`Bvh`]).
+//! A link only meets the edges whose boxes overlap its own box widened by k;
+//! [`BroadPhase::BruteForce`] instead tests every edge of every obstacle
+//! (the reference, and the benchmark's baseline). Both give identical
+//! answers: the tree only skips edges that cannot matter.
+//!
+//! # Containment without point-in-polygon tests
+//!
+//! A link wholly inside a polygon touches no edge, so edges alone cannot
+//! see it. But the arm is connected and starts at the base: when the base is
+//! outside every obstacle and the links before link j meet no obstacle
+//! boundary, joint j's centre is outside every obstacle too, and link j can
+//! only be inside one by crossing its boundary. Links are judged in order
+//! from the base (the paper's "judge the links near the base first"), so
+//! point-in-polygon tests are only needed after a link has touched a
+//! boundary, which on the free configurations a planner explores is never.
+
+use planar_geometry::parry::bounding_volume::{Aabb, BoundingVolume};
+use planar_geometry::parry::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
+use planar_geometry::{DVec2, Polygon, Segment};
+use planar_kinematics::{Joint, Robot};
+
+use crate::distance::{aabb_gap2, penetrates, polygon_distance, segment_distance};
+use crate::error::SceneError;
+
+/// How a [`CollisionChecker`] finds the obstacle edges near a link.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BroadPhase {
+    /// A bounding-volume tree over every obstacle edge (the default).
+    #[default]
+    Bvh,
+    /// Every edge of every obstacle, for every link: the reference.
+    BruteForce,
+}
+
+/// A link and an obstacle at a distance: the nearest pair, or a pair in
+/// violation of the safety distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Proximity {
+    /// 0-based link index, base to tip (link `link` joins joint centre
+    /// `link` to joint centre `link + 1`; messages number it from 1).
+    pub link: usize,
+    /// 0-based obstacle index, in the order given.
+    pub obstacle: usize,
+    /// Distance from the link to the obstacle (length units); 0 when the
+    /// link touches, crosses or lies inside it.
+    pub distance: f64,
+}
+
+/// Why a configuration is not free.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Violation {
+    /// A link comes closer than the safety distance to an obstacle (with
+    /// k = 0: enters its interior).
+    Obstacle(Proximity),
+    /// The joint vector has a NaN or infinite value, so link `link` (0-based)
+    /// has no position.
+    NonFinite {
+        /// 0-based index of the first link without a finite position.
+        link: usize,
+    },
+}
+
+impl std::fmt::Display for Violation {
+    /// Numbers links and obstacles from 1, as messages do.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Violation::Obstacle(p) => write!(
+                f,
+                "link {} is within the safety zone of obstacle {} (distance {})",
+                p.link + 1,
+                p.obstacle + 1,
+                crate::error::num(p.distance)
+            ),
+            Violation::NonFinite { link } => {
+                write!(f, "link {} has no finite position", link + 1)
+            }
+        }
+    }
+}
+
+/// How close a configuration comes to the obstacles; see
+/// [`CollisionChecker::clearance`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// The nearest link and obstacle (ties go to the link nearer the base,
+    /// then the lower obstacle index); `None` without obstacles or for a
+    /// non-finite configuration.
+    pub nearest: Option<Proximity>,
+    /// The safety distance k it is measured against.
+    pub safety_distance: f64,
+    /// The first violation from the base, if the configuration is not free.
+    pub first_violation: Option<Violation>,
+}
+
+impl Clearance {
+    /// The smallest link-to-obstacle distance: infinite without obstacles,
+    /// NaN for a non-finite configuration.
+    #[must_use]
+    pub fn distance(&self) -> f64 {
+        match (self.nearest, self.first_violation) {
+            (Some(p), _) => p.distance,
+            (None, Some(Violation::NonFinite { .. })) => f64::NAN,
+            (None, _) => f64::INFINITY,
+        }
+    }
+
+    /// The clearance proper, `distance() - k`: negative inside a safety zone.
+    #[must_use]
+    pub fn margin(&self) -> f64 {
+        self.distance() - self.safety_distance
+    }
+
+    /// Whether the configuration is free.
+    #[must_use]
+    pub fn is_free(&self) -> bool {
+        self.first_violation.is_none()
+    }
+}
+
+/// Offers `(obstacle, d)` as the nearest so far: kept when within `limit`
+/// and nearer than the best (ties to the lower obstacle index); the limit
+/// then shrinks to `d`.
+#[inline]
+fn offer(best: &mut Option<(usize, f64)>, limit: &mut f64, obstacle: usize, d: f64) {
+    if d <= *limit {
+        let better = match *best {
+            None => true,
+            Some((o, bd)) => d < bd || (d == bd && obstacle < o),
+        };
+        if better {
+            *best = Some((obstacle, d));
+            *limit = d;
+        }
+    }
+}
+
+/// `radius` widened by a relative 1e-9: box tests against it keep every
+/// edge whose computed distance could be within `radius`, whatever the
+/// rounding (so the tree and brute force agree to the last bit).
+#[inline]
+fn slack(radius: f64) -> f64 {
+    radius * (1.0 + 1e-9) + f64::MIN_POSITIVE
+}
+
+/// One obstacle edge, as stored for the broad phase.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Edge {
+    pub(crate) a: DVec2,
+    pub(crate) b: DVec2,
+    pub(crate) obstacle: usize,
+}
+
+/// The arm's segments for `q`, base to tip, computed as
+/// [`Robot::joint_centres`] does, one joint at a time (so an early exit also
+/// skips the rest of the forward kinematics).
+pub(crate) struct Links<'a> {
+    joints: std::slice::Iter<'a, Joint>,
+    q: std::slice::Iter<'a, f64>,
+    angle: f64,
+    p: DVec2,
+}
+
+impl<'a> Links<'a> {
+    pub(crate) fn new(robot: &'a Robot, q: &'a [f64]) -> Links<'a> {
+        assert_eq!(q.len(), robot.dof(), "joint vector length");
+        let base = robot.base();
+        Links {
+            joints: robot.joints().iter(),
+            q: q.iter(),
+            angle: base.angle,
+            p: base.translation,
+        }
+    }
+}
+
+impl Iterator for Links<'_> {
+    type Item = Segment;
+
+    #[inline]
+    fn next(&mut self) -> Option<Segment> {
+        let joint = self.joints.next()?;
+        let qi = *self.q.next()?;
+        self.angle += joint.theta(qi);
+        let (s, c) = self.angle.sin_cos();
+        let a = self.p;
+        self.p += joint.h(qi) * DVec2::new(c, s);
+        Some(Segment::new(a, self.p))
+    }
+}
+
+/// A robot among obstacles with a safety distance: configuration checks,
+/// clearances, interference lists, and (in [`motion`](crate::motion))
+/// certified motion checks.
+///
+/// Build it once per scene (it indexes the obstacle edges); every query is
+/// then pure and allocation-free on free configurations.
+///
+/// # Example
+/// ```
+/// use planar_collision::CollisionChecker;
+/// use planar_geometry::{DVec2, Polygon};
+/// use planar_kinematics::paper_robot;
+///
+/// let block = Polygon::new(vec![
+///     DVec2::new(60.0, 20.0),
+///     DVec2::new(80.0, 20.0),
+///     DVec2::new(80.0, 40.0),
+///     DVec2::new(60.0, 40.0),
+/// ])?;
+/// let checker = CollisionChecker::new(paper_robot(), vec![block], 2.0)?;
+/// // Stretched along the x axis the arm passes 20 below the block.
+/// let c = checker.clearance(&[0.0; 5]);
+/// assert!(c.is_free());
+/// assert_eq!(c.nearest.map(|p| p.distance), Some(20.0));
+/// // Raised by 25 degrees, link 2 runs through it.
+/// let q = [25f64.to_radians(), 0.0, 0.0, 0.0, 0.0];
+/// assert!(!checker.is_free(&q));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct CollisionChecker {
+    robot: Robot,
+    obstacles: Vec<Polygon>,
+    obstacle_boxes: Vec<Aabb>,
+    edges: Vec<Edge>,
+    bvh: Bvh,
+    safety_distance: f64,
+    touch_eps: f64,
+    base_clear: bool,
+    broad_phase: BroadPhase,
+}
+
+impl CollisionChecker {
+    /// A checker for `robot` among `obstacles` (in any winding) with safety
+    /// distance `safety_distance` (k, length units, >= 0).
+    ///
+    /// # Errors
+    /// [`SceneError::NotFinite`] or [`SceneError::NegativeSafetyDistance`]
+    /// naming `safety_distance`.
+    pub fn new(
+        robot: Robot,
+        obstacles: Vec<Polygon>,
+        safety_distance: f64,
+    ) -> Result<CollisionChecker, SceneError> {
+        if !safety_distance.is_finite() {
+            return Err(SceneError::NotFinite {
+                key: "safety_distance",
+                index: None,
+                value: safety_distance,
+            });
+        }
+        if safety_distance < 0.0 {
+            return Err(SceneError::NegativeSafetyDistance {
+                value: safety_distance,
+            });
+        }
+        let edges: Vec<Edge> = obstacles
+            .iter()
+            .enumerate()
+            .flat_map(|(obstacle, p)| {
+                p.edges().map(move |e| Edge {
+                    a: e.a,
+                    b: e.b,
+                    obstacle,
+                })
+            })
+            .collect();
+        let boxes: Vec<Aabb> = edges
+            .iter()
+            .map(|e| Aabb::new(e.a.min(e.b), e.a.max(e.b)))
+            .collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+        let obstacle_boxes: Vec<Aabb> = obstacles.iter().map(Polygon::aabb).collect();
+        let base = robot.base().translation;
+        let base_clear = obstacles.iter().all(|p| !p.contains_point(base));
+        let scale = obstacles
+            .iter()
+            .flat_map(|p| p.vertices().iter())
+            .fold(base.abs().max_element() + robot.max_reach(), |m, v| {
+                m.max(v.abs().max_element())
+            })
+            .max(1.0);
+        Ok(CollisionChecker {
+            robot,
+            obstacles,
+            obstacle_boxes,
+            edges,
+            bvh,
+            safety_distance,
+            touch_eps: 1e-9 * scale,
+            base_clear,
+            broad_phase: BroadPhase::Bvh,
+        })
+    }
+
+    /// The same checker with another broad phase.
+    #[must_use]
+    pub fn with_broad_phase(mut self, broad_phase: BroadPhase) -> CollisionChecker {
+        self.broad_phase = broad_phase;
+        self
+    }
+
+    /// The broad phase in use.
+    pub fn broad_phase(&self) -> BroadPhase {
+        self.broad_phase
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The obstacles, in the order given.
+    pub fn obstacles(&self) -> &[Polygon] {
+        &self.obstacles
+    }
+
+    /// The safety distance k.
+    pub fn safety_distance(&self) -> f64 {
+        self.safety_distance
+    }
+
+    /// The total number of obstacle edges.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// The length below which a distance counts as touching (1e-9 times the
+    /// scene's coordinate scale, at least 1e-9); also the default tolerance
+    /// of [`check_motion`](Self::check_motion).
+    pub fn touch_tolerance(&self) -> f64 {
+        self.touch_eps
+    }
+
+    /// The arm's segments at `q` (internal units), base to tip: n segments
+    /// between the n + 1 points of [`Robot::joint_centres`].
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn links(&self, q: &[f64]) -> Vec<Segment> {
+        Links::new(&self.robot, q).collect()
+    }
+
+    /// The obstacle whose safety zone holds the robot's base, with the
+    /// base's distance to it, if any: `(index, distance)` for the first
+    /// obstacle (by index) at a distance below k, or, with k = 0, having the
+    /// base in its interior. No configuration is free then.
+    pub fn base_violation(&self) -> Option<(usize, f64)> {
+        let base = self.robot.base().translation;
+        let base_point = Segment::new(base, base);
+        self.obstacles.iter().enumerate().find_map(|(i, p)| {
+            let d = p.distance_to_point(base);
+            let inside = if self.safety_distance > 0.0 {
+                d < self.safety_distance
+            } else {
+                penetrates(&base_point, p)
+            };
+            inside.then_some((i, d))
+        })
+    }
+
+    /// Calls `f` with every edge whose box overlaps the link's box widened
+    /// by `radius`, and its distance to the link. With
+    /// [`BroadPhase::BruteForce`], every edge.
+    #[inline]
+    fn for_each_near(&self, s: &Segment, radius: f64, mut f: impl FnMut(&Edge, f64)) {
+        match self.broad_phase {
+            BroadPhase::BruteForce => {
+                for e in &self.edges {
+                    f(e, segment_distance(s.a, s.b, e.a, e.b));
+                }
+            }
+            BroadPhase::Bvh => {
+                // Widened a hair more, so that rounding in the box test can
+                // never drop an edge that the distance test would keep.
+                let query = s.aabb().loosened(slack(radius));
+                self.bvh.traverse(|node| {
+                    let (lo, hi) = (node.mins(), node.maxs());
+                    if lo.x > query.maxs.x
+                        || lo.y > query.maxs.y
+                        || hi.x < query.mins.x
+                        || hi.y < query.mins.y
+                    {
+                        return TraversalAction::Prune;
+                    }
+                    if let Some(leaf) = node.leaf_data() {
+                        let e = &self.edges[leaf as usize];
+                        f(e, segment_distance(s.a, s.b, e.a, e.b));
+                    }
+                    TraversalAction::Continue
+                });
+            }
+        }
+    }
+
+    /// The nearest obstacle to the link within `cap` as `(obstacle,
+    /// distance)`, ties to the lower index; `None` when every obstacle is
+    /// farther than `cap`. `clean` says the link's start is known to lie
+    /// outside every obstacle; otherwise containment is tested too.
+    pub(crate) fn nearest(&self, s: &Segment, cap: f64, clean: bool) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        let mut limit = cap;
+        if !clean {
+            for (i, (p, bx)) in self.obstacles.iter().zip(&self.obstacle_boxes).enumerate() {
+                if bx.contains_local_point(s.a) && p.contains_point(s.a) {
+                    offer(&mut best, &mut limit, i, 0.0);
+                    break;
+                }
+            }
+        }
+        match self.broad_phase {
+            BroadPhase::BruteForce => {
+                for e in &self.edges {
+                    let d = segment_distance(s.a, s.b, e.a, e.b);
+                    offer(&mut best, &mut limit, e.obstacle, d);
+                }
+            }
+            BroadPhase::Bvh => {
+                let sbox = s.aabb();
+                self.bvh.traverse(|node| {
+                    let gap2 = aabb_gap2(&node.aabb(), &sbox);
+                    let reach = slack(limit);
+                    if gap2 > reach * reach {
+                        return TraversalAction::Prune;
+                    }
+                    if let Some(leaf) = node.leaf_data() {
+                        let e = &self.edges[leaf as usize];
+                        let d = segment_distance(s.a, s.b, e.a, e.b);
+                        offer(&mut best, &mut limit, e.obstacle, d);
+                    }
+                    TraversalAction::Continue
+                });
+            }
+        }
+        best
+    }
+
+    /// The obstacles link `s` violates, lowest index first, found among the
+    /// edges near it (and by containment when `clean` is false). Also
+    /// reports whether the link touches any boundary (distance within the
+    /// touching tolerance), which makes the next link's start unknown.
+    fn link_violations(&self, s: &Segment, clean: bool, mut report: impl FnMut(usize)) -> bool {
+        let k = self.safety_distance;
+        let eps = self.touch_eps;
+        let mut touched = false;
+        if k > 0.0 {
+            self.for_each_near(s, k.max(eps), |e, d| {
+                if d < k {
+                    report(e.obstacle);
+                }
+                if d <= eps {
+                    touched = true;
+                }
+            });
+            if !clean {
+                for (i, (p, bx)) in self.obstacles.iter().zip(&self.obstacle_boxes).enumerate() {
+                    if bx.contains_local_point(s.a) && p.contains_point(s.a) {
+                        report(i);
+                        touched = true;
+                    }
+                }
+            }
+        } else {
+            let mut candidates: Vec<usize> = Vec::new();
+            self.for_each_near(s, eps, |e, d| {
+                if d <= eps {
+                    candidates.push(e.obstacle);
+                }
+            });
+            if !clean {
+                for (i, bx) in self.obstacle_boxes.iter().enumerate() {
+                    if bx.contains_local_point(s.a) {
+                        candidates.push(i);
+                    }
+                }
+            }
+            touched = !candidates.is_empty();
+            candidates.sort_unstable();
+            candidates.dedup();
+            for i in candidates {
+                if penetrates(s, &self.obstacles[i]) {
+                    report(i);
+                }
+            }
+        }
+        touched
+    }
+
+    /// The first violation from the base: the first link (base to tip) that
+    /// violates the safety distance, against its lowest-index obstacle, with
+    /// their distance. Stops at that link.
+    ///
+    /// # Errors
+    /// The [`Violation`] when `q` is not free.
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn check(&self, q: &[f64]) -> Result<(), Violation> {
+        let mut clean = self.base_clear;
+        for (link, s) in Links::new(&self.robot, q).enumerate() {
+            if !s.is_finite() {
+                return Err(Violation::NonFinite { link });
+            }
+            let mut hit: Option<usize> = None;
+            let touched = self.link_violations(&s, clean, |o| {
+                hit = Some(hit.map_or(o, |h| h.min(o)));
+            });
+            if let Some(obstacle) = hit {
+                return Err(Violation::Obstacle(Proximity {
+                    link,
+                    obstacle,
+                    distance: polygon_distance(&s, &self.obstacles[obstacle]),
+                }));
+            }
+            clean &= !touched;
+        }
+        Ok(())
+    }
+
+    /// Whether `q` is free: every link keeps a distance of at least k from
+    /// every obstacle (with k = 0: enters none).
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn is_free(&self, q: &[f64]) -> bool {
+        self.check(q).is_ok()
+    }
+
+    /// The nearest link-obstacle pair and the first violation of `q`.
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn clearance(&self, q: &[f64]) -> Clearance {
+        let first_violation = self.check(q).err();
+        let mut nearest: Option<Proximity> = None;
+        let mut clean = self.base_clear;
+        for (link, s) in Links::new(&self.robot, q).enumerate() {
+            if !s.is_finite() {
+                nearest = None;
+                break;
+            }
+            if let Some((obstacle, distance)) = self.nearest(&s, f64::INFINITY, clean) {
+                if nearest.is_none_or(|n| distance < n.distance) {
+                    nearest = Some(Proximity {
+                        link,
+                        obstacle,
+                        distance,
+                    });
+                }
+                clean &= distance > self.touch_eps;
+            }
+        }
+        Clearance {
+            nearest,
+            safety_distance: self.safety_distance,
+            first_violation,
+        }
+    }
+
+    /// Every link-obstacle pair in violation at `q`, ordered by link (base
+    /// first) then obstacle, with their distances. Empty when `q` is free.
+    /// Links after a non-finite one are not listed.
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn interference(&self, q: &[f64]) -> Vec<Proximity> {
+        let mut out = Vec::new();
+        for (link, s) in Links::new(&self.robot, q).enumerate() {
+            if !s.is_finite() {
+                break;
+            }
+            let mut hits: Vec<usize> = Vec::new();
+            // Containment is always tested here: earlier links may violate.
+            self.link_violations(&s, false, |o| hits.push(o));
+            hits.sort_unstable();
+            hits.dedup();
+            out.extend(hits.into_iter().map(|obstacle| Proximity {
+                link,
+                obstacle,
+                distance: polygon_distance(&s, &self.obstacles[obstacle]),
+            }));
+        }
+        out
+    }
+
+    /// The distance from every link to every obstacle at `q`, by brute force
+    /// (`[link][obstacle]`), with the geometry crate's own
+    /// [`Polygon::distance_to_segment`]: an independent reference for tests
+    /// and diagnostics.
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn distance_table(&self, q: &[f64]) -> Vec<Vec<f64>> {
+        Links::new(&self.robot, q)
+            .map(|s| {
+                self.obstacles
+                    .iter()
+                    .map(|p| p.distance_to_segment(&s))
+                    .collect()
+            })
+            .collect()
+    }
+
+    pub(crate) fn links_iter<'a>(&'a self, q: &'a [f64]) -> Links<'a> {
+        Links::new(&self.robot, q)
+    }
+
+    pub(crate) fn base_clear(&self) -> bool {
+        self.base_clear
+    }
+}

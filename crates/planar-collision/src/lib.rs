@@ -1,0 +1,68 @@
+//! Obstacles for planar serial manipulators: scenes, safety zones, arm
+//! interference and certified motion checks (Section 4.2 1) of the paper,
+//! made exact).
+//!
+//! * [`Scene`]: a robot file, obstacle polygons, the safety distance k, a
+//!   start and a goal, loaded from the scene file of `interfaces.md` with
+//!   typed errors ([`SceneError`]) that name the key, obstacle, vertex, edge,
+//!   joint or link at fault; [`check_scene`] loads one and measures its
+//!   start.
+//! * [`CollisionChecker`]: whether a configuration is free (every link keeps
+//!   at least k from every obstacle), judged link by link from the base with
+//!   an early exit and a bounding-volume broad phase; the nearest
+//!   link-obstacle pair ([`Clearance`]) and the full interference list.
+//! * [`CollisionChecker::check_motion`]: whether the straight joint-space
+//!   motion between two configurations is free, **proven** by conservative
+//!   advancement, or the parameter where it first comes within tolerance of
+//!   a safety zone ([`motion`]).
+//! * [`SafetyZone`]: the paper's zone 2, obstacle 1 expanded by k, as a
+//!   rounded outline with exact arcs, for drawing and for planners.
+//!
+//! This crate depends on `planar-geometry` and `planar-kinematics` only. It
+//! knows nothing of inverse kinematics or planning. Internal units are
+//! radians and the robot file's length unit; only the scene loader reads
+//! degrees.
+//!
+//! # Example
+//! ```
+//! use planar_collision::{MotionCheck, Scene};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes");
+//! let scene = Scene::from_toml_str(
+//!     r#"
+//!     robot = "../robots/paper-5dof.toml"
+//!     safety_distance = 2.0
+//!     [[obstacles]]
+//!     polygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]
+//!     [start]
+//!     q = [0.0, 0.0, 0.0, 0.0, 0.0]
+//!     [goal]
+//!     q = [60.0, 0.0, 0.0, 0.0, 0.0]
+//!     "#,
+//!     dir.as_ref(),
+//! )?;
+//! let checker = scene.checker();
+//! // The start is 20 below the block: clearance 18 beyond k = 2.
+//! assert_eq!(scene.start_clearance().margin(), 18.0);
+//! // Swinging the straight arm up to 60 degrees sweeps through the block.
+//! let goal = [60f64.to_radians(), 0.0, 0.0, 0.0, 0.0];
+//! match checker.check_motion(scene.start(), &goal) {
+//!     MotionCheck::Blocked { t, .. } => assert!(t > 0.1 && t < 0.5),
+//!     MotionCheck::Free { .. } => unreachable!("the block is in the way"),
+//! }
+//! # Ok::<(), planar_collision::SceneError>(())
+//! ```
+
+mod checker;
+mod distance;
+mod error;
+mod load;
+pub mod motion;
+mod scene;
+pub mod zone;
+
+pub use checker::{BroadPhase, Clearance, CollisionChecker, Proximity, Violation};
+pub use error::{ObstacleError, SceneError, SceneLoadError};
+pub use motion::{Blocking, MotionCheck, MotionOptions};
+pub use scene::{Goal, Scene, check_scene};
+pub use zone::{ArcVertex, Piece, SafetyZone, ZoneLoop};

@@ -1,0 +1,349 @@
+//! Loading scenes from the TOML scene file of `interfaces.md`.
+//!
+//! As for robot files, the text is parsed into a TOML table and walked by
+//! hand, so that every problem names its key, obstacle and vertex. Integers
+//! are accepted wherever a number is expected. Angles in the file are
+//! degrees and are converted here (`start.q`, `goal.q`, `goal.pose`).
+
+use std::path::Path;
+
+use planar_geometry::{DVec2, Polygon, PolygonError};
+use planar_kinematics::{LoadError, Robot};
+use toml::{Table, Value};
+
+use crate::error::{ObstacleError, SceneError};
+use crate::scene::{Goal, Scene};
+
+const SCENE_KEYS: &str = "robot, safety_distance, obstacles, start, goal";
+
+/// The TOML type name of a value, for error messages.
+fn type_name(value: &Value) -> &'static str {
+    match value {
+        Value::String(_) => "a string",
+        Value::Integer(_) => "an integer",
+        Value::Float(_) => "a float",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a datetime",
+        Value::Array(_) => "an array",
+        Value::Table(_) => "a table",
+    }
+}
+
+/// A TOML number (integer or float) as f64.
+fn as_number(value: &Value) -> Option<f64> {
+    match value {
+        Value::Integer(i) => Some(*i as f64),
+        Value::Float(f) => Some(*f),
+        _ => None,
+    }
+}
+
+fn parse_table(text: &str) -> Result<Table, SceneError> {
+    text.parse::<Table>().map_err(|e| {
+        let (line, column) = e
+            .span()
+            .map(|span| line_column(text, span.start))
+            .unwrap_or((1, 1));
+        SceneError::Syntax {
+            line,
+            column,
+            message: e.message().trim().replace('\n', " "),
+        }
+    })
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = text.get(..offset.min(text.len())).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
+        + 1;
+    (line, column)
+}
+
+/// An array of finite numbers under `key`.
+fn numbers(
+    value: &Value,
+    key: &'static str,
+    expected: &'static str,
+) -> Result<Vec<f64>, SceneError> {
+    let Value::Array(items) = value else {
+        return Err(SceneError::WrongType {
+            key,
+            expected,
+            found: type_name(value).to_string(),
+        });
+    };
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, item)| {
+            let v = as_number(item).ok_or_else(|| SceneError::WrongType {
+                key,
+                expected,
+                found: format!("{} as value {}", type_name(item), i + 1),
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(SceneError::NotFinite {
+                    key,
+                    index: Some(i + 1),
+                    value: v,
+                })
+            }
+        })
+        .collect()
+}
+
+/// A table under `key` that may hold only `allowed`.
+fn sub_table<'a>(
+    value: &'a Value,
+    key: &'static str,
+    label: &'static str,
+    allowed: &'static [&'static str],
+    expected: &'static str,
+) -> Result<&'a Table, SceneError> {
+    let Value::Table(table) = value else {
+        return Err(SceneError::WrongType {
+            key,
+            expected: "a table",
+            found: type_name(value).to_string(),
+        });
+    };
+    if let Some(bad) = table.keys().find(|k| !allowed.contains(&k.as_str())) {
+        return Err(SceneError::UnknownKey {
+            key: bad.clone(),
+            table: label,
+            expected,
+        });
+    }
+    Ok(table)
+}
+
+fn joint_vector(robot: &Robot, values: &[f64], key: &'static str) -> Result<Vec<f64>, SceneError> {
+    robot
+        .q_from_file_units(values)
+        .map_err(|e| SceneError::WrongLength {
+            key,
+            expected: e.expected,
+            found: e.found,
+            what: format!("one per joint of robot `{}`", robot.name()),
+        })
+}
+
+pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError> {
+    let table = parse_table(text)?;
+    if let Some(bad) = table
+        .keys()
+        .find(|k| !SCENE_KEYS.split(", ").any(|known| known == k.as_str()))
+    {
+        return Err(SceneError::UnknownKey {
+            key: bad.clone(),
+            table: "the scene",
+            expected: SCENE_KEYS,
+        });
+    }
+
+    // robot
+    let robot_file = match table.get("robot") {
+        None => return Err(SceneError::MissingKey { key: "robot" }),
+        Some(Value::String(s)) => s.clone(),
+        Some(other) => {
+            return Err(SceneError::WrongType {
+                key: "robot",
+                expected: "a string (a path relative to the scene file)",
+                found: type_name(other).to_string(),
+            });
+        }
+    };
+    let robot_path = dir.join(&robot_file);
+    let robot = Robot::load(&robot_path).map_err(|e| match e {
+        LoadError::Invalid { source, .. } => SceneError::RobotInvalid {
+            path: robot_path.clone(),
+            source,
+        },
+        LoadError::Io { source, .. } => SceneError::RobotUnreadable {
+            path: robot_path.clone(),
+            message: source.to_string(),
+        },
+        other => SceneError::RobotUnreadable {
+            path: robot_path.clone(),
+            message: other.to_string(),
+        },
+    })?;
+
+    // safety_distance
+    let safety_distance = match table.get("safety_distance") {
+        None => 0.0,
+        Some(value) => {
+            let k = as_number(value).ok_or_else(|| SceneError::WrongType {
+                key: "safety_distance",
+                expected: "a number",
+                found: type_name(value).to_string(),
+            })?;
+            if !k.is_finite() {
+                return Err(SceneError::NotFinite {
+                    key: "safety_distance",
+                    index: None,
+                    value: k,
+                });
+            }
+            if k < 0.0 {
+                return Err(SceneError::NegativeSafetyDistance { value: k });
+            }
+            k
+        }
+    };
+
+    // obstacles
+    let obstacles = match table.get("obstacles") {
+        None => Vec::new(),
+        Some(Value::Array(items)) => items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| {
+                parse_obstacle(item).map_err(|error| SceneError::Obstacle {
+                    obstacle: i + 1,
+                    error,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        Some(other) => {
+            return Err(SceneError::WrongType {
+                key: "obstacles",
+                expected: "an array of tables ([[obstacles]])",
+                found: type_name(other).to_string(),
+            });
+        }
+    };
+
+    // start
+    let start_table = match table.get("start") {
+        None => return Err(SceneError::MissingKey { key: "start" }),
+        Some(value) => sub_table(value, "start", "[start]", &["q"], "q")?,
+    };
+    let start = match start_table.get("q") {
+        None => return Err(SceneError::MissingKey { key: "start.q" }),
+        Some(value) => {
+            let values = numbers(value, "start.q", "an array of joint values")?;
+            joint_vector(&robot, &values, "start.q")?
+        }
+    };
+
+    // goal
+    let goal_table = match table.get("goal") {
+        None => return Err(SceneError::MissingKey { key: "goal" }),
+        Some(value) => sub_table(
+            value,
+            "goal",
+            "[goal]",
+            &["pose", "position", "q"],
+            "exactly one of pose, position, q",
+        )?,
+    };
+    let found: Vec<&'static str> = ["pose", "position", "q"]
+        .into_iter()
+        .filter(|k| goal_table.contains_key(*k))
+        .collect();
+    let goal = match (found.as_slice(), goal_table) {
+        (["pose"], t) => {
+            let v = numbers(&t["pose"], "goal.pose", "an array [x, y, phi_deg]")?;
+            let [x, y, phi] = v[..] else {
+                return Err(SceneError::WrongLength {
+                    key: "goal.pose",
+                    expected: 3,
+                    found: v.len(),
+                    what: "x, y, phi_deg".to_string(),
+                });
+            };
+            Goal::Pose {
+                position: DVec2::new(x, y),
+                phi: phi.to_radians(),
+            }
+        }
+        (["position"], t) => {
+            let v = numbers(&t["position"], "goal.position", "an array [x, y]")?;
+            let [x, y] = v[..] else {
+                return Err(SceneError::WrongLength {
+                    key: "goal.position",
+                    expected: 2,
+                    found: v.len(),
+                    what: "x, y".to_string(),
+                });
+            };
+            Goal::Position(DVec2::new(x, y))
+        }
+        (["q"], t) => {
+            let values = numbers(&t["q"], "goal.q", "an array of joint values")?;
+            Goal::Q(joint_vector(&robot, &values, "goal.q")?)
+        }
+        _ => return Err(SceneError::GoalForms { found }),
+    };
+
+    Ok(Scene::new(robot, obstacles, safety_distance, start, goal)?.with_robot_path(robot_path))
+}
+
+fn parse_obstacle(item: &Value) -> Result<Polygon, ObstacleError> {
+    let Value::Table(table) = item else {
+        return Err(ObstacleError::NotATable {
+            found: type_name(item),
+        });
+    };
+    if let Some(bad) = table.keys().find(|k| k.as_str() != "polygon") {
+        return Err(ObstacleError::UnknownField { field: bad.clone() });
+    }
+    let Some(value) = table.get("polygon") else {
+        return Err(ObstacleError::MissingPolygon);
+    };
+    let Value::Array(points) = value else {
+        return Err(ObstacleError::NotAnArray {
+            found: type_name(value),
+        });
+    };
+    let vertices = points
+        .iter()
+        .enumerate()
+        .map(|(i, point)| {
+            let bad = |found: String| ObstacleError::BadVertex {
+                vertex: i + 1,
+                found,
+            };
+            let Value::Array(xy) = point else {
+                return Err(bad(type_name(point).to_string()));
+            };
+            match xy.as_slice() {
+                [x, y] => match (as_number(x), as_number(y)) {
+                    (Some(x), Some(y)) => Ok(DVec2::new(x, y)),
+                    _ => Err(bad(format!("{} and {}", type_name(x), type_name(y)))),
+                },
+                other => Err(bad(format!("{} values", other.len()))),
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let count = vertices.len();
+    Polygon::new(vertices).map_err(|e| polygon_error(e, count))
+}
+
+/// The geometry crate's polygon error, renumbered from 1.
+fn polygon_error(e: PolygonError, vertices: usize) -> ObstacleError {
+    match e {
+        PolygonError::TooFewVertices { count } => ObstacleError::TooFewVertices { count },
+        PolygonError::NonFinite { index } => ObstacleError::NonFinite { vertex: index + 1 },
+        PolygonError::RepeatedVertex { index, first } => ObstacleError::RepeatedVertex {
+            vertex: index + 1,
+            first: first + 1,
+        },
+        PolygonError::SelfIntersecting { edge_a, edge_b } => ObstacleError::SelfIntersecting {
+            edge_a: edge_a + 1,
+            edge_b: edge_b + 1,
+            vertices,
+        },
+        PolygonError::ZeroArea => ObstacleError::ZeroArea,
+        // Any kind the geometry crate adds later.
+        other => ObstacleError::Polygon {
+            message: other.to_string(),
+        },
+    }
+}

@@ -1,0 +1,278 @@
+//! Certified motion checks: whether the straight joint-space motion
+//! q(t) = q_a + t (q_b - q_a), t in [0, 1], is free for every t, proven by
+//! conservative advancement rather than sampled.
+//!
+//! # The bound
+//!
+//! Take a point p of link l (the segment from joint centre c_l to c_{l+1},
+//! 0-based). Along the motion, p moves with velocity
+//!
+//! ```text
+//! dp/dt = sum over revolute i <= l of  dtheta_i * perp(p - c_i)
+//!       + sum over prismatic i <= l of (dh_i or s dh_i) * (unit direction of link i)
+//! ```
+//!
+//! (a revolute joint i turns everything beyond its centre c_i; a prismatic
+//! joint i stretches link i, carrying the links beyond it and the points of
+//! link i itself by a fraction of dh_i). Here dtheta_i and dh_i are the
+//! constant components of q_b - q_a. Since |p - c_i| never exceeds the chain
+//! length L_{i,l} = h_i + ... + h_l (with h_m at its largest over the motion
+//! for a prismatic joint m), in **every** configuration,
+//!
+//! ```text
+//! |dp/dt| <= B_l = sum over revolute i <= l of |dtheta_i| L_{i,l}
+//!                + sum over prismatic i <= l of |dh_i|.
+//! ```
+//!
+//! So over a step from t to t + dt no point of link l moves farther than
+//! B_l dt, and the link's distance to any obstacle (the minimum over its
+//! points of their distance, a 1-Lipschitz function of each point) drops by
+//! at most B_l dt. (Using the distance |p - c_i| at the current
+//! configuration instead of L_{i,l} would not be sound: it grows as the arm
+//! unfolds during the step.)
+//!
+//! # Advancement
+//!
+//! At t, with d_l the distance from link l to its nearest obstacle and
+//! m_l = d_l - k its clearance, the motion is free up to
+//! t + min_l (m_l - tol/2) / B_l: every link keeps a distance of at least
+//! k + tol/2 there. The check starts at t = 0 and advances by that step
+//! until t = 1 (**free**), or until some link's clearance at the current t
+//! is at most `tol` (**blocked** at t: the motion comes within `tol` of the
+//! zone there, or is in it). A blocked answer is therefore never a free
+//! motion called colliding by a wide margin, and a free answer is a proof:
+//! every configuration of the motion keeps a distance of at least
+//! k + tol/2 from every obstacle, which also covers the rounding of the
+//! forward kinematics and distances (far below `tol`).
+//!
+//! With k = 0, a configuration at distance 0 (touching) cannot be advanced
+//! from and is reported as blocked: the check is conservative there. The
+//! interior-entry rule needs no separate proof: on a step every distance
+//! stays positive, and entering an interior means first touching the
+//! boundary.
+//!
+//! # Joint limits
+//!
+//! Linear interpolation stays within the limits box when both ends are in
+//! it; otherwise the first parameter where a joint leaves its range is
+//! computed exactly, and the motion is checked up to there.
+
+use planar_kinematics::JointKind;
+
+use crate::checker::{CollisionChecker, Proximity};
+
+/// Options of [`CollisionChecker::check_motion_with`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionOptions {
+    /// The clearance (length units) below which a configuration stops the
+    /// advancement; `None`, zero, negative or NaN use the checker's
+    /// [`touch_tolerance`](CollisionChecker::touch_tolerance).
+    pub tolerance: Option<f64>,
+    /// The most advancement steps before giving up with
+    /// [`Blocking::StepLimit`].
+    pub max_steps: usize,
+}
+
+impl Default for MotionOptions {
+    fn default() -> Self {
+        MotionOptions {
+            tolerance: None,
+            max_steps: 100_000,
+        }
+    }
+}
+
+/// What stops a motion.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Blocking {
+    /// Joint `joint` (0-based) leaves its limits at `t` (`t = 0`: the first
+    /// configuration is outside them).
+    Limits {
+        /// 0-based joint index.
+        joint: usize,
+    },
+    /// At `t`, the link is within the tolerance of the obstacle's safety
+    /// zone, or inside it (`distance < k`).
+    Obstacle(Proximity),
+    /// A joint value is NaN or infinite; the 0-based index of the first
+    /// such joint (equivalently, of the first link that has no position).
+    NonFinite {
+        /// 0-based joint index.
+        link: usize,
+    },
+    /// The step budget ran out at `t` (a motion that runs very close to an
+    /// obstacle over a long stretch); not proven either way.
+    StepLimit,
+}
+
+/// The answer of a motion check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionCheck {
+    /// Every configuration of the motion is free, proven.
+    Free {
+        /// Advancement steps taken (configurations evaluated).
+        steps: usize,
+    },
+    /// The motion is not proven free. Every configuration q(s) with
+    /// 0 <= s < t is free, proven; at `t` the motion is stopped by `cause`.
+    Blocked {
+        /// The motion parameter in [0, 1] where it stops: a lower bound on
+        /// the first contact with a safety zone, if there is one.
+        t: f64,
+        /// Why.
+        cause: Blocking,
+        /// Advancement steps taken.
+        steps: usize,
+    },
+}
+
+impl MotionCheck {
+    /// Whether the motion was proven free.
+    #[must_use]
+    pub fn is_free(&self) -> bool {
+        matches!(self, MotionCheck::Free { .. })
+    }
+}
+
+impl CollisionChecker {
+    /// Checks the straight joint-space motion from `qa` to `qb` (internal
+    /// units) with the default [`MotionOptions`]; see the
+    /// [module documentation](crate::motion).
+    ///
+    /// # Panics
+    /// If `qa` or `qb` does not have one value per joint.
+    pub fn check_motion(&self, qa: &[f64], qb: &[f64]) -> MotionCheck {
+        self.check_motion_with(qa, qb, &MotionOptions::default())
+    }
+
+    /// The motion bound B_l of every link (length units per unit of the
+    /// motion parameter t) for the straight motion from `qa` to `qb`.
+    ///
+    /// # Panics
+    /// If `qa` or `qb` does not have one value per joint.
+    pub fn motion_bounds(&self, qa: &[f64], qb: &[f64]) -> Vec<f64> {
+        let joints = self.robot().joints();
+        assert_eq!(qa.len(), joints.len(), "joint vector length");
+        assert_eq!(qb.len(), joints.len(), "joint vector length");
+        let h_max: Vec<f64> = joints
+            .iter()
+            .zip(qa.iter().zip(qb))
+            .map(|(j, (&a, &b))| match j.kind() {
+                JointKind::Revolute { link } => link,
+                JointKind::Prismatic { .. } => a.abs().max(b.abs()),
+            })
+            .collect();
+        (0..joints.len())
+            .map(|l| {
+                (0..=l)
+                    .map(|i| {
+                        let dq = (qb[i] - qa[i]).abs();
+                        if joints[i].is_revolute() {
+                            dq * h_max[i..=l].iter().sum::<f64>()
+                        } else {
+                            dq
+                        }
+                    })
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// Checks the straight joint-space motion from `qa` to `qb`.
+    ///
+    /// # Panics
+    /// If `qa` or `qb` does not have one value per joint.
+    pub fn check_motion_with(
+        &self,
+        qa: &[f64],
+        qb: &[f64],
+        options: &MotionOptions,
+    ) -> MotionCheck {
+        let joints = self.robot().joints();
+        let n = joints.len();
+        assert_eq!(qa.len(), n, "joint vector length");
+        assert_eq!(qb.len(), n, "joint vector length");
+        let blocked =
+            |t: f64, cause: Blocking, steps: usize| MotionCheck::Blocked { t, cause, steps };
+
+        // Joint limits: the first parameter where a joint leaves its box.
+        let mut t_end = 1.0;
+        let mut limit_joint = None;
+        for (i, joint) in joints.iter().enumerate() {
+            let (a, b) = (qa[i], qb[i]);
+            if !(a.is_finite() && b.is_finite()) {
+                return blocked(0.0, Blocking::NonFinite { link: i }, 0);
+            }
+            if !joint.within_limits(a, 0.0) {
+                return blocked(0.0, Blocking::Limits { joint: i }, 0);
+            }
+            if !joint.within_limits(b, 0.0) {
+                let bound = if b > joint.max() {
+                    joint.max()
+                } else {
+                    joint.min()
+                };
+                let exit = ((bound - a) / (b - a)).clamp(0.0, 1.0);
+                if exit < t_end {
+                    t_end = exit;
+                    limit_joint = Some(i);
+                }
+            }
+        }
+
+        let bounds = self.motion_bounds(qa, qb);
+        let k = self.safety_distance();
+        let tol = match options.tolerance {
+            Some(t) if t > 0.0 => t,
+            _ => self.touch_tolerance(),
+        };
+        let mut q = qa.to_vec();
+        let mut t = 0.0f64;
+        let mut steps = 0;
+        loop {
+            if steps >= options.max_steps {
+                return blocked(t, Blocking::StepLimit, steps);
+            }
+            steps += 1;
+            if t > 0.0 {
+                for (qi, (&a, &b)) in q.iter_mut().zip(qa.iter().zip(qb)) {
+                    *qi = a + t * (b - a);
+                }
+            }
+            let mut dt = f64::INFINITY;
+            let mut clean = self.base_clear();
+            for (link, s) in self.links_iter(&q).enumerate() {
+                if !s.is_finite() {
+                    return blocked(t, Blocking::NonFinite { link }, steps);
+                }
+                let bound = bounds[link];
+                // Obstacles farther than this cannot shorten the step found
+                // so far (nor, at first, the rest of the motion).
+                let cap = k + tol + bound * (t_end - t).min(dt);
+                if let Some((obstacle, distance)) = self.nearest(&s, cap, clean) {
+                    let margin = distance - k;
+                    // NaN-safe: a NaN margin stops the motion.
+                    if margin.is_nan() || margin <= tol {
+                        let cause = Blocking::Obstacle(Proximity {
+                            link,
+                            obstacle,
+                            distance,
+                        });
+                        return blocked(t, cause, steps);
+                    }
+                    // bound == 0 gives an infinite step: the link stays put.
+                    dt = dt.min((margin - 0.5 * tol) / bound);
+                    clean &= distance > self.touch_tolerance();
+                }
+            }
+            if t + dt >= t_end {
+                return match limit_joint {
+                    Some(joint) => blocked(t_end, Blocking::Limits { joint }, steps),
+                    None => MotionCheck::Free { steps },
+                };
+            }
+            t += dt;
+        }
+    }
+}

@@ -1,0 +1,248 @@
+//! Scenes: a robot, obstacles, a safety distance, a start and a goal, as in
+//! the scene file of `interfaces.md`, validated on construction.
+
+use std::path::{Path, PathBuf};
+
+use planar_geometry::{DVec2, Polygon};
+use planar_kinematics::Robot;
+
+use crate::checker::{Clearance, CollisionChecker, Violation};
+use crate::error::{SceneError, SceneLoadError};
+use crate::zone::SafetyZone;
+
+/// Where the motion should end (internal units: radians, lengths).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Goal {
+    /// The end point at `position` with end orientation `phi` (radians).
+    Pose {
+        /// Target end point.
+        position: DVec2,
+        /// Target end orientation phi = c_n, radians.
+        phi: f64,
+    },
+    /// The end point at this position, any orientation.
+    Position(DVec2),
+    /// This joint vector.
+    Q(Vec<f64>),
+}
+
+/// A validated scene: the robot's start is within its limits and free, the
+/// base outside every safety zone.
+///
+/// The goal is only checked for form (finite numbers, one value per joint
+/// for a joint vector): whether it can be reached, and reached without
+/// collision, is the planner's question (a goal inside a safety zone is a
+/// valid scene without a path).
+#[derive(Debug, Clone)]
+pub struct Scene {
+    robot_path: Option<PathBuf>,
+    checker: CollisionChecker,
+    start: Vec<f64>,
+    goal: Goal,
+}
+
+impl Scene {
+    /// A scene from its parts, in internal units (`start` and a `Goal::Q` in
+    /// radians for revolute joints).
+    ///
+    /// # Errors
+    /// [`SceneError`] for a bad safety distance, a start or goal of the wrong
+    /// length or with non-finite values, the base inside a safety zone, a
+    /// start outside the limits or in collision (in that order).
+    pub fn new(
+        robot: Robot,
+        obstacles: Vec<Polygon>,
+        safety_distance: f64,
+        start: Vec<f64>,
+        goal: Goal,
+    ) -> Result<Scene, SceneError> {
+        let what = || format!("one per joint of robot `{}`", robot.name());
+        if start.len() != robot.dof() {
+            return Err(SceneError::WrongLength {
+                key: "start.q",
+                expected: robot.dof(),
+                found: start.len(),
+                what: what(),
+            });
+        }
+        finite("start.q", &start)?;
+        match &goal {
+            Goal::Q(q) => {
+                if q.len() != robot.dof() {
+                    return Err(SceneError::WrongLength {
+                        key: "goal.q",
+                        expected: robot.dof(),
+                        found: q.len(),
+                        what: what(),
+                    });
+                }
+                finite("goal.q", q)?;
+            }
+            Goal::Pose { position, phi } => {
+                finite("goal.pose", &[position.x, position.y, *phi])?;
+            }
+            Goal::Position(position) => finite("goal.position", &[position.x, position.y])?,
+        }
+        let checker = CollisionChecker::new(robot, obstacles, safety_distance)?;
+        if let Some((obstacle, distance)) = checker.base_violation() {
+            let base = checker.robot().base().translation;
+            return Err(SceneError::BaseInZone {
+                obstacle: obstacle + 1,
+                base: [base.x, base.y],
+                distance,
+                safety_distance,
+            });
+        }
+        if let Err(v) = checker.robot().check_limits(&start, 0.0) {
+            let joint = &checker.robot().joints()[v.index];
+            let [min, max] = joint.file_limits();
+            return Err(SceneError::StartOutsideLimits {
+                joint: v.index + 1,
+                value: joint.value_to_file_units(v.value),
+                min,
+                max,
+                unit: if joint.is_revolute() { " deg" } else { "" },
+            });
+        }
+        match checker.check(&start) {
+            Ok(()) => {}
+            Err(Violation::Obstacle(p)) => {
+                return Err(SceneError::StartInCollision {
+                    link: p.link + 1,
+                    obstacle: p.obstacle + 1,
+                    distance: p.distance,
+                    safety_distance,
+                });
+            }
+            Err(Violation::NonFinite { link }) => {
+                return Err(SceneError::NotFinite {
+                    key: "start.q",
+                    index: Some(link + 1),
+                    value: start[link],
+                });
+            }
+        }
+        Ok(Scene {
+            robot_path: None,
+            checker,
+            start,
+            goal,
+        })
+    }
+
+    /// Reads, parses and validates a scene file; the robot path in it is
+    /// relative to the scene file's folder.
+    ///
+    /// # Errors
+    /// [`SceneLoadError`] naming the file, and inside it the key, obstacle,
+    /// vertex, joint or link at fault.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneLoadError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneLoadError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let dir = path.parent().unwrap_or_else(|| Path::new(""));
+        Scene::from_toml_str(&text, dir).map_err(|source| SceneLoadError::Invalid {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Parses and validates a scene from the text of a scene file, resolving
+    /// its robot path against `dir`.
+    ///
+    /// # Errors
+    /// [`SceneError`] naming the key, obstacle, vertex, joint or link at
+    /// fault.
+    pub fn from_toml_str(text: &str, dir: &Path) -> Result<Scene, SceneError> {
+        crate::load::scene_from_str(text, dir)
+    }
+
+    pub(crate) fn with_robot_path(mut self, path: PathBuf) -> Scene {
+        self.robot_path = Some(path);
+        self
+    }
+
+    /// The robot file the scene was loaded with (resolved against the scene
+    /// file's folder); `None` for a scene built with [`Scene::new`].
+    pub fn robot_path(&self) -> Option<&Path> {
+        self.robot_path.as_deref()
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        self.checker.robot()
+    }
+
+    /// The obstacles, in file order.
+    pub fn obstacles(&self) -> &[Polygon] {
+        self.checker.obstacles()
+    }
+
+    /// The safety distance k.
+    pub fn safety_distance(&self) -> f64 {
+        self.checker.safety_distance()
+    }
+
+    /// The start joint vector (internal units).
+    pub fn start(&self) -> &[f64] {
+        &self.start
+    }
+
+    /// The goal (internal units).
+    pub fn goal(&self) -> &Goal {
+        &self.goal
+    }
+
+    /// The collision checker for this scene (built once, with its broad
+    /// phase).
+    pub fn checker(&self) -> &CollisionChecker {
+        &self.checker
+    }
+
+    /// The start's clearance: the nearest link and obstacle and their
+    /// distance (the start is free, so no violation).
+    pub fn start_clearance(&self) -> Clearance {
+        self.checker.clearance(&self.start)
+    }
+
+    /// Every obstacle's safety zone as a shape, in obstacle order.
+    pub fn safety_zones(&self) -> Vec<SafetyZone> {
+        self.obstacles()
+            .iter()
+            .map(|p| SafetyZone::new(p, self.safety_distance()))
+            .collect()
+    }
+}
+
+fn finite(key: &'static str, values: &[f64]) -> Result<(), SceneError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(SceneError::NotFinite {
+            key,
+            index: Some(i + 1),
+            value: values[i],
+        }),
+    }
+}
+
+/// Loads and validates a scene file and measures its start: the scene and
+/// the start's [`Clearance`] (the nearest link-obstacle pair).
+///
+/// # Errors
+/// [`SceneLoadError`] naming the file and the field at fault.
+///
+/// # Example
+/// ```
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes/paper.toml");
+/// let (scene, clearance) = planar_collision::check_scene(path)?;
+/// assert_eq!(scene.robot().name(), "paper-5dof");
+/// assert!(clearance.is_free() && clearance.margin() > 0.0);
+/// # Ok::<(), planar_collision::SceneLoadError>(())
+/// ```
+pub fn check_scene(path: impl AsRef<Path>) -> Result<(Scene, Clearance), SceneLoadError> {
+    let scene = Scene::load(path)?;
+    let clearance = scene.start_clearance();
+    Ok((scene, clearance))
+}

@@ -1,0 +1,156 @@
+//! Shared builders: robots, polygons and random scenes.
+
+use core::f64::consts::TAU;
+use std::path::{Path, PathBuf};
+
+use planar_collision::CollisionChecker;
+use planar_geometry::{DVec2, Polygon, Segment, Transform2};
+use planar_kinematics::{Joint, Robot};
+use proptest::prelude::*;
+
+pub fn v(x: f64, y: f64) -> DVec2 {
+    DVec2::new(x, y)
+}
+
+pub fn poly(points: &[(f64, f64)]) -> Polygon {
+    Polygon::new(points.iter().map(|&(x, y)| v(x, y)).collect()).unwrap()
+}
+
+pub fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/scenes")
+}
+
+/// A chain of revolute joints with the given links, limits +-180 degrees,
+/// base at the origin pointing along +x.
+pub fn revolute_robot(links: &[f64]) -> Robot {
+    let joints = links
+        .iter()
+        .map(|&l| Joint::revolute(l, [-180.0, 180.0]).unwrap())
+        .collect();
+    Robot::new("chain", Transform2::IDENTITY, joints).unwrap()
+}
+
+/// A random robot: 1 to 6 joints, mostly revolute (links 0 to 4, some of
+/// length zero), some prismatic (h in [0, 4]); base near the origin.
+pub fn robot_strategy() -> impl Strategy<Value = Robot> {
+    (
+        proptest::collection::vec((0u8..10, 0.0f64..4.0), 1..7),
+        (-1.0f64..1.0, -1.0f64..1.0, -180.0f64..180.0),
+    )
+        .prop_map(|(joints, (bx, by, b))| {
+            let joints = joints
+                .into_iter()
+                .map(|(kind, len)| match kind {
+                    0 => Joint::prismatic(len * 90.0 - 180.0, [0.0, 4.0]).unwrap(),
+                    1 => Joint::revolute(0.0, [-180.0, 180.0]).unwrap(),
+                    _ => Joint::revolute(len, [-180.0, 180.0]).unwrap(),
+                })
+                .collect();
+            Robot::new("random", Transform2::new(b.to_radians(), v(bx, by)), joints).unwrap()
+        })
+}
+
+/// A polygon star-shaped about a centre (convex when `convex`), radii
+/// scaled by `size`; either winding.
+pub fn star_polygon(size: f64, spread: f64) -> impl Strategy<Value = Polygon> {
+    (
+        proptest::collection::vec((0.55f64..1.0, 0.3f64..1.0), 3..10),
+        any::<bool>(),
+        any::<bool>(),
+        (-spread..spread, -spread..spread),
+        0.0f64..TAU,
+    )
+        .prop_filter_map(
+            "degenerate polygon",
+            move |(steps, convex, cw, (cx, cy), start)| {
+                let total: f64 = steps.iter().map(|s| s.0).sum();
+                let mut angle = start;
+                let mut points: Vec<DVec2> = steps
+                    .iter()
+                    .map(|&(step, radius)| {
+                        let r = size * if convex { 1.0 } else { radius };
+                        let p = v(cx, cy) + r * v(angle.cos(), angle.sin());
+                        angle += step / total * TAU;
+                        p
+                    })
+                    .collect();
+                if cw {
+                    points.reverse();
+                }
+                Polygon::new(points).ok()
+            },
+        )
+}
+
+/// A random scene: robot, 0 to 6 obstacles around it, k in [0, 1.5] (a
+/// quarter of them exactly 0).
+pub fn scene_strategy() -> impl Strategy<Value = CollisionChecker> {
+    (
+        robot_strategy(),
+        proptest::collection::vec(star_polygon(2.0, 9.0), 0..7),
+        prop_oneof![1 => Just(0.0), 3 => 0.0f64..1.5],
+    )
+        .prop_filter_map("base in an obstacle", |(robot, obstacles, k)| {
+            CollisionChecker::new(robot, obstacles, k).ok()
+        })
+}
+
+/// A joint vector within the robot's limits, from unit-interval fractions.
+pub fn q_from_fractions(robot: &Robot, fractions: &[f64]) -> Vec<f64> {
+    robot
+        .joints()
+        .iter()
+        .zip(fractions.iter().cycle())
+        .map(|(j, &f)| j.min() + f * (j.max() - j.min()))
+        .collect()
+}
+
+/// The arm's segments at `q`, from the kinematics crate's joint centres.
+pub fn segments(robot: &Robot, q: &[f64]) -> Vec<Segment> {
+    robot
+        .joint_centres(q)
+        .windows(2)
+        .map(|w| Segment::new(w[0], w[1]))
+        .collect()
+}
+
+/// Whether `p` is in the polygon's interior by a margin: inside and more
+/// than `eps` from the boundary.
+pub fn deep_inside(polygon: &Polygon, p: DVec2, eps: f64) -> bool {
+    polygon.contains_point(p)
+        && polygon
+            .edges()
+            .map(|e| e.distance_to_point(p))
+            .fold(f64::INFINITY, f64::min)
+            > eps
+}
+
+/// Reference verdict of one configuration by brute force with the geometry
+/// crate's own distances: `Some(true)` free, `Some(false)` not free, `None`
+/// too close to the boundary of the predicate to call (within `eps`).
+pub fn reference_free(checker: &CollisionChecker, q: &[f64], eps: f64) -> Option<bool> {
+    let k = checker.safety_distance();
+    let mut undecided = false;
+    for s in segments(checker.robot(), q) {
+        for p in checker.obstacles() {
+            let d = p.distance_to_segment(&s);
+            if k > 0.0 {
+                if d < k - eps {
+                    return Some(false);
+                }
+                if d < k + eps {
+                    undecided = true;
+                }
+            } else if d <= eps {
+                // Touching or entering: sample the segment for interior points.
+                let inside =
+                    (0..=2000).any(|i| deep_inside(p, s.point_at(i as f64 / 2000.0), 1e-6));
+                if inside {
+                    return Some(false);
+                }
+                undecided = true;
+            }
+        }
+    }
+    if undecided { None } else { Some(true) }
+}
