@@ -3,6 +3,8 @@
 //! compared side by side) and the report that `cargo xtask bench` writes to
 //! `docs/benchmarks.md`.
 
+pub mod collision;
+
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;

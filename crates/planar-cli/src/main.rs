@@ -67,10 +67,12 @@ impl Failure {
         }
     }
 
-    /// A failure of the environment, e.g. an unwritable output (exit 1).
+    /// An output that cannot be written (an unwritable `--out` path, a full
+    /// disk): exit 2 like other bad input, since `interfaces.md` knows only
+    /// 0, 2 and 3.
     pub(crate) fn io(message: impl std::fmt::Display) -> Failure {
         Failure {
-            code: 1,
+            code: 2,
             message: one_line(&message.to_string()),
         }
     }
@@ -123,7 +125,7 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                let _ = e.print();
+                eprintln!("error: a subcommand is required (see `planar --help`)");
                 return ExitCode::from(2);
             }
             // clap's message runs until the first blank line (then usage):

@@ -232,3 +232,18 @@ fn demo_shows_table2_misses_eq5() {
     );
     assert!(text.contains("does not reach its own target"), "{text}");
 }
+
+#[test]
+fn no_subcommand_and_unwritable_output_are_one_line_errors() {
+    let out = planar(&[]);
+    assert_input_error(&out, &["subcommand"]);
+    let out = planar(&[
+        "fk",
+        "configs/robots/paper-5dof.toml",
+        "--q",
+        "0,0,0,0,0",
+        "--out",
+        "/no/such/dir/out.txt",
+    ]);
+    assert_input_error(&out, &["/no/such/dir/out.txt"]);
+}
