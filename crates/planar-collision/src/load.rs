@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use planar_geometry::{DVec2, Polygon, PolygonError};
+use planar_kinematics::toml_util::{as_number, type_name};
 use planar_kinematics::{LoadError, Robot};
 use toml::{Table, Value};
 
@@ -16,53 +17,14 @@ use crate::scene::{Goal, Scene};
 
 const SCENE_KEYS: &str = "robot, safety_distance, obstacles, start, goal";
 
-/// The TOML type name of a value, for error messages.
-fn type_name(value: &Value) -> &'static str {
-    match value {
-        Value::String(_) => "a string",
-        Value::Integer(_) => "an integer",
-        Value::Float(_) => "a float",
-        Value::Boolean(_) => "a boolean",
-        Value::Datetime(_) => "a datetime",
-        Value::Array(_) => "an array",
-        Value::Table(_) => "a table",
-    }
-}
-
-/// A TOML number (integer or float) as f64.
-fn as_number(value: &Value) -> Option<f64> {
-    match value {
-        Value::Integer(i) => Some(*i as f64),
-        Value::Float(f) => Some(*f),
-        _ => None,
-    }
-}
-
 fn parse_table(text: &str) -> Result<Table, SceneError> {
-    text.parse::<Table>().map_err(|e| {
-        let (line, column) = e
-            .span()
-            .map(|span| line_column(text, span.start))
-            .unwrap_or((1, 1));
-        SceneError::Syntax {
-            line,
-            column,
-            message: e.message().trim().replace('\n', " "),
-        }
+    planar_kinematics::toml_util::parse_table(text).map_err(|e| SceneError::Syntax {
+        line: e.line,
+        column: e.column,
+        message: e.message,
     })
 }
 
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = text.get(..offset.min(text.len())).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rfind('\n')
-        .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
-        + 1;
-    (line, column)
-}
-
-/// An array of finite numbers under `key`.
 fn numbers(
     value: &Value,
     key: &'static str,

@@ -33,6 +33,7 @@
 mod error;
 mod load;
 mod robot;
+pub mod toml_util;
 
 pub use error::{JointError, LoadError, RobotError};
 pub use robot::{Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, seeded_rng};

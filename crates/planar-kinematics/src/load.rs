@@ -12,6 +12,7 @@ use toml::{Table, Value};
 
 use crate::error::{JointError, LoadError, RobotError};
 use crate::robot::{Joint, Robot};
+use crate::toml_util::{as_number, type_name};
 
 const ROBOT_KEYS: &str = "name, length_unit, base, joints";
 
@@ -50,52 +51,12 @@ const PRISMATIC: KindSpec = KindSpec {
     other_kind: &[("link", "angle_deg"), ("limits_deg", "limits")],
 };
 
-/// The TOML type name of a value, for error messages.
-pub(crate) fn type_name(value: &Value) -> &'static str {
-    match value {
-        Value::String(_) => "a string",
-        Value::Integer(_) => "an integer",
-        Value::Float(_) => "a float",
-        Value::Boolean(_) => "a boolean",
-        Value::Datetime(_) => "a datetime",
-        Value::Array(_) => "an array",
-        Value::Table(_) => "a table",
-    }
-}
-
-/// A TOML number (integer or float) as f64.
-pub(crate) fn as_number(value: &Value) -> Option<f64> {
-    match value {
-        Value::Integer(i) => Some(*i as f64),
-        Value::Float(f) => Some(*f),
-        _ => None,
-    }
-}
-
-/// Parses TOML text into a table, mapping syntax errors to a one-line
-/// [`RobotError::Syntax`] with line and column.
-pub(crate) fn parse_table(text: &str) -> Result<Table, RobotError> {
-    text.parse::<Table>().map_err(|e| {
-        let (line, column) = e
-            .span()
-            .map(|span| line_column(text, span.start))
-            .unwrap_or((1, 1));
-        RobotError::Syntax {
-            line,
-            column,
-            message: e.message().trim().replace('\n', " "),
-        }
+fn parse_table(text: &str) -> Result<Table, RobotError> {
+    crate::toml_util::parse_table(text).map_err(|e| RobotError::Syntax {
+        line: e.line,
+        column: e.column,
+        message: e.message,
     })
-}
-
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rfind('\n')
-        .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
-        + 1;
-    (line, column)
 }
 
 impl Robot {

@@ -1,33 +1,10 @@
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
-fn planar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_planar"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8(out.stderr.clone()).unwrap()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
+use crate::support::{assert_input_error, planar, root, stderr, stdout, temp};
 
 /// A temporary robot file with `text`, named after the test.
 fn temp_robot(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("planar-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("{name}.toml"));
-    std::fs::write(&path, text).unwrap();
-    path
+    temp(&format!("{name}.toml"), text)
 }
 
 const GOOD: &str = r#"
@@ -41,22 +18,6 @@ type = "prismatic"
 angle_deg = 0.0
 limits = [20.0, 45.0]
 "#;
-
-/// Exit 2, exactly one line on stderr that contains every `needle`, nothing
-/// on stdout.
-fn assert_input_error(out: &Output, needles: &[&str]) {
-    assert_eq!(out.status.code(), Some(2), "stderr: {}", stderr(out));
-    let err = stderr(out);
-    assert_eq!(err.lines().count(), 1, "one line on stderr: {err:?}");
-    for needle in needles {
-        assert!(err.contains(needle), "{err:?} should name {needle:?}");
-    }
-    assert!(
-        out.stdout.is_empty(),
-        "no partial result: {:?}",
-        stdout(out)
-    );
-}
 
 #[test]
 fn fk_paper_table2() {

@@ -1,30 +1,11 @@
 //! `planar ik`: answers re-checked by FK, exit codes and error lines.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+
+use crate::support::{assert_input_error, planar, root, temp};
 
 use planar_geometry::wrap_angle;
 use planar_kinematics::Robot;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn planar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_planar"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
-
-fn temp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("planar-ik-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 /// Targets made by FK of seeded joint vectors, as CSV text.
 fn targets(robot: &Robot, pose: bool, count: usize) -> String {
@@ -171,16 +152,6 @@ fn seeded_and_continuous_modes() {
         );
         assert!(statuses.iter().all(|s| s == "ok"));
     }
-}
-
-fn assert_input_error(out: &Output, needles: &[&str]) {
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr.clone()).unwrap();
-    assert_eq!(err.lines().count(), 1, "{err:?}");
-    for n in needles {
-        assert!(err.contains(n), "{err:?} should contain {n:?}");
-    }
-    assert!(out.stdout.is_empty(), "nothing written before the error");
 }
 
 #[test]

@@ -5,3 +5,4 @@
 mod cli;
 mod ik;
 mod scenes;
+mod support;

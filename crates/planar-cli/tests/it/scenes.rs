@@ -1,44 +1,7 @@
 //! `planar check SCENE` and `planar render`: scene summaries, one-line
 //! errors naming the file and field (exit 2), and deterministic SVG.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn planar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_planar"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8(out.stderr.clone()).unwrap()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
-
-/// Exit 2, exactly one line on stderr that contains every `needle`, nothing
-/// on stdout.
-fn assert_input_error(out: &Output, needles: &[&str]) {
-    assert_eq!(out.status.code(), Some(2), "stderr: {}", stderr(out));
-    let err = stderr(out);
-    assert_eq!(err.lines().count(), 1, "one line on stderr: {err:?}");
-    for needle in needles {
-        assert!(err.contains(needle), "{err:?} should name {needle:?}");
-    }
-    assert!(
-        out.stdout.is_empty(),
-        "no partial result: {:?}",
-        stdout(out)
-    );
-}
+use crate::support::{assert_input_error, planar, root, stderr, stdout};
 
 const SCENE: &str = r#"
 robot = "ROBOT"
