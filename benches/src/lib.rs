@@ -249,5 +249,81 @@ pub fn report() -> String {
             );
         }
     }
+    collision_report(&mut out);
     out
+}
+
+/// Median over 7 runs of the time per item (microseconds) of `f` run over
+/// `n` items, each run at least 20 ms long.
+fn time_per_item(n: usize, mut f: impl FnMut()) -> f64 {
+    let mut runs = Vec::with_capacity(7);
+    for _ in 0..7 {
+        let started = Instant::now();
+        let mut reps = 0usize;
+        while started.elapsed().as_secs_f64() < 0.02 || reps == 0 {
+            f();
+            reps += 1;
+        }
+        runs.push(started.elapsed().as_secs_f64() * 1e6 / (reps * n.max(1)) as f64);
+    }
+    runs.sort_by(f64::total_cmp);
+    runs[runs.len() / 2]
+}
+
+/// The collision table: configuration and motion checks, the broad phase
+/// beside brute force (after checking they agree).
+fn collision_report(out: &mut String) {
+    use planar_collision::{BroadPhase, CollisionChecker};
+    use std::hint::black_box;
+    let _ = writeln!(
+        out,
+        "\n## Collision checks\n\n\
+         Configuration checks (`is_free`) on 256 seeded joint vectors and\n\
+         certified motion checks (`check_motion`) on 32 short free motions, time\n\
+         per check, with the BVH broad phase and with brute force over every\n\
+         edge (the two agree on every answer first). The paper robot's\n\
+         1-obstacle scene is `configs/scenes/paper.toml`; the others are\n\
+         generated star polygons (`planar_benches::collision`), k = 1. Targets:\n\
+         under 1 us per configuration check on the paper scene, the broad phase\n\
+         at least 10x brute force at 100 obstacles.\n\n\
+         | robot | obstacles x edges | config bvh us | config brute us | speed-up | motion bvh us | motion brute us | speed-up |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|"
+    );
+    for name in ["paper-5dof", "snake-12"] {
+        for count in collision::COUNTS {
+            let bvh = collision::checker(name, count);
+            let brute = bvh.clone().with_broad_phase(BroadPhase::BruteForce);
+            let (qs, pairs) = collision::samples(&bvh);
+            for q in &qs {
+                assert_eq!(bvh.check(q), brute.check(q), "the broad phase agrees");
+            }
+            for (qa, qb) in &pairs {
+                assert_eq!(bvh.check_motion(qa, qb), brute.check_motion(qa, qb));
+            }
+            let config = |ch: &CollisionChecker| {
+                time_per_item(qs.len(), || {
+                    for q in &qs {
+                        black_box(ch.is_free(black_box(q)));
+                    }
+                })
+            };
+            let motion = |ch: &CollisionChecker| {
+                time_per_item(pairs.len(), || {
+                    for (qa, qb) in &pairs {
+                        black_box(ch.check_motion(black_box(qa), black_box(qb)));
+                    }
+                })
+            };
+            let (cb, cf) = (config(&bvh), config(&brute));
+            let (mb, mf) = (motion(&bvh), motion(&brute));
+            let _ = writeln!(
+                out,
+                "| {name} | {count} x {} | {cb:.3} | {cf:.3} | {:.1}x | {mb:.2} | {mf:.2} | {:.1}x |",
+                bvh.edge_count(),
+                cf / cb,
+                mf / mb
+            );
+            eprintln!("bench-report: collision {name} {count}");
+        }
+    }
 }
