@@ -14,6 +14,7 @@ mod input;
 mod output;
 mod render;
 mod svg;
+mod workspace;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,6 +35,9 @@ enum Command {
     Fk(fk::Args),
     /// Inverse kinematics of a batch of targets (CSV), streamed.
     Ik(ik::Args),
+    /// The polar workspace (Section 3): reachable radius intervals on rays,
+    /// with witnesses, as JSON.
+    Workspace(workspace::Args),
     /// Validate a robot file or a scene file and summarise it (for a
     /// scene: the start's clearance).
     Check(check::Args),
@@ -144,6 +148,7 @@ fn main() -> ExitCode {
         Command::Fk(args) => (fk::run(args), args.out.out.as_deref()),
         Command::Check(args) => (check::run(args), args.out.out.as_deref()),
         Command::Ik(args) => (ik::run(args), args.out.out.as_deref()),
+        Command::Workspace(args) => (workspace::run(args), args.out.out.as_deref()),
         Command::Demo(args) => (demo::run(args), args.out.out.as_deref()),
         Command::Render(args) => (render::run(args), args.output()),
     };

@@ -208,3 +208,28 @@ fn no_subcommand_and_unwritable_output_are_one_line_errors() {
     ]);
     assert_input_error(&out, &["/no/such/dir/out.txt"]);
 }
+
+#[test]
+fn workspace_json_and_bad_angles() {
+    let out = planar(&["workspace", "configs/robots/planar-3r.toml", "--rays", "8"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["robot"], "planar-3r");
+    assert!(v["orientation_deg"].is_null());
+    let rays = v["rays"].as_array().unwrap();
+    assert_eq!(rays.len(), 8);
+    assert_eq!(rays[1]["angle_deg"].as_f64(), Some(45.0));
+    let first = &rays[0]["intervals"][0];
+    assert_eq!(first["witness"][0].as_array().unwrap().len(), 3);
+    assert!((first["r"][1].as_f64().unwrap() - 85.0).abs() < 1e-6);
+    let file = temp("angles.txt", "0\n\n12.5\nabc\n");
+    let out = planar(&[
+        "workspace",
+        "configs/robots/planar-3r.toml",
+        "--angles",
+        file.to_str().unwrap(),
+    ]);
+    assert_input_error(&out, &["line 4", "abc"]);
+    let out = planar(&["workspace", "configs/robots/planar-3r.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
