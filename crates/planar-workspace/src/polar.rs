@@ -73,9 +73,9 @@ impl Workspace {
         // Membership tests near a boundary are often out of reach: a smaller
         // search budget than for single targets keeps them cheap.
         let ik = IkOptions {
-            search_attempts: 40,
+            search_attempts: 8,
             fallback: DlsOptions {
-                restarts: 6,
+                restarts: 2,
                 ..DlsOptions::default()
             },
             ..IkOptions::default()
