@@ -1135,13 +1135,8 @@ fn single(
                     tol.angle,
                 )?
             } else {
-                match heading {
-                    None => prefer.clamp(joint.min(), joint.max()),
-                    // theta only turns the heading: meet the interval.
-                    Some((lo, hi)) => {
-                        tail::intersect_mod(joint.min(), joint.max(), lo, hi, c, prefer, tol.angle)?
-                    }
-                }
+                // theta only turns the heading: meet the interval.
+                tail::turn_for_heading(joint.min(), joint.max(), heading, c, prefer, tol)?
             };
             *q = v;
             let h = c + v;

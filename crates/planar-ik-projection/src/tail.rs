@@ -93,6 +93,23 @@ pub(crate) fn intersect_mod(
     best
 }
 
+/// A value in `[lo, hi]` that only turns the heading (a free angle of a
+/// degenerate family): nearest `prefer`, and with `offset + value` inside
+/// `heading` (modulo 2 pi) when there is one.
+pub(crate) fn turn_for_heading(
+    lo: f64,
+    hi: f64,
+    heading: Heading,
+    offset: f64,
+    prefer: f64,
+    tol: Tol,
+) -> Option<f64> {
+    match heading {
+        None => Some(prefer.clamp(lo, hi)),
+        Some((h_lo, h_hi)) => intersect_mod(lo, hi, h_lo, h_hi, offset, prefer, tol.angle),
+    }
+}
+
 /// How far outside its limits a stroke may be and still count (then clamped).
 fn stroke_slack(s: f64, tol: Tol) -> f64 {
     (1e-12 * (1.0 + s.abs())).max(if tol.length > Tol::TIGHT.length {
@@ -190,10 +207,7 @@ fn rr(
             // turns the heading.
             let (s_lo, s_hi) = (a_lo + b_lo, a_hi + b_hi);
             let want = prefer[0] + prefer[1];
-            let sum = match heading {
-                None => Some(want.clamp(s_lo, s_hi)),
-                Some((lo, hi)) => intersect_mod(s_lo, s_hi, lo, hi, c, want, tol.angle),
-            };
+            let sum = turn_for_heading(s_lo, s_hi, heading, c, want, tol);
             if let Some(sum) = sum {
                 let qa = prefer[0].clamp(a_lo.max(sum - b_hi), a_hi.min(sum - b_lo));
                 emit(qa, sum - qa);
@@ -210,10 +224,7 @@ fn rr(
         let Some(qa) = fit_angle_eps(theta_a, a_lo, a_hi, prefer[0], tol.angle) else {
             return;
         };
-        let qb = match heading {
-            None => Some(prefer[1].clamp(b_lo, b_hi)),
-            Some((lo, hi)) => intersect_mod(b_lo, b_hi, lo, hi, c + qa, prefer[1], tol.angle),
-        };
+        let qb = turn_for_heading(b_lo, b_hi, heading, c + qa, prefer[1], tol);
         if let Some(qb) = qb {
             emit(qa, qb);
         }
@@ -227,10 +238,7 @@ fn rr(
         let Some(qb) = fit_angle_eps(PI, b_lo, b_hi, prefer[1], tol.angle) else {
             return;
         };
-        let qa = match heading {
-            None => Some(prefer[0].clamp(a_lo, a_hi)),
-            Some((lo, hi)) => intersect_mod(a_lo, a_hi, lo, hi, c + qb, prefer[0], tol.angle),
-        };
+        let qa = turn_for_heading(a_lo, a_hi, heading, c + qb, prefer[0], tol);
         if let Some(qa) = qa {
             emit(qa, qb);
         }
@@ -309,18 +317,16 @@ fn rp(
         let local = DVec2::new(ra + s * cb, s * beta.sin());
         // With T = C and a zero-length arm, theta_A only sets the heading.
         let free = local.length_squared() == 0.0 || d2 == 0.0;
-        let qa = match (free, heading) {
-            (false, _) => fit_angle_eps(
+        let qa = if free {
+            turn_for_heading(ja.min(), ja.max(), heading, c + beta, prefer[0], tol)
+        } else {
+            fit_angle_eps(
                 w.y.atan2(w.x) - local.y.atan2(local.x) - c,
                 ja.min(),
                 ja.max(),
                 prefer[0],
                 tol.angle,
-            ),
-            (true, None) => Some(prefer[0].clamp(ja.min(), ja.max())),
-            (true, Some((lo, hi))) => {
-                intersect_mod(ja.min(), ja.max(), lo, hi, c + beta, prefer[0], tol.angle)
-            }
+            )
         };
         let Some(qa) = qa else { continue };
         let h = c + qa + beta;
@@ -386,12 +392,7 @@ fn pr(
             )
         } else {
             // Zero-length last link: theta_B only sets the heading.
-            match heading {
-                None => Some(prefer[1].clamp(jb.min(), jb.max())),
-                Some((lo, hi)) => {
-                    intersect_mod(jb.min(), jb.max(), lo, hi, dir, prefer[1], tol.angle)
-                }
-            }
+            turn_for_heading(jb.min(), jb.max(), heading, dir, prefer[1], tol)
         };
         let Some(qb) = qb else { continue };
         let h = dir + qb;
