@@ -13,6 +13,7 @@ mod ik;
 mod input;
 mod output;
 mod render;
+mod render_workspace;
 mod svg;
 mod workspace;
 

@@ -1,4 +1,4 @@
-//! `planar render (ROBOT | SCENE) [--q Q1,...,Qn] --svg FILE`: draws the
+//! `planar render (ROBOT | SCENE) [--q Q1,...,Qn] [--workspace] --svg FILE`: draws the
 //! obstacles, their safety zones and the arm as an SVG picture.
 //!
 //! The arm is drawn at `--q`, or at the scene's start, or (for a robot file)
@@ -34,6 +34,13 @@ pub(crate) struct Args {
     /// Write the SVG picture to FILE (`-` for standard output).
     #[arg(long, value_name = "FILE")]
     svg: PathBuf,
+    /// Also draw the polar workspace (Fig. 4) from its reachable intervals
+    /// on `--workspace-rays` rays.
+    #[arg(long)]
+    workspace: bool,
+    /// Rays of the drawn workspace.
+    #[arg(long, value_name = "N", default_value_t = 720)]
+    workspace_rays: usize,
 }
 
 impl Args {
@@ -77,7 +84,18 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         || args.file.display().to_string(),
         |f| f.to_string_lossy().into_owned(),
     );
-    let svg = draw(&robot, scene.as_ref(), &q, q_label, &title);
+    let mut svg = draw(&robot, scene.as_ref(), &q, q_label, &title);
+    if args.workspace {
+        if args.workspace_rays == 0 {
+            return Err(Failure::input("--workspace-rays: must be at least 1"));
+        }
+        let rays = crate::render_workspace::rays(&robot, args.workspace_rays);
+        // Under the obstacles and the arm, over the background and axes.
+        let stroke = robot.max_reach() / 150.0;
+        let layer = crate::render_workspace::group(&robot, &rays, stroke);
+        let at = svg.find("<circle id=\"reach\"").unwrap_or(svg.len());
+        svg.insert_str(at, &layer);
+    }
     Ok(Outcome::ok(svg))
 }
 

@@ -29,6 +29,10 @@
 //! assert!((last.r[1] - 135.0).abs() < 1e-6);
 //! ```
 
+mod boundary;
+mod paper;
 mod polar;
 
-pub use polar::{Interval, Options, Workspace, area, monte_carlo_radii};
+pub use boundary::{BoundaryCurves, Candidate};
+pub use paper::{paper_max, paper_min};
+pub use polar::{Interval, Method, Options, Workspace, area, monte_carlo_radii};

@@ -2,6 +2,8 @@
 //! seeds, bisection with witnesses.
 
 use planar_geometry::{DVec2, angle_diff};
+
+use crate::boundary::{BoundaryCurves, Candidate};
 use planar_ik_projection::{DlsOptions, Options as IkOptions, Outcome, Solver, Target};
 use planar_kinematics::Robot;
 
@@ -28,6 +30,25 @@ pub struct Options {
     pub samples: usize,
     /// Angular half-width of the band of samples taken for a ray, radians.
     pub band: f64,
+    /// Which method computes the rays.
+    pub method: Method,
+}
+
+/// The method behind [`Workspace::ray`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Boundary-curve candidates (exact, see [`BoundaryCurves`]) wherever
+    /// they apply: the position workspace of a chain whose critical
+    /// families the enumeration covers; the sampled search elsewhere.
+    #[default]
+    Exact,
+    /// A coarse search in [0, R_max] and bisection, completed with Monte
+    /// Carlo crossings, always.
+    Sampled,
+    /// The paper's method alone: the coarse search in [l_min, l_max] from
+    /// its maximum and minimum procedures ([`crate::paper_max`],
+    /// [`crate::paper_min`]), then bisection; no Monte Carlo crossings.
+    Paper,
 }
 
 impl Default for Options {
@@ -37,6 +58,7 @@ impl Default for Options {
             coarse: 64,
             samples: 20_000,
             band: 0.5f64.to_radians(),
+            method: Method::Exact,
         }
     }
 }
@@ -50,6 +72,11 @@ pub struct Workspace {
     options: Options,
     /// Monte Carlo end points as (polar angle, radius), sorted by angle.
     seeds: Vec<(f64, f64)>,
+    /// The critical families, when their enumeration is complete (position
+    /// workspace only): the exact method.
+    curves: Option<BoundaryCurves>,
+    /// A configuration reaching the base point, if any (r = 0 on every ray).
+    at_base: Option<Vec<f64>>,
 }
 
 /// Polar angles and radii about the base of the end points of `count`
@@ -62,6 +89,35 @@ pub fn monte_carlo_radii(robot: &Robot, count: usize, seed: u64) -> Vec<(f64, f6
         .map(|q| {
             let v = robot.fk(q).translation - base;
             (v.y.atan2(v.x), v.length())
+        })
+        .collect()
+}
+
+/// Polar angles and radii of end points at orientation `phi` (radians):
+/// uniform samples of joints 1..n-1, the last (revolute) joint turned to
+/// meet `phi` where its limits allow. Empty unless the last joint is
+/// revolute.
+fn orientation_samples(robot: &Robot, phi: f64, count: usize, seed: u64) -> Vec<(f64, f64)> {
+    let n = robot.dof();
+    let last = robot.joints()[n - 1];
+    if !last.is_revolute() {
+        return Vec::new();
+    }
+    let base = robot.base();
+    robot
+        .sample_seeded(seed, count)
+        .into_iter()
+        .filter_map(|mut q| {
+            q[n - 1] = 0.0;
+            let c = robot.fk(&q).angle;
+            let want = phi - c;
+            let k = ((last.min() - want) / std::f64::consts::TAU).ceil();
+            let theta = want + k * std::f64::consts::TAU;
+            (theta <= last.max()).then(|| {
+                q[n - 1] = theta;
+                let v = robot.fk(&q).translation - base.translation;
+                (v.y.atan2(v.x), v.length())
+            })
         })
         .collect()
 }
@@ -80,19 +136,34 @@ impl Workspace {
             },
             ..IkOptions::default()
         };
-        let mut seeds = if orientation.is_none() {
-            monte_carlo_radii(robot, options.samples, 0x5eed_0f5a)
-        } else {
+        let curves = (orientation.is_none() && options.method == Method::Exact)
+            .then(|| BoundaryCurves::new(robot))
+            .filter(BoundaryCurves::is_complete);
+        let mut seeds = if curves.is_some() || options.method == Method::Paper {
             Vec::new()
+        } else if let Some(phi) = orientation {
+            orientation_samples(robot, phi, options.samples, 0x5eed_0f5a)
+        } else {
+            monte_carlo_radii(robot, options.samples, 0x5eed_0f5a)
         };
         seeds.sort_by(|a, b| a.0.total_cmp(&b.0));
-        Workspace {
+        let mut ws = Workspace {
             robot: robot.clone(),
             solver: Solver::with_options(robot, ik),
             orientation,
             options,
             seeds,
-        }
+            curves,
+            at_base: None,
+        };
+        ws.at_base = ws.member(0.0, 0.0, None);
+        ws
+    }
+
+    /// Whether the rays are computed by the exact method (boundary-curve
+    /// candidates, see [`BoundaryCurves`]) rather than the sampled search.
+    pub fn is_exact(&self) -> bool {
+        self.curves.is_some()
     }
 
     /// The robot.
@@ -142,12 +213,77 @@ impl Workspace {
         (inside, q)
     }
 
+    /// Whether the open gap between two reachable radii on a ray (no
+    /// candidate inside) is reachable: one membership test at its middle,
+    /// seeded from either end, then unseeded.
+    fn gap_reachable(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
+        let mid = 0.5 * (a.r + b.r);
+        self.member(alpha, mid, Some(&a.q)).is_some()
+            || self.member(alpha, mid, Some(&b.q)).is_some()
+            || self.member(alpha, mid, None).is_some()
+    }
+
+    /// The exact method: every candidate boundary radius is reachable (it
+    /// carries its configuration), and membership is constant between
+    /// consecutive candidates.
+    fn exact_ray(&self, curves: &BoundaryCurves, alpha: f64) -> Vec<Interval> {
+        let base = self.robot.base().translation;
+        let u = DVec2::new(alpha.cos(), alpha.sin());
+        let mut candidates = curves.on_ray(&self.robot, base, u);
+        if let Some(q) = &self.at_base {
+            candidates.push(Candidate {
+                r: 0.0,
+                q: q.clone(),
+            });
+        }
+        candidates.sort_by(|a, b| a.r.total_cmp(&b.r));
+        let same = 1e-12 * self.robot.max_reach();
+        candidates.dedup_by(|b, a| b.r - a.r <= same);
+        let mut intervals: Vec<Interval> = Vec::new();
+        let mut last: Option<Candidate> = None;
+        for c in candidates {
+            let joined = last.as_ref().is_some_and(|prev| {
+                c.r - prev.r <= self.options.tolerance || self.gap_reachable(alpha, prev, &c)
+            });
+            match intervals.last_mut() {
+                Some(open) if joined => {
+                    open.r[1] = c.r;
+                    open.witness[1].clone_from(&c.q);
+                }
+                _ => intervals.push(Interval {
+                    r: [c.r, c.r],
+                    witness: [c.q.clone(), c.q.clone()],
+                }),
+            }
+            last = Some(c);
+        }
+        intervals
+    }
+
     /// The reachable intervals on the ray at polar angle `alpha` (radians,
     /// world frame, from the base), sorted and strictly separated.
     pub fn ray(&self, alpha: f64) -> Vec<Interval> {
-        let r_max = self.robot.max_reach();
+        if let Some(curves) = &self.curves {
+            return self.exact_ray(curves, alpha);
+        }
+        self.sampled_ray(alpha)
+    }
+
+    /// The sampled search: coarse radii and Monte Carlo crossings, then
+    /// bisection at every change of membership.
+    fn sampled_ray(&self, alpha: f64) -> Vec<Interval> {
+        let (r_min, r_max) = if self.options.method == Method::Paper {
+            match crate::paper::paper_max(&self.robot, alpha) {
+                Some(hi) => (crate::paper::paper_min(&self.robot).min(hi), hi),
+                None => return Vec::new(),
+            }
+        } else {
+            (0.0, self.robot.max_reach())
+        };
         let n = self.options.coarse.max(2);
-        let mut radii: Vec<f64> = (0..=n).map(|k| r_max * k as f64 / n as f64).collect();
+        let mut radii: Vec<f64> = (0..=n)
+            .map(|k| r_min + (r_max - r_min) * k as f64 / n as f64)
+            .collect();
         // Radii where Monte Carlo samples cross near the ray.
         let band = self.options.band;
         radii.extend(

@@ -59,6 +59,21 @@ fn samples_fall_inside_the_intervals_of_their_rays() {
 }
 
 #[test]
+fn every_configs_robot_gets_the_exact_method() {
+    for name in [
+        "paper-5dof",
+        "planar-2r",
+        "planar-3r",
+        "redundant-7r",
+        "mixed-rprpr",
+        "snake-12",
+    ] {
+        let ws = Workspace::new(&config_robot(name), None, Options::default());
+        assert!(ws.is_exact(), "{name}");
+    }
+}
+
+#[test]
 fn stretched_arm_and_area() {
     let robot = config_robot("paper-5dof");
     let ws = Workspace::new(&robot, None, Options::default());
@@ -82,5 +97,100 @@ fn constant_orientation_witnesses_hold_the_orientation() {
         let alpha = (k as f64 * 30.0).to_radians();
         let intervals = ws.ray(alpha);
         check_witnesses(&robot, alpha, &intervals, Some(phi));
+    }
+}
+
+/// A 2R arm whose elbow turns through 0.01 degrees only: its workspace is
+/// an annulus 1.5e-4 wide. The coarse step (2/64) jumps over it; the
+/// boundary curves do not.
+#[test]
+fn a_thin_annulus_is_found_exactly() {
+    use planar_geometry::Transform2;
+    use planar_kinematics::Joint;
+    use planar_workspace::Method;
+    let robot = Robot::new(
+        "thin",
+        Transform2::IDENTITY,
+        vec![
+            Joint::revolute(1.0, [-180.0, 180.0]).unwrap(),
+            Joint::revolute(1.0, [170.0, 170.01]).unwrap(),
+        ],
+    )
+    .unwrap();
+    // |e| = 2 cos(theta2 / 2) for equal links.
+    let r_of = |deg: f64| 2.0 * (deg.to_radians() / 2.0).cos();
+    let (lo, hi) = (r_of(170.01), r_of(170.0));
+    let ws = Workspace::new(&robot, None, Options::default());
+    assert!(ws.is_exact());
+    for k in 0..8 {
+        let alpha = (k as f64 * 45.0).to_radians();
+        let intervals = ws.ray(alpha);
+        check_witnesses(&robot, alpha, &intervals, None);
+        assert_eq!(intervals.len(), 1, "{intervals:?}");
+        assert!((intervals[0].r[0] - lo).abs() < 1e-12);
+        assert!((intervals[0].r[1] - hi).abs() < 1e-12);
+    }
+    // The paper's coarse search alone misses it on most rays.
+    let coarse = Workspace::new(
+        &robot,
+        None,
+        Options {
+            method: Method::Sampled,
+            samples: 0,
+            ..Options::default()
+        },
+    );
+    assert!(coarse.ray(0.3).is_empty());
+}
+
+mod random_robots {
+    use super::*;
+    use planar_geometry::Transform2;
+    use planar_kinematics::Joint;
+    use proptest::prelude::*;
+
+    fn joint() -> impl Strategy<Value = Joint> {
+        prop_oneof![
+            4 => (
+                prop_oneof![1 => Just(0.0), 9 => 0.5f64..40.0],
+                -180.0f64..150.0,
+                5.0f64..300.0
+            )
+                .prop_map(|(link, lo, w)| Joint::revolute(link, [lo, (lo + w).min(360.0)]).unwrap()),
+            1 => (-90.0f64..90.0, 0.0f64..20.0, 0.5f64..30.0)
+                .prop_map(|(a, lo, w)| Joint::prismatic(a, [lo, lo + w]).unwrap()),
+        ]
+    }
+
+    fn robot() -> impl Strategy<Value = Robot> {
+        (
+            prop::collection::vec(joint(), 2..=6),
+            -3.0f64..3.0,
+            -20.0f64..20.0,
+            -20.0f64..20.0,
+        )
+            .prop_map(|(joints, a, x, y)| {
+                Robot::new("random", Transform2::new(a, DVec2::new(x, y)), joints).unwrap()
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+        /// The outside checkers' test on random robots: uniform samples of
+        /// the arm fall inside the intervals of their own rays, and every
+        /// witness meets its radius.
+        #[test]
+        fn samples_of_random_robots_are_inside(robot in robot(), seed in 0u64..1000) {
+            let ws = Workspace::new(&robot, None, Options::default());
+            for (alpha, r) in monte_carlo_radii(&robot, 40, seed) {
+                let intervals = ws.ray(alpha);
+                check_witnesses(&robot, alpha, &intervals, None);
+                prop_assert!(
+                    intervals.iter().any(|i| r >= i.r[0] - 1e-6 && r <= i.r[1] + 1e-6),
+                    "r = {r} outside {:?}", intervals.iter().map(|i| i.r).collect::<Vec<_>>()
+                );
+            }
+        }
     }
 }
