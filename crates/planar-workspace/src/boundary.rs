@@ -841,10 +841,22 @@ impl BoundaryCurves {
                 Sweep::Segment { start, dir: d } => {
                     // start + h d = origin + r u.
                     let det = d.perp_dot(u);
+                    let m = origin - start;
                     if det.abs() <= 1e-12 {
+                        // Along the ray: its ends are the crossings.
+                        if m.perp_dot(u).abs() <= r_eps {
+                            for (slot, h) in crossings.iter_mut().zip([joint.min(), joint.max()]) {
+                                let x = start + h * d;
+                                if (x - origin).dot(u) >= -r_eps {
+                                    *slot = Some((h, x));
+                                }
+                            }
+                        }
+                        for (value, x) in crossings.into_iter().flatten() {
+                            self.push(robot, family, value, x, origin, u, &mut out);
+                        }
                         continue;
                     }
-                    let m = origin - start;
                     let h = m.perp_dot(u) / det;
                     let r = m.perp_dot(d) / det;
                     if r < -r_eps {
@@ -856,20 +868,37 @@ impl BoundaryCurves {
                 }
             }
             for (value, x) in crossings.into_iter().flatten() {
-                if !self.prefix_holds(family, x) {
-                    continue;
-                }
-                let mut q = family.q.clone();
-                q[family.s] = value.min(joint.max());
-                if family.sweep_slack != 0 {
-                    let extra = value - q[family.s];
-                    distribute(robot, &mut q, family.sweep_slack, extra);
-                }
-                let r = (x - origin).dot(u).max(0.0);
-                out.push(Candidate { r, q });
+                self.push(robot, family, value, x, origin, u, &mut out);
             }
         }
         out
+    }
+
+    /// Records the crossing at `x` (sweeping value `value`) if the prefix
+    /// passes its sign test there.
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &self,
+        robot: &Robot,
+        family: &Family,
+        value: f64,
+        x: DVec2,
+        origin: DVec2,
+        u: DVec2,
+        out: &mut Vec<Candidate>,
+    ) {
+        if !self.prefix_holds(family, x) {
+            return;
+        }
+        let joint = robot.joints()[family.s];
+        let mut q = family.q.clone();
+        q[family.s] = value.min(joint.max());
+        if family.sweep_slack != 0 {
+            let extra = value - q[family.s];
+            distribute(robot, &mut q, family.sweep_slack, extra);
+        }
+        let r = (x - origin).dot(u).max(0.0);
+        out.push(Candidate { r, q });
     }
 
     /// The sign test of the joints before the sweeping one, with the end

@@ -68,6 +68,8 @@ impl Default for Options {
 pub struct Workspace {
     robot: Robot,
     solver: Solver,
+    /// The solver with a larger search budget, for the decisive gap tests.
+    decisive: Solver,
     orientation: Option<f64>,
     options: Options,
     /// Monte Carlo end points as (polar angle, radius), sorted by angle.
@@ -77,6 +79,9 @@ pub struct Workspace {
     curves: Option<BoundaryCurves>,
     /// A configuration reaching the base point, if any (r = 0 on every ray).
     at_base: Option<Vec<f64>>,
+    /// Exact method: seeded uniform samples as (polar angle, radius, q),
+    /// sorted by angle; membership certificates for the gaps.
+    samples: Vec<(f64, f64, Vec<f64>)>,
 }
 
 /// Polar angles and radii about the base of the end points of `count`
@@ -136,6 +141,14 @@ impl Workspace {
             },
             ..IkOptions::default()
         };
+        let decisive = IkOptions {
+            search_attempts: 64,
+            fallback: DlsOptions {
+                restarts: 16,
+                ..DlsOptions::default()
+            },
+            ..IkOptions::default()
+        };
         let curves = (orientation.is_none() && options.method == Method::Exact)
             .then(|| BoundaryCurves::new(robot))
             .filter(BoundaryCurves::is_complete);
@@ -150,14 +163,89 @@ impl Workspace {
         let mut ws = Workspace {
             robot: robot.clone(),
             solver: Solver::with_options(robot, ik),
+            decisive: Solver::with_options(robot, decisive),
             orientation,
             options,
             seeds,
             curves,
             at_base: None,
+            samples: Vec::new(),
         };
-        ws.at_base = ws.member(0.0, 0.0, None);
+        if ws.curves.is_some() {
+            let base = robot.base().translation;
+            ws.samples = robot
+                .sample_seeded(0x5a3f_1e5d, options.samples)
+                .into_iter()
+                .map(|q| {
+                    let v = robot.fk(&q).translation - base;
+                    (v.y.atan2(v.x), v.length(), q)
+                })
+                .collect();
+            ws.samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        ws.at_base = ws.reach_base();
         ws
+    }
+
+    /// A configuration reaching the base point, when it is an interior
+    /// point of the workspace: then r = 0 ends the first interval of every
+    /// ray although it lies on no boundary curve. Decided on one ray: the
+    /// gap before its first candidate is reachable on every ray when the
+    /// base is interior and on none when it is outside (the reachable
+    /// radii are closed); a base on the boundary is a candidate of every
+    /// ray already.
+    fn reach_base(&self) -> Option<Vec<f64>> {
+        let base = self.robot.base().translation;
+        let Some(curves) = &self.curves else {
+            return self.member(0.0, 0.0, None);
+        };
+        if let Some(q) = self.member(0.0, 0.0, None) {
+            return Some(q);
+        }
+        // From the samples nearest the base, walk straight to it.
+        let mut near: Vec<&(f64, f64, Vec<f64>)> = self.samples.iter().collect();
+        near.sort_by(|a, b| a.1.total_cmp(&b.1));
+        for (angle, r, q) in near.into_iter().take(8) {
+            let mut q = q.clone();
+            let mut ok = true;
+            for step in (0..8).rev() {
+                let rr = r * step as f64 / 8.0;
+                match self.member(*angle, rr, Some(&q)) {
+                    Some(found) => q = found,
+                    None => {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if ok {
+                return Some(q);
+            }
+        }
+        let first = curves
+            .on_ray(&self.robot, base, DVec2::X)
+            .into_iter()
+            .min_by(|a, b| a.r.total_cmp(&b.r))?;
+        if first.r <= 1e-12 * self.robot.max_reach() {
+            return None;
+        }
+        let origin = Candidate {
+            r: 0.0,
+            q: first.q.clone(),
+        };
+        if !self.gap_reachable(0.0, &origin, &first) {
+            return None;
+        }
+        // Interior: walk the witness in to the base.
+        let mut q = self.member(0.0, 0.5 * first.r, Some(&first.q))?;
+        let mut r = 0.5 * first.r;
+        loop {
+            if let Some(found) = self.member(0.0, 0.0, Some(&q)) {
+                return Some(found);
+            }
+            r *= 0.5;
+            q = self.member(0.0, r, Some(&q))?;
+        }
     }
 
     /// Whether the rays are computed by the exact method (boundary-curve
@@ -218,9 +306,66 @@ impl Workspace {
     /// seeded from either end, then unseeded.
     fn gap_reachable(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
         let mid = 0.5 * (a.r + b.r);
-        self.member(alpha, mid, Some(&a.q)).is_some()
+        if self.sample_in_gap(alpha, a.r, b.r) {
+            return true;
+        }
+        if self.member(alpha, mid, Some(&a.q)).is_some()
             || self.member(alpha, mid, Some(&b.q)).is_some()
-            || self.member(alpha, mid, None).is_some()
+        {
+            return true;
+        }
+        // The whole gap decides the ray: before calling it unreachable,
+        // spend a larger budget, at the middle and at the quarters.
+        let base = self.robot.base().translation;
+        let u = DVec2::new(alpha.cos(), alpha.sin());
+        [0.5, 0.25, 0.75].iter().any(|f| {
+            let r = a.r + f * (b.r - a.r);
+            matches!(
+                self.decisive.solve(&Target::Position(base + r * u)),
+                Outcome::Solved(_)
+            )
+        })
+    }
+
+    /// Whether a sample of the arm certifies a point of the open gap
+    /// (lo, hi) on ray `alpha`: a sample near the ray with its radius in the
+    /// gap, turned onto the ray by joint 1 (a revolute joint turns the arm
+    /// about the base) within its limits, or else solved from.
+    fn sample_in_gap(&self, alpha: f64, lo: f64, hi: f64) -> bool {
+        let band = self.options.band;
+        let first = self.robot.joints()[0];
+        let start = self.samples.partition_point(|s| s.0 < alpha - band);
+        let wrapped = self
+            .samples
+            .iter()
+            .take_while(|s| s.0 < alpha + band - std::f64::consts::TAU);
+        let ahead = self.samples[start..]
+            .iter()
+            .take_while(|s| s.0 <= alpha + band);
+        let behind = self
+            .samples
+            .iter()
+            .rev()
+            .take_while(|s| s.0 > alpha - band + std::f64::consts::TAU);
+        let mut tried = 0;
+        for (angle, r, q) in ahead.chain(wrapped).chain(behind) {
+            if *r <= lo || *r >= hi {
+                continue;
+            }
+            if first.is_revolute() {
+                let turned = q[0] + angle_diff(alpha, *angle);
+                if turned >= first.min() && turned <= first.max() {
+                    return true;
+                }
+            }
+            if tried < 2 {
+                tried += 1;
+                if self.member(alpha, *r, Some(q)).is_some() {
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// The exact method: every candidate boundary radius is reachable (it

@@ -3,6 +3,8 @@
 //! rays.
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
+mod snapshots;
+
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::Robot;
 use planar_workspace::{Interval, Options, Workspace, area, monte_carlo_radii};

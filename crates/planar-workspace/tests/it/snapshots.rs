@@ -1,0 +1,51 @@
+//! Regression snapshots: the reachable intervals on 36 rays (every 10
+//! degrees) of every robot in `configs/robots/`, rounded to 1e-6, and the
+//! area they give.
+
+use planar_kinematics::Robot;
+use planar_workspace::{Interval, Options, Workspace, area};
+use serde::Serialize;
+
+fn round(v: f64) -> f64 {
+    let r = (v * 1e6).round() / 1e6;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+#[derive(Serialize)]
+struct Ray {
+    angle_deg: f64,
+    intervals: Vec<[f64; 2]>,
+}
+
+#[derive(Serialize)]
+struct Report {
+    robot: String,
+    exact: bool,
+    area_36_rays: f64,
+    rays: Vec<Ray>,
+}
+
+#[test]
+fn polar_workspace_of_config_robots() {
+    insta::glob!("../../../../configs/robots", "*.toml", |path| {
+        let robot = Robot::load(path).unwrap();
+        let ws = Workspace::new(&robot, None, Options::default());
+        let rays: Vec<Vec<Interval>> = (0..36)
+            .map(|k| ws.ray((10.0 * k as f64).to_radians()))
+            .collect();
+        let report = Report {
+            robot: robot.name().to_string(),
+            exact: ws.is_exact(),
+            area_36_rays: (area(&rays) * 1e3).round() / 1e3,
+            rays: rays
+                .iter()
+                .enumerate()
+                .map(|(k, intervals)| Ray {
+                    angle_deg: 10.0 * k as f64,
+                    intervals: intervals.iter().map(|i| i.r.map(round)).collect(),
+                })
+                .collect(),
+        };
+        insta::assert_yaml_snapshot!(report);
+    });
+}
