@@ -21,7 +21,8 @@
 //!    (`d* = d_min + lambda (d_max - d_min)`). The paper keeps the rest of the
 //!    chain stretched (`lambda = 1`); limits clamp the angle.
 //! 3. **Circle construction for the last two joints** (Section 2.3 step 3):
-//!    [`crate::tail`] intersects "Round 1" and "Round 2" in closed form.
+//!    the private `tail` module intersects "Round 1" and "Round 2" in closed
+//!    form.
 //! 4. **Check the limits**, as the paper does after step 3.
 //!
 //! # Beyond the paper

@@ -1,3 +1,6 @@
+//! `planar fk`, `check`, `demo` and `workspace` end to end, and the errors
+//! common to all subcommands: outputs, exit codes and one-line messages.
+
 use std::path::PathBuf;
 
 use crate::support::{assert_input_error, planar, root, stderr, stdout, temp};
