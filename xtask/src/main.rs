@@ -9,8 +9,10 @@
 //!   success and timing tables (`--report-only` skips criterion).
 //!
 //! - `deps`: checks the architecture invariant that no crate depends
-//!   upward (the allowed edges below, from `docs/architecture.md`); CI runs
-//!   it.
+//!   upward: the edges cargo resolves (`cargo tree`) against the layering
+//!   map `ALLOWED` of this package's library (`xtask/src/lib.rs`, from
+//!   `docs/architecture.md`). CI runs it; the `layering` test
+//!   (`xtask/tests/layering.rs`) runs the same check under `cargo test`.
 //!
 //! No dependencies: cargo is invoked through `$CARGO` from the workspace
 //! root.
@@ -159,88 +161,26 @@ fn bench(rest: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-/// The workspace crates each crate may depend on (normal and dev
-/// dependencies alike), bottom to top. `planar-cli` may use them all.
-const ALLOWED: &[(&str, &[&str])] = &[
-    ("planar-geometry", &[]),
-    ("planar-kinematics", &["planar-geometry"]),
-    (
-        "planar-ik-projection",
-        &["planar-geometry", "planar-kinematics"],
-    ),
-    (
-        "planar-collision",
-        &["planar-geometry", "planar-kinematics"],
-    ),
-    (
-        "planar-workspace",
-        &[
-            "planar-geometry",
-            "planar-kinematics",
-            "planar-ik-projection",
-        ],
-    ),
-    (
-        "planar-planner",
-        &[
-            "planar-geometry",
-            "planar-kinematics",
-            "planar-ik-projection",
-            "planar-collision",
-            "planar-workspace",
-        ],
-    ),
-];
-
-/// The `planar-*` names in the dependency tables of a manifest.
-fn planar_dependencies(manifest: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut in_deps = false;
-    for line in manifest.lines() {
-        let line = line.trim();
-        if line.starts_with('[') {
-            in_deps = line.ends_with("dependencies]");
-            continue;
-        }
-        if in_deps {
-            let name = line.split(['=', '.', ' ']).next().unwrap_or("");
-            if name.starts_with("planar-") {
-                out.push(name.to_string());
-            }
-        }
-    }
-    out
-}
-
 fn deps() -> Result<(), String> {
-    let crates = root().join("crates");
-    let entries = std::fs::read_dir(&crates).map_err(|e| format!("{}: {e}", crates.display()))?;
-    let mut problems = Vec::new();
-    let mut checked = 0;
-    for entry in entries.flatten() {
-        let name = entry.file_name().to_string_lossy().to_string();
-        let manifest = entry.path().join("Cargo.toml");
-        let Ok(text) = std::fs::read_to_string(&manifest) else {
-            continue;
-        };
-        if name == "planar-cli" {
-            continue;
-        }
-        let Some((_, allowed)) = ALLOWED.iter().find(|(n, _)| *n == name) else {
-            problems.push(format!(
-                "{name}: not in the layering of docs/architecture.md (add it to xtask's ALLOWED)"
-            ));
-            continue;
-        };
-        for dep in planar_dependencies(&text) {
-            if !allowed.contains(&dep.as_str()) {
-                problems.push(format!("{name} depends on {dep}, which is not below it"));
-            }
-        }
-        checked += 1;
+    let mut command = cargo();
+    command.args(xtask::CARGO_TREE_ARGS);
+    eprintln!("xtask: running {command:?}");
+    let output = command
+        .output()
+        .map_err(|e| format!("cannot start {command:?}: {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "cargo tree failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
     }
+    let members = xtask::parse_cargo_tree(&String::from_utf8_lossy(&output.stdout))?;
+    let problems = xtask::layering_problems(&members);
     if problems.is_empty() {
-        eprintln!("xtask: {checked} crates checked, no crate depends upward");
+        eprintln!(
+            "xtask: {} workspace members checked, no crate depends upward",
+            members.len()
+        );
         Ok(())
     } else {
         Err(problems.join("; "))
