@@ -14,6 +14,7 @@ use planar_ik_projection::{DlsOptions, Options, Outcome, Solver, Target, dls_sol
 use planar_kinematics::Robot;
 
 pub mod k_peer;
+pub mod workspace;
 
 use k_peer::KPeer;
 
@@ -250,6 +251,7 @@ pub fn report() -> String {
         }
     }
     collision_report(&mut out);
+    workspace::workspace_report(&mut out);
     out
 }
 

@@ -3,18 +3,23 @@
 //! union of disjoint closed intervals, each endpoint with a witness joint
 //! vector.
 //!
-//! The method, as the paper gives it: a coarse search at equal intervals in
-//! [0, R_max] (R_max = the sum of the largest link lengths, which bounds
-//! Eq. (6) from above) with the inverse kinematics as the membership test,
-//! then a fine search by bisection at every change of membership. Beyond
-//! the paper, the coarse radii are completed with the radii at which seeded
-//! Monte Carlo samples of the arm cross the ray, so that thin pieces of a
-//! multi-connected region (Fig. 4) that the coarse step jumps over are still
-//! found when the arm reaches them with positive probability, and each
-//! bisection step is seeded with the previous witness (continuation).
-//! Both the reachable workspace (any orientation) and the
-//! constant-orientation workspace are supported. See `docs/workspace.md`
-//! for what is and is not yet proven.
+//! Three methods ([`Method`]):
+//! - [`Method::Exact`] (default, the reachable workspace): the radii where
+//!   the ray meets the curves that can bound the workspace (arcs and
+//!   segments traced by joints at their limits and aligned, singular,
+//!   configurations, see [`BoundaryCurves`]) are every possible interval
+//!   endpoint, each with its configuration as witness; one membership test
+//!   per gap between them decides the ray. No reachable piece is missed,
+//!   however thin.
+//! - [`Method::Sampled`] (the constant-orientation workspace, and the
+//!   fallback for degenerate chains): a coarse search in [0, R_max] with the
+//!   IK as membership test, completed with the radii where seeded Monte Carlo
+//!   samples cross the ray, then bisection.
+//! - [`Method::Paper`]: the paper's method alone, its maximum (Eq. (6),
+//!   Fig. 5, [`paper_max`]) and minimum (Figs. 6-7, [`paper_min`]) bounding
+//!   the coarse search, then bisection.
+//!
+//! `docs/workspace.md` maps the paper to the code and gives the argument.
 //!
 //! # Example
 //! ```

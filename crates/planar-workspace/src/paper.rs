@@ -93,11 +93,19 @@ pub fn paper_max(robot: &Robot, alpha: f64) -> Option<f64> {
 
 /// The paper's minimum along the ray (the swing-centre procedure of Figs.
 /// 6-7, cases a-c), in length units from the base.
+///
+/// Reading: the swing centre is the revolute joint splitting the stretched
+/// arm into the two most nearly equal parts. It folds the outer part back
+/// toward the base as far as its limits allow (case a: all the way, the
+/// parts overlap; cases b and c: to its limit). Then, as in Fig. 7, each
+/// joint after it in turn rotates its module so that the module's line
+/// points at the base as nearly as its limits allow, and the joints before
+/// it do the same; the end's distance from the base is l_min. The result is
+/// a local minimum of the distance, not a bound.
 pub fn paper_min(robot: &Robot) -> f64 {
     let h: Vec<f64> = robot.joints().iter().map(|j| j.max_h()).collect();
     let total: f64 = h.iter().sum();
-    // The swing centre: the revolute joint splitting the arm into the two
-    // most nearly equal parts.
+    let base = robot.base().translation;
     let mut best: Option<(usize, f64)> = None;
     let mut before = 0.0;
     for (k, joint) in robot.joints().iter().enumerate() {
@@ -109,14 +117,12 @@ pub fn paper_min(robot: &Robot) -> f64 {
         }
         before += h[k];
     }
+    let mut q = stretched(robot);
     let Some((m, _)) = best else {
-        return 0.0;
+        return robot.fk(&q).translation.distance(base);
     };
     let joint = robot.joints()[m];
-    let mut q = stretched(robot);
-    // Case a: the fold (theta = +-pi) within the limits; cases b and c:
-    // the limit nearest the fold.
-    let fold = if joint.max() >= PI {
+    q[m] = if joint.max() >= PI {
         PI
     } else if joint.min() <= -PI {
         -PI
@@ -125,15 +131,24 @@ pub fn paper_min(robot: &Robot) -> f64 {
     } else {
         joint.min()
     };
-    q[m] = fold;
-    let end = robot.fk(&q).translation;
-    if fold.abs() >= PI {
-        // Folded in line: the parts overlap, and the difference of their
-        // lengths is the minimum (zero when equal).
-        let split: f64 = h[..m].iter().sum();
-        return (split - (total - split))
-            .abs()
-            .min(end.distance(robot.base().translation));
+    // The modules after the swing centre, then those before it, each turned
+    // to point the end at the base within its limits (two rounds).
+    let order: Vec<usize> = ((m + 1)..robot.dof()).chain(0..m).collect();
+    for _ in 0..2 {
+        for &k in &order {
+            let jk = robot.joints()[k];
+            if !jk.is_revolute() {
+                continue;
+            }
+            let centres = robot.joint_centres(&q);
+            let (Some(&end), centre) = (centres.last(), centres[k]) else {
+                continue;
+            };
+            let now = angle_of(end - centre);
+            let want = angle_of(base - centre);
+            let turned = q[k] + angle_diff(want, now);
+            q[k] = turned.clamp(jk.min(), jk.max());
+        }
     }
-    end.distance(robot.base().translation)
+    robot.fk(&q).translation.distance(base)
 }
