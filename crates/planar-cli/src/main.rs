@@ -8,6 +8,8 @@
 
 mod check;
 mod demo;
+mod demo_plans;
+mod figures;
 mod fk;
 mod ik;
 mod input;
@@ -44,7 +46,9 @@ enum Command {
     Check(check::Args),
     /// Draw a robot or a scene (obstacles, safety zones, the arm) as SVG.
     Render(render::Args),
-    /// The paper's worked example, on the embedded paper robot.
+    /// The paper reproduced on the embedded paper robot: Eq. (5) and Fig. 3,
+    /// the workspace of Fig. 4, the plans of Figs. 8-11, as SVGs and a
+    /// summary.md in `--out DIR` (default `out/`).
     Demo(demo::Args),
 }
 
@@ -150,7 +154,7 @@ fn main() -> ExitCode {
         Command::Check(args) => (check::run(args), args.out.out.as_deref()),
         Command::Ik(args) => (ik::run(args), args.out.out.as_deref()),
         Command::Workspace(args) => (workspace::run(args), args.out.out.as_deref()),
-        Command::Demo(args) => (demo::run(args), args.out.out.as_deref()),
+        Command::Demo(args) => (demo::run(args), None),
         Command::Render(args) => (render::run(args), args.output()),
     };
     match result.and_then(|outcome| output::emit(out, outcome)) {

@@ -57,6 +57,10 @@ const ZONE: &str = "#f0a030";
 const GOAL: &str = "#2ca02c";
 const REACH: &str = "#9a9a9a";
 
+/// The workspace layer goes just before the reach circle: over the
+/// background and axes, under the zones, obstacles and the arm.
+const WORKSPACE_ANCHOR: &str = "<circle id=\"reach\"";
+
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     let (robot, scene) = match file_kind(&args.file) {
         FileKind::Robot => (load_robot(&args.file)?, None),
@@ -93,7 +97,7 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         // Under the obstacles and the arm, over the background and axes.
         let stroke = robot.max_reach() / 150.0;
         let layer = crate::render_workspace::group(&robot, &rays, stroke);
-        let at = svg.find("<circle id=\"reach\"").unwrap_or(svg.len());
+        let at = svg.find(WORKSPACE_ANCHOR).unwrap_or(svg.len());
         svg.insert_str(at, &layer);
     }
     Ok(Outcome::ok(svg))
@@ -493,4 +497,20 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
     let _ = writeln!(s, "</g>");
     let _ = writeln!(s, "</svg>");
     s
+}
+
+/// The robot at `q` over its polar workspace on `rays` rays (Fig. 4), as
+/// `planar render ROBOT --workspace` draws it.
+pub(crate) fn robot_workspace_svg(robot: &Robot, q: &[f64], rays: usize, title: &str) -> String {
+    let mut svg = draw(robot, None, q, "q", title);
+    let intervals = crate::render_workspace::rays(robot, rays);
+    let layer = crate::render_workspace::group(robot, &intervals, robot.max_reach() / 150.0);
+    let at = svg.find(WORKSPACE_ANCHOR).unwrap_or(svg.len());
+    svg.insert_str(at, &layer);
+    svg
+}
+
+/// A scene at its start, as `planar render SCENE` draws it (Fig. 8).
+pub(crate) fn scene_svg(scene: &Scene, title: &str) -> String {
+    draw(scene.robot(), Some(scene), scene.start(), "start q", title)
 }

@@ -186,8 +186,10 @@ fn missing_file_and_bad_arguments() {
 }
 
 #[test]
-fn demo_shows_table2_misses_eq5() {
-    let out = planar(&["demo"]);
+fn demo_shows_table2_misses_eq5_and_writes_its_figures() {
+    let dir = std::env::temp_dir().join(format!("planar-demo-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = planar(&["demo", "--out", dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = stdout(&out);
     assert!(
@@ -195,6 +197,33 @@ fn demo_shows_table2_misses_eq5() {
         "{text}"
     );
     assert!(text.contains("does not reach its own target"), "{text}");
+    // Our solution of Eq. (5), verified by FK to 6 decimals.
+    assert!(
+        text.contains("FK gives x = 81.201700, y = 88.649600, phi = -30.000000 deg"),
+        "{text}"
+    );
+    assert!(text.contains("| 180 | none |"), "{text}");
+    let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert_eq!(summary, text);
+    for figure in ["fig3-ik.svg", "fig4-workspace.svg", "fig8-scene.svg"] {
+        let svg = std::fs::read_to_string(dir.join(figure)).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{figure}"
+        );
+        assert!(text.contains(figure), "summary links {figure}");
+    }
+    // Progress goes to stderr.
+    assert!(stderr(&out).contains("demo: ["), "{}", stderr(&out));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn demo_into_an_unwritable_directory_is_one_line() {
+    let file = temp("demo-not-a-dir", "x");
+    let out = planar(&["demo", "--out", file.join("sub").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(stderr(&out).lines().count(), 1, "{}", stderr(&out));
 }
 
 #[test]
