@@ -14,6 +14,11 @@
 //!   `docs/architecture.md`). CI runs it; the `layering` test
 //!   (`xtask/tests/layering.rs`) runs the same check under `cargo test`.
 //!
+//! - `figures`: regenerates `docs/figures/` from `configs/` with the
+//!   release `planar` binary: every robot over its polar workspace, every
+//!   scene at its start and with its planned motion, and the demo's
+//!   pictures of the paper's figures (`docs/figures/demo/`).
+//!
 //! No dependencies: cargo is invoked through `$CARGO` from the workspace
 //! root.
 
@@ -28,12 +33,14 @@ fn main() -> ExitCode {
         Some("snapshots") => snapshots(),
         Some("bench") => bench(&rest),
         Some("deps") => deps(),
+        Some("figures") => figures(),
         _ => {
             eprintln!(
                 "usage: cargo xtask <task>\n\n\
                  tasks:\n  \
                  snapshots      regenerate and accept all insta snapshots from configs/\n  \
                  deps           check that no crate depends upward (docs/architecture.md)\n  \
+                 figures        regenerate docs/figures/ from configs/ (and the demo)\n  \
                  bench [--report-only] [ARGS]\n                \
                  run the criterion benchmarks (ARGS go to criterion) and\n                \
                  regenerate docs/benchmarks.md"
@@ -185,4 +192,56 @@ fn deps() -> Result<(), String> {
     } else {
         Err(problems.join("; "))
     }
+}
+
+/// The `.toml` files of `configs/<kind>`, sorted, with their stems.
+fn config_files(kind: &str) -> Result<Vec<(String, PathBuf)>, String> {
+    let dir = root().join("configs").join(kind);
+    let mut files: Vec<(String, PathBuf)> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter_map(|p| Some((p.file_stem()?.to_string_lossy().into_owned(), p)))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+fn figures() -> Result<(), String> {
+    let mut build = cargo();
+    build.args(["build", "--release", "-p", "planar-cli"]);
+    run(build)?;
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from);
+    let planar = target.join("release").join("planar");
+    let out = root().join("docs").join("figures");
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let binary = || {
+        let mut command = Command::new(&planar);
+        command.current_dir(root());
+        command
+    };
+    for (name, path) in config_files("robots")? {
+        let mut render = binary();
+        render
+            .args(["render", "--workspace", "--svg"])
+            .arg(out.join(format!("robot-{name}.svg")))
+            .arg(&path);
+        run(render)?;
+    }
+    for (name, path) in config_files("scenes")? {
+        let mut render = binary();
+        render
+            .args(["render", "--svg"])
+            .arg(out.join(format!("scene-{name}.svg")))
+            .arg(&path);
+        run(render)?;
+    }
+    let mut demo = binary();
+    demo.args(["demo", "--out", "docs/figures/demo"]);
+    demo.stdout(std::process::Stdio::null());
+    run(demo)?;
+    eprintln!("xtask: figures regenerated in {}", out.display());
+    Ok(())
 }
