@@ -65,6 +65,8 @@ enum Sweep {
     /// Prismatic first free joint: the end at h_s = 0 and the unit slide
     /// direction (world).
     Segment { start: DVec2, dir: DVec2 },
+    /// The end stays at p_s whatever s does: a single point.
+    Point { at: DVec2 },
 }
 
 /// One critical family: the configuration with the sweeping joint left open.
@@ -268,6 +270,7 @@ impl<'r> Suffix<'r> {
                 if v.length() <= eps {
                     if at_end {
                         // The end sits on the sweeping centre: a point.
+                        next(self, pos, piece.rot, None, 0);
                         return;
                     }
                     // The next anchor sits on p_s and turns with the sweep.
@@ -312,6 +315,9 @@ impl<'r> Suffix<'r> {
             if piece.a.length() <= eps {
                 if at_end {
                     // The end sits on the sweeping centre: a point.
+                    self.sweep_slack |= 1 << f;
+                    next(self, pos, piece.before + joint.min() + piece.rot, None, 0);
+                    self.sweep_slack &= !(1 << f);
                     return;
                 }
                 // Still on p_s: this anchor turns with the sweep as well.
@@ -492,6 +498,14 @@ impl<'r> Suffix<'r> {
             DVec2::new(0.0, 1.0)
         } else {
             if end.length() <= 1e-12 * self.scale {
+                // The end stays on p_s: the family's image is that point,
+                // which can be the whole workspace of a degenerate chain.
+                self.out.push(SuffixFamily {
+                    q: self.q.clone(),
+                    end: DVec2::ZERO,
+                    normals: [true, true],
+                    sweep_slack: self.sweep_slack,
+                });
                 return;
             }
             end / end.length()
@@ -761,6 +775,8 @@ impl BoundaryCurves {
                             start: p + rotate(end, frame),
                             dir: dir(frame),
                         }
+                    } else if end.length() <= 1e-12 * scale {
+                        Sweep::Point { at: p }
                     } else {
                         Sweep::Arc {
                             centre: p,
@@ -785,6 +801,14 @@ impl BoundaryCurves {
             complete,
             scale,
         }
+    }
+
+    /// Sets the length scale of the tolerances (the enumeration's own robot
+    /// may be a short sub-chain of a longer one, and can even be of length
+    /// zero).
+    pub(crate) fn with_scale(mut self, scale: f64) -> BoundaryCurves {
+        self.scale = self.scale.max(scale);
+        self
     }
 
     /// Number of critical families listed.
@@ -813,6 +837,12 @@ impl BoundaryCurves {
             let joint = robot.joints()[family.s];
             let mut crossings = [None, None];
             match family.sweep {
+                Sweep::Point { at } => {
+                    let m = at - origin;
+                    if m.perp_dot(u).abs() <= r_eps && m.dot(u) >= -r_eps {
+                        crossings[0] = Some((joint.min(), at));
+                    }
+                }
                 Sweep::Arc { centre, frame, w } => {
                     let rho2 = w.length_squared();
                     let m = origin - centre;
@@ -917,6 +947,7 @@ impl BoundaryCurves {
                 v / v.length()
             }
             Sweep::Segment { dir: d, .. } => d.perp(),
+            Sweep::Point { .. } => return true,
         };
         let tol = 1e-9 * self.scale;
         let mut allowed = family.normals;

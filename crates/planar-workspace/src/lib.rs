@@ -35,6 +35,7 @@
 //! ```
 
 mod boundary;
+mod oriented;
 mod paper;
 mod polar;
 

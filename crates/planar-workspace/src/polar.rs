@@ -4,6 +4,7 @@
 use planar_geometry::{DVec2, angle_diff};
 
 use crate::boundary::{BoundaryCurves, Candidate};
+use crate::oriented::OrientedCurves;
 use planar_ik_projection::{DlsOptions, Options as IkOptions, Outcome, Solver, Target};
 use planar_kinematics::Robot;
 
@@ -77,6 +78,8 @@ pub struct Workspace {
     /// The critical families, when their enumeration is complete (position
     /// workspace only): the exact method.
     curves: Option<BoundaryCurves>,
+    /// The same for the constant-orientation workspace.
+    oriented: Option<OrientedCurves>,
     /// A configuration reaching the base point, if any (r = 0 on every ray).
     at_base: Option<Vec<f64>>,
     /// Exact method: seeded uniform samples as (polar angle, radius, q),
@@ -102,7 +105,12 @@ pub fn monte_carlo_radii(robot: &Robot, count: usize, seed: u64) -> Vec<(f64, f6
 /// uniform samples of joints 1..n-1, the last (revolute) joint turned to
 /// meet `phi` where its limits allow. Empty unless the last joint is
 /// revolute.
-fn orientation_samples(robot: &Robot, phi: f64, count: usize, seed: u64) -> Vec<(f64, f64)> {
+fn orientation_samples(
+    robot: &Robot,
+    phi: f64,
+    count: usize,
+    seed: u64,
+) -> Vec<(f64, f64, Vec<f64>)> {
     let n = robot.dof();
     let last = robot.joints()[n - 1];
     if !last.is_revolute() {
@@ -121,7 +129,7 @@ fn orientation_samples(robot: &Robot, phi: f64, count: usize, seed: u64) -> Vec<
             (theta <= last.max()).then(|| {
                 q[n - 1] = theta;
                 let v = robot.fk(&q).translation - base.translation;
-                (v.y.atan2(v.x), v.length())
+                (v.y.atan2(v.x), v.length(), q)
             })
         })
         .collect()
@@ -149,13 +157,21 @@ impl Workspace {
             },
             ..IkOptions::default()
         };
-        let curves = (orientation.is_none() && options.method == Method::Exact)
+        let exact = options.method == Method::Exact;
+        let curves = (orientation.is_none() && exact)
             .then(|| BoundaryCurves::new(robot))
             .filter(BoundaryCurves::is_complete);
-        let mut seeds = if curves.is_some() || options.method == Method::Paper {
+        let oriented = (orientation.is_some() && exact)
+            .then(|| OrientedCurves::new(robot))
+            .filter(OrientedCurves::is_complete);
+        let is_exact = curves.is_some() || oriented.is_some();
+        let mut seeds = if is_exact || options.method == Method::Paper {
             Vec::new()
         } else if let Some(phi) = orientation {
             orientation_samples(robot, phi, options.samples, 0x5eed_0f5a)
+                .into_iter()
+                .map(|(a, r, _)| (a, r))
+                .collect()
         } else {
             monte_carlo_radii(robot, options.samples, 0x5eed_0f5a)
         };
@@ -168,19 +184,23 @@ impl Workspace {
             options,
             seeds,
             curves,
+            oriented,
             at_base: None,
             samples: Vec::new(),
         };
-        if ws.curves.is_some() {
+        if is_exact {
             let base = robot.base().translation;
-            ws.samples = robot
-                .sample_seeded(0x5a3f_1e5d, options.samples)
-                .into_iter()
-                .map(|q| {
-                    let v = robot.fk(&q).translation - base;
-                    (v.y.atan2(v.x), v.length(), q)
-                })
-                .collect();
+            ws.samples = match orientation {
+                Some(phi) => orientation_samples(robot, phi, options.samples, 0x5a3f_1e5d),
+                None => robot
+                    .sample_seeded(0x5a3f_1e5d, options.samples)
+                    .into_iter()
+                    .map(|q| {
+                        let v = robot.fk(&q).translation - base;
+                        (v.y.atan2(v.x), v.length(), q)
+                    })
+                    .collect(),
+            };
             ws.samples.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         ws.at_base = ws.reach_base();
@@ -195,10 +215,9 @@ impl Workspace {
     /// radii are closed); a base on the boundary is a candidate of every
     /// ray already.
     fn reach_base(&self) -> Option<Vec<f64>> {
-        let base = self.robot.base().translation;
-        let Some(curves) = &self.curves else {
+        if !self.is_exact() {
             return self.member(0.0, 0.0, None);
-        };
+        }
         if let Some(q) = self.member(0.0, 0.0, None) {
             return Some(q);
         }
@@ -222,8 +241,8 @@ impl Workspace {
                 return Some(q);
             }
         }
-        let first = curves
-            .on_ray(&self.robot, base, DVec2::X)
+        let first = self
+            .candidates(0.0)?
             .into_iter()
             .min_by(|a, b| a.r.total_cmp(&b.r))?;
         if first.r <= 1e-12 * self.robot.max_reach() {
@@ -251,7 +270,19 @@ impl Workspace {
     /// Whether the rays are computed by the exact method (boundary-curve
     /// candidates, see [`BoundaryCurves`]) rather than the sampled search.
     pub fn is_exact(&self) -> bool {
-        self.curves.is_some()
+        self.curves.is_some() || self.oriented.is_some()
+    }
+
+    /// The boundary-curve crossings of the ray at `alpha`, when the exact
+    /// method applies.
+    fn candidates(&self, alpha: f64) -> Option<Vec<Candidate>> {
+        let base = self.robot.base().translation;
+        let u = DVec2::new(alpha.cos(), alpha.sin());
+        if let Some(curves) = &self.curves {
+            return Some(curves.on_ray(&self.robot, base, u));
+        }
+        let phi = self.orientation?;
+        Some(self.oriented.as_ref()?.on_ray(&self.robot, phi, base, u))
     }
 
     /// The robot.
@@ -352,7 +383,7 @@ impl Workspace {
             if *r <= lo || *r >= hi {
                 continue;
             }
-            if first.is_revolute() {
+            if first.is_revolute() && self.orientation.is_none() {
                 let turned = q[0] + angle_diff(alpha, *angle);
                 if turned >= first.min() && turned <= first.max() {
                     return true;
@@ -371,10 +402,7 @@ impl Workspace {
     /// The exact method: every candidate boundary radius is reachable (it
     /// carries its configuration), and membership is constant between
     /// consecutive candidates.
-    fn exact_ray(&self, curves: &BoundaryCurves, alpha: f64) -> Vec<Interval> {
-        let base = self.robot.base().translation;
-        let u = DVec2::new(alpha.cos(), alpha.sin());
-        let mut candidates = curves.on_ray(&self.robot, base, u);
+    fn exact_ray(&self, mut candidates: Vec<Candidate>, alpha: f64) -> Vec<Interval> {
         if let Some(q) = &self.at_base {
             candidates.push(Candidate {
                 r: 0.0,
@@ -408,8 +436,8 @@ impl Workspace {
     /// The reachable intervals on the ray at polar angle `alpha` (radians,
     /// world frame, from the base), sorted and strictly separated.
     pub fn ray(&self, alpha: f64) -> Vec<Interval> {
-        if let Some(curves) = &self.curves {
-            return self.exact_ray(curves, alpha);
+        if let Some(candidates) = self.candidates(alpha) {
+            return self.exact_ray(candidates, alpha);
         }
         self.sampled_ray(alpha)
     }

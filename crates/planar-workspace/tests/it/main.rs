@@ -176,8 +176,47 @@ mod random_robots {
             })
     }
 
+    fn revolute_tail_robot() -> impl Strategy<Value = Robot> {
+        (
+            joint(),
+            prop::collection::vec(
+                (
+                    prop_oneof![1 => Just(0.0), 9 => 0.5f64..40.0],
+                    -180.0f64..150.0,
+                    5.0f64..300.0,
+                )
+                    .prop_map(|(link, lo, w)| {
+                        Joint::revolute(link, [lo, (lo + w).min(360.0)]).unwrap()
+                    }),
+                1..=5,
+            ),
+            -3.0f64..3.0,
+        )
+            .prop_map(|(first, rest, a)| {
+                let mut joints = vec![first];
+                joints.extend(rest);
+                Robot::new("random", Transform2::new(a, DVec2::new(3.0, -2.0)), joints).unwrap()
+            })
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+        /// The same at a fixed orientation, exact by the reduction to the
+        /// sub-chains.
+        #[test]
+        fn constant_orientation_of_random_robots(robot in revolute_tail_robot(), phi in -3.1f64..3.1, seed in 0u64..1000) {
+            let ws = Workspace::new(&robot, Some(phi), Options::default());
+            prop_assert!(ws.is_exact());
+            for (alpha, r) in super::oriented_samples(&robot, phi, 30, seed) {
+                let intervals = ws.ray(alpha);
+                check_witnesses(&robot, alpha, &intervals, Some(phi));
+                prop_assert!(
+                    intervals.iter().any(|i| r >= i.r[0] - 1e-6 && r <= i.r[1] + 1e-6),
+                    "r = {r} outside {:?}", intervals.iter().map(|i| i.r).collect::<Vec<_>>()
+                );
+            }
+        }
 
         /// The outside checkers' test on random robots: uniform samples of
         /// the arm fall inside the intervals of their own rays, and every
@@ -191,6 +230,52 @@ mod random_robots {
                 prop_assert!(
                     intervals.iter().any(|i| r >= i.r[0] - 1e-6 && r <= i.r[1] + 1e-6),
                     "r = {r} outside {:?}", intervals.iter().map(|i| i.r).collect::<Vec<_>>()
+                );
+            }
+        }
+    }
+}
+
+/// End points at orientation `phi`: uniform joints 1..n-1, the last joint
+/// turned to meet `phi` where its limits allow, as (polar angle, radius).
+fn oriented_samples(robot: &Robot, phi: f64, count: usize, seed: u64) -> Vec<(f64, f64)> {
+    let n = robot.dof();
+    let last = robot.joints()[n - 1];
+    let base = robot.base().translation;
+    robot
+        .sample_seeded(seed, count)
+        .into_iter()
+        .filter_map(|mut q| {
+            q[n - 1] = 0.0;
+            let want = phi - robot.fk(&q).angle;
+            let k = ((last.min() - want) / std::f64::consts::TAU).ceil();
+            let theta = want + k * std::f64::consts::TAU;
+            (theta <= last.max()).then(|| {
+                q[n - 1] = theta;
+                let v = robot.fk(&q).translation - base;
+                (v.y.atan2(v.x), v.length())
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn constant_orientation_samples_fall_inside() {
+    for name in ["paper-5dof", "planar-3r", "redundant-7r", "planar-2r"] {
+        let robot = config_robot(name);
+        for phi_deg in [-30.0f64, 45.0, 150.0] {
+            let phi = phi_deg.to_radians();
+            let ws = Workspace::new(&robot, Some(phi), Options::default());
+            assert!(ws.is_exact(), "{name}");
+            for (alpha, r) in oriented_samples(&robot, phi, 40, 5) {
+                let intervals = ws.ray(alpha);
+                check_witnesses(&robot, alpha, &intervals, Some(phi));
+                assert!(
+                    intervals
+                        .iter()
+                        .any(|i| r >= i.r[0] - 1e-6 && r <= i.r[1] + 1e-6),
+                    "{name} phi {phi_deg}: r = {r} outside {:?}",
+                    intervals.iter().map(|i| i.r).collect::<Vec<_>>()
                 );
             }
         }
