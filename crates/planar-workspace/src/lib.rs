@@ -4,15 +4,15 @@
 //! vector.
 //!
 //! Three methods ([`Method`]):
-//! - [`Method::Exact`] (default, the reachable workspace): the radii where
+//! - [`Method::Exact`] (default): the radii where
 //!   the ray meets the curves that can bound the workspace (arcs and
 //!   segments traced by joints at their limits and aligned, singular,
 //!   configurations, see [`BoundaryCurves`]) are every possible interval
 //!   endpoint, each with its configuration as witness; one membership test
 //!   per gap between them decides the ray. No reachable piece is missed,
-//!   however thin.
-//! - [`Method::Sampled`] (the constant-orientation workspace, and the
-//!   fallback for degenerate chains): a coarse search in [0, R_max] with the
+//!   however thin. The constant-orientation workspace is reduced to the
+//!   sub-chains' curves (joints 2..n revolute).
+//! - [`Method::Sampled`] (the fallback for degenerate chains): a coarse search in [0, R_max] with the
 //!   IK as membership test, completed with the radii where seeded Monte Carlo
 //!   samples cross the ray, then bisection.
 //! - [`Method::Paper`]: the paper's method alone, its maximum (Eq. (6),
