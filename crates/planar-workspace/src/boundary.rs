@@ -145,6 +145,11 @@ fn dir(a: f64) -> DVec2 {
     DVec2::new(c, s)
 }
 
+/// Joint visits one robot's enumeration may spend (the count grows like
+/// 3^n): about a second; past it the enumeration reports itself
+/// incomplete and the caller falls back to the sampled search.
+pub(crate) const VISIT_BUDGET: usize = 2_000_000;
+
 /// Angular tolerance of the alignment and limit fits, radians.
 const ANGLE_EPS: f64 = 1e-12;
 
@@ -196,6 +201,8 @@ struct Suffix<'r> {
     complete: bool,
     /// Anchors that turn with the sweep (the first piece had length zero).
     sweep_slack: u64,
+    /// Joints visited so far, against [`VISIT_BUDGET`].
+    visits: usize,
     scale: f64,
 }
 
@@ -396,6 +403,11 @@ impl<'r> Suffix<'r> {
     /// piece's anchor relative to p_s and the line, if known.
     fn visit(&mut self, j: usize, piece: Piece, pos: DVec2, ell: Option<DVec2>) {
         let n = self.robot.dof();
+        self.visits += 1;
+        if self.visits > VISIT_BUDGET {
+            self.complete = false;
+            return;
+        }
         if j == n {
             self.close(piece, pos, ell, true, &mut |me, end, _, ell, _| {
                 me.finish(end, ell);
@@ -707,6 +719,7 @@ impl BoundaryCurves {
         let mut families = Vec::new();
         let mut prefix_columns = Vec::new();
         let mut complete = true;
+        let mut visits = 0;
         for s in 0..n {
             let joint = robot.joints()[s];
             if joint.min() == joint.max() {
@@ -722,6 +735,7 @@ impl BoundaryCurves {
                 out: Vec::new(),
                 complete: true,
                 sweep_slack: 0,
+                visits,
                 scale,
             };
             suffix.states[s] = State::Free;
@@ -740,6 +754,10 @@ impl BoundaryCurves {
             let ell = prismatic_sweep.then_some(DVec2::Y);
             suffix.visit(s + 1, piece, DVec2::ZERO, ell);
             complete &= suffix.complete;
+            visits = suffix.visits;
+            if !complete {
+                break;
+            }
             if suffix.out.is_empty() {
                 continue;
             }
