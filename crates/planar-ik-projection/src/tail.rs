@@ -209,7 +209,15 @@ fn rr(
             let want = prefer[0] + prefer[1];
             let sum = turn_for_heading(s_lo, s_hi, heading, c, want, tol);
             if let Some(sum) = sum {
-                let qa = prefer[0].clamp(a_lo.max(sum - b_hi), a_hi.min(sum - b_lo));
+                // The heading's tolerance may put `sum` a rounding outside
+                // [s_lo, s_hi], which would leave the split an empty range.
+                let sum = sum.clamp(s_lo, s_hi);
+                let (lo, hi) = (a_lo.max(sum - b_hi), a_hi.min(sum - b_lo));
+                let qa = if lo <= hi {
+                    prefer[0].clamp(lo, hi)
+                } else {
+                    0.5 * (lo + hi)
+                };
                 emit(qa, sum - qa);
             }
         }

@@ -115,3 +115,57 @@ fn every_config_robot_round_trips() {
         }
     }
 }
+
+/// Two zero-length links at the tip (the end on both centres) with narrow
+/// limits: a target in the gap left by the heading's tolerance once
+/// panicked in the RR tail (an empty clamp range). Found by the workspace's
+/// property tests; every answer is still re-checked.
+#[test]
+fn zero_length_rr_tail_never_panics() {
+    use planar_geometry::{DVec2, Transform2};
+    use planar_ik_projection::{Outcome, Solver, Target};
+    use planar_kinematics::{Joint, Robot};
+    let robot = Robot::new(
+        "zero-tail",
+        Transform2::IDENTITY,
+        vec![
+            Joint::revolute(0.0, [0.0, 5.0]).unwrap(),
+            Joint::revolute(0.5, [0.0, 5.0]).unwrap(),
+            Joint::revolute(9.679744010001393, [119.72213317493211, 322.3741400816849]).unwrap(),
+            Joint::revolute(0.0, [-81.39800584948738, -76.39800584948738]).unwrap(),
+            Joint::revolute(0.0, [-101.11647518145786, -96.11647518145786]).unwrap(),
+        ],
+    )
+    .unwrap();
+    let solver = Solver::new(&robot);
+    // The target and seed that panicked.
+    let alpha = -3.1392418757030245f64;
+    let target = Target::Position(9.179744665089533 * DVec2::new(alpha.cos(), alpha.sin()));
+    let seed = [
+        0.002350777886768185,
+        0.0,
+        std::f64::consts::PI,
+        -1.4206632066311586,
+        -1.7648154199275703,
+    ];
+    if let Outcome::Solved(s) = solver.solve_seeded(&target, &seed) {
+        assert!(robot.within_limits(&s.q, 0.0));
+        assert!(robot.fk(&s.q).translation.distance(target.position()) <= 1e-6);
+    }
+    for (k, q) in robot.sample_seeded(656, 400).into_iter().enumerate() {
+        let end = robot.fk(&q);
+        let nudge = DVec2::new((k as f64).sin(), (k as f64).cos()) * 1e-3 * (k % 3) as f64;
+        for target in [
+            Target::Position(end.translation + nudge),
+            Target::Pose {
+                position: end.translation,
+                phi: end.angle,
+            },
+        ] {
+            if let Outcome::Solved(s) = solver.solve(&target) {
+                assert!(robot.within_limits(&s.q, 0.0));
+                assert!(robot.fk(&s.q).translation.distance(target.position()) <= 1e-6);
+            }
+        }
+    }
+}
