@@ -12,6 +12,7 @@ mod fk;
 mod ik;
 mod input;
 mod output;
+mod plan;
 mod render;
 mod svg;
 mod workspace;
@@ -43,6 +44,9 @@ enum Command {
     Check(check::Args),
     /// Draw a robot or a scene (obstacles, safety zones, the arm) as SVG.
     Render(render::Args),
+    /// Plan an obstacle-avoiding, timed motion from a scene's start to its
+    /// goal (Section 4), as JSON; exit 3 when there is no path.
+    Plan(plan::Args),
     /// The paper's worked example, on the embedded paper robot.
     Demo(demo::Args),
 }
@@ -151,6 +155,7 @@ fn main() -> ExitCode {
         Command::Workspace(args) => (workspace::run(args), args.out.out.as_deref()),
         Command::Demo(args) => (demo::run(args), args.out.out.as_deref()),
         Command::Render(args) => (render::run(args), args.output()),
+        Command::Plan(args) => (plan::run(args), args.out.out.as_deref()),
     };
     match result.and_then(|outcome| output::emit(out, outcome)) {
         Ok(code) => ExitCode::from(code),

@@ -1,0 +1,151 @@
+//! `planar plan SCENE [--seed N] [--timeout-ms T] [--method M]`: an
+//! obstacle-avoiding, timed motion from the scene's start to its goal, as
+//! JSON (`interfaces.md`).
+//!
+//! Output: `{"status": "ok", "robot": NAME, "waypoints": [{"t": .., "q":
+//! [..]}, ..]}` with q in file units (degrees for revolute joints), or
+//! `{"status": "no_path", "reason": ".."}` with exit 3. The first
+//! waypoint's q is `start.q` exactly as written in the scene file (and the
+//! last one's `goal.q`, for a joint-vector goal). Numbers are printed in
+//! their shortest exact form, so the same seed gives byte-identical output.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use planar_collision::{Goal, Scene};
+use planar_planner::{DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, Planner, PlannerOptions};
+use serde::Serialize;
+
+use crate::check::load_scene;
+use crate::{Failure, Outcome};
+
+/// Arguments of `planar plan`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// Scene file (TOML): robot, obstacles, safety distance, start, goal.
+    scene: PathBuf,
+    /// Seed of the planner's random choices (same seed, same plan).
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+    /// Planning budget in milliseconds; past it the answer is no_path.
+    #[arg(long, value_name = "T", default_value_t = DEFAULT_TIMEOUT_MS)]
+    timeout_ms: u64,
+    /// Planner: `full` (the paper's method, then RRT-Connect), `paper`
+    /// (the paper's method alone), `rrt`, or `astar` (grid A*).
+    #[arg(long, value_name = "M", default_value = "full", value_parser = parse_method)]
+    method: Method,
+    #[command(flatten)]
+    pub(crate) out: crate::OutArg,
+}
+
+fn parse_method(text: &str) -> Result<Method, String> {
+    Method::ALL
+        .into_iter()
+        .find(|m| m.name() == text)
+        .ok_or_else(|| format!("unknown method `{text}` (expected full, paper, rrt or astar)"))
+}
+
+#[derive(Serialize)]
+struct OkPlan<'a> {
+    status: &'static str,
+    robot: &'a str,
+    waypoints: Vec<WaypointOut>,
+}
+
+#[derive(Serialize)]
+struct WaypointOut {
+    t: f64,
+    q: Vec<f64>,
+}
+
+#[derive(Serialize)]
+struct NoPlan {
+    status: &'static str,
+    reason: String,
+}
+
+/// The `[start] q` (and `[goal] q`) arrays exactly as written, if the file
+/// can be read again (it was just loaded).
+fn file_vectors(path: &Path) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return (None, None);
+    };
+    let text = text.trim_start_matches('\u{feff}');
+    let Ok(table) = text.parse::<toml::Table>() else {
+        return (None, None);
+    };
+    let read = |key: &str| -> Option<Vec<f64>> {
+        let array = table.get(key)?.as_table()?.get("q")?.as_array()?;
+        array
+            .iter()
+            .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .collect()
+    };
+    (read("start"), read("goal"))
+}
+
+/// `file` if it converts to exactly `internal`, else `internal` converted.
+fn exact_or(scene: &Scene, file: Option<&Vec<f64>>, internal: &[f64]) -> Vec<f64> {
+    let robot = scene.robot();
+    match file {
+        Some(f) if robot.q_from_file_units(f).is_ok_and(|q| q == internal) => f.clone(),
+        _ => robot.q_to_file_units(internal),
+    }
+}
+
+pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
+    let scene = load_scene(&args.scene)?;
+    let options = PlannerOptions {
+        seed: args.seed,
+        timeout: Duration::from_millis(args.timeout_ms),
+        method: args.method,
+        ..PlannerOptions::default()
+    };
+    let planner = Planner::new(&scene, options);
+    let text = match planner.plan() {
+        Ok(plan) => {
+            let robot = scene.robot();
+            let (start_file, goal_file) = file_vectors(&args.scene);
+            let last = plan.waypoints.len().saturating_sub(1);
+            let waypoints = plan
+                .waypoints
+                .iter()
+                .enumerate()
+                .map(|(i, w)| {
+                    let q = if w.q.as_slice() == scene.start() {
+                        exact_or(&scene, start_file.as_ref(), &w.q)
+                    } else if let (true, Goal::Q(g)) = (i == last, scene.goal()) {
+                        exact_or(&scene, goal_file.as_ref(), g)
+                    } else {
+                        robot.q_to_file_units(&w.q)
+                    };
+                    WaypointOut {
+                        t: w.t,
+                        q: q.into_iter().map(no_negative_zero).collect(),
+                    }
+                })
+                .collect();
+            let out = OkPlan {
+                status: "ok",
+                robot: robot.name(),
+                waypoints,
+            };
+            let json = serde_json::to_string(&out)
+                .map_err(|e| Failure::io(format!("cannot format the plan: {e}")))?;
+            return Ok(Outcome::ok(json + "\n"));
+        }
+        Err(reason) => serde_json::to_string(&NoPlan {
+            status: "no_path",
+            reason: reason.to_string(),
+        })
+        .map_err(|e| Failure::io(format!("cannot format the answer: {e}")))?,
+    };
+    Ok(Outcome {
+        text: Some(text + "\n"),
+        code: 3,
+    })
+}
+
+fn no_negative_zero(v: f64) -> f64 {
+    if v == 0.0 { 0.0 } else { v }
+}

@@ -1,0 +1,236 @@
+//! Goals: what the last waypoint must meet, the quick answers for goals no
+//! free configuration meets (inside a safety zone, out of reach, outside
+//! the limits, in collision), and several collision-free goal
+//! configurations for the sampling planners.
+
+use planar_collision::{Goal, Scene};
+use planar_geometry::{DVec2, Segment};
+use planar_ik_projection::{Outcome, Solver, Target};
+use planar_kinematics::Robot;
+use rand::rngs::Xoshiro256PlusPlus;
+
+use crate::paper::Compensator;
+use crate::plan::{Budget, NoPath};
+use crate::space::Space;
+
+/// The position error a goal configuration may have: well inside the 1e-6
+/// of `interfaces.md`, leaving room for the degrees printed.
+pub(crate) const POSITION_TOLERANCE: f64 = 1e-7;
+/// The orientation error a goal configuration may have, radians (1e-7
+/// degrees).
+pub(crate) const ORIENTATION_TOLERANCE: f64 = 1e-7 * std::f64::consts::PI / 180.0;
+
+/// A goal, checked: a task-space target or a joint vector.
+#[derive(Debug, Clone)]
+pub(crate) enum GoalSpec {
+    /// Pose or position, with the IK's first solution seeded by the start.
+    Target {
+        target: Target,
+        first: Option<Vec<f64>>,
+    },
+    /// A joint vector within the limits and free.
+    Q(Vec<f64>),
+}
+
+impl GoalSpec {
+    /// Whether `q` meets the goal (within the planner's tolerances).
+    pub(crate) fn met_by(&self, solver: &Solver, q: &[f64]) -> bool {
+        match self {
+            GoalSpec::Target { target, .. } => {
+                let (pe, oe) = solver.errors(target, q);
+                pe <= POSITION_TOLERANCE && oe <= ORIENTATION_TOLERANCE
+            }
+            GoalSpec::Q(g) => g.as_slice() == q,
+        }
+    }
+
+    /// The task-space target the end point heads for: the goal itself, or
+    /// the pose of a joint-vector goal.
+    pub(crate) fn target(&self, robot: &Robot) -> Target {
+        match self {
+            GoalSpec::Target { target, .. } => *target,
+            GoalSpec::Q(q) => {
+                let end = robot.fk(q);
+                Target::Pose {
+                    position: end.translation,
+                    phi: end.angle,
+                }
+            }
+        }
+    }
+}
+
+/// Checks the scene's goal and answers the hopeless ones at once.
+///
+/// # Errors
+/// [`NoPath`] for a goal point inside a safety zone, the last link of a
+/// pose goal inside one, a goal the IK proves out of reach, a joint-vector
+/// goal outside the limits or in collision.
+pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath> {
+    let robot = scene.robot();
+    let checker = scene.checker();
+    let k = scene.safety_distance();
+    let target = match scene.goal() {
+        Goal::Q(q) => {
+            if let Err(v) = robot.check_limits(q, 0.0) {
+                let joint = &robot.joints()[v.index];
+                let [min, max] = joint.file_limits();
+                return Err(NoPath::GoalOutsideLimits {
+                    joint: v.index + 1,
+                    value: joint.value_to_file_units(v.value),
+                    min,
+                    max,
+                });
+            }
+            if let Err(v) = checker.check(q) {
+                return Err(NoPath::GoalInCollision(v.to_string()));
+            }
+            return Ok(GoalSpec::Q(q.clone()));
+        }
+        Goal::Pose { position, phi } => Target::Pose {
+            position: *position,
+            phi: *phi,
+        },
+        Goal::Position(p) => Target::Position(*p),
+    };
+    let point = target.position();
+    // Claimed only when clearly inside: a goal on the zone's boundary is
+    // left to the search.
+    let eps = 1e-9 * robot.max_reach().max(1.0);
+    for (i, obstacle) in scene.obstacles().iter().enumerate() {
+        let d = obstacle.distance_to_point(point);
+        let inside = if k > 0.0 {
+            d < k - eps
+        } else {
+            obstacle.contains_point(point)
+                && d == 0.0
+                && obstacle.edges().all(|e| e.distance_to_point(point) > eps)
+        };
+        if inside {
+            return Err(NoPath::GoalInZone {
+                obstacle: i + 1,
+                distance: d,
+                safety_distance: k,
+            });
+        }
+    }
+    if let (Target::Pose { position, phi }, Some(last)) = (target, robot.joints().last())
+        && last.is_revolute()
+        && k > 0.0
+    {
+        let from = position - last.h(0.0) * DVec2::from_angle(phi);
+        let link = Segment::new(from, position);
+        for (i, obstacle) in scene.obstacles().iter().enumerate() {
+            if obstacle.distance_to_segment(&link) < k - eps {
+                return Err(NoPath::GoalLinkInZone { obstacle: i + 1 });
+            }
+        }
+    }
+    match solver.solve_seeded(&target, scene.start()) {
+        Outcome::Unreachable(why) => Err(NoPath::GoalUnreachable(why.to_string())),
+        Outcome::Solved(s) => Ok(GoalSpec::Target {
+            target,
+            first: Some(s.q),
+        }),
+        Outcome::Failed => Ok(GoalSpec::Target {
+            target,
+            first: None,
+        }),
+    }
+}
+
+/// Collision-free configurations meeting the goal.
+#[derive(Debug, Clone)]
+pub(crate) struct GoalConfigs {
+    /// Distinct (at least 0.1 apart in the weighted metric), free, within
+    /// limits, meeting the goal.
+    pub(crate) configs: Vec<Vec<f64>>,
+}
+
+/// Up to `count` collision-free goal configurations: the IK seeded by the
+/// start, by the limit midpoints and by seeded random joint vectors, each
+/// colliding solution repaired by the paper's improved IK.
+///
+/// # Errors
+/// [`NoPath`] when none is found within the attempts.
+pub(crate) fn configurations(
+    scene: &Scene,
+    solver: &Solver,
+    compensator: &Compensator,
+    goal: &GoalSpec,
+    count: usize,
+    rng: &mut Xoshiro256PlusPlus,
+    budget: &Budget,
+) -> Result<GoalConfigs, NoPath> {
+    let (target, first) = match goal {
+        GoalSpec::Q(q) => {
+            return Ok(GoalConfigs {
+                configs: vec![q.clone()],
+            });
+        }
+        GoalSpec::Target { target, first } => (*target, first.clone()),
+    };
+    let robot = scene.robot();
+    let checker = scene.checker();
+    let space = Space::new(robot);
+    let count = count.max(1);
+    let max_attempts = 40 * count + 200;
+    let mut configs: Vec<Vec<f64>> = Vec::new();
+    let mut solved = 0usize;
+    let mut first_violation: Option<String> = None;
+    let mut consider = |q: Vec<f64>, configs: &mut Vec<Vec<f64>>| {
+        let (pe, oe) = solver.errors(&target, &q);
+        if !(pe <= POSITION_TOLERANCE
+            && oe <= ORIENTATION_TOLERANCE
+            && robot.within_limits(&q, 0.0))
+        {
+            return;
+        }
+        solved += 1;
+        let q = if checker.is_free(&q) {
+            q
+        } else {
+            if first_violation.is_none()
+                && let Err(v) = checker.check(&q)
+            {
+                first_violation = Some(v.to_string());
+            }
+            match compensator.repair(checker, &target, &q) {
+                Some(r) => r,
+                None => return,
+            }
+        };
+        if configs.iter().all(|c| space.distance(c, &q) > 0.1) {
+            configs.push(q);
+        }
+    };
+    if let Some(q) = first {
+        consider(q, &mut configs);
+    }
+    let mid = robot.mid_configuration();
+    for attempt in 0..max_attempts {
+        if configs.len() >= count || (attempt > 0 && budget.expired()) {
+            break;
+        }
+        let seed = if attempt == 0 {
+            mid.clone()
+        } else {
+            robot.sample(rng)
+        };
+        match solver.solve_seeded(&target, &seed) {
+            Outcome::Solved(s) => consider(s.q, &mut configs),
+            Outcome::Unreachable(why) => return Err(NoPath::GoalUnreachable(why.to_string())),
+            Outcome::Failed => {}
+        }
+    }
+    if !configs.is_empty() {
+        return Ok(GoalConfigs { configs });
+    }
+    Err(match first_violation {
+        Some(first) => NoPath::NoFreeGoalConfiguration {
+            found: solved,
+            first,
+        },
+        None => NoPath::GoalNotSolved,
+    })
+}

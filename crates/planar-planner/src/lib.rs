@@ -1,0 +1,60 @@
+//! Obstacle-avoiding, time-parameterised motions for planar serial
+//! manipulators: the paper's Section 4, made complete.
+//!
+//! A [`Planner`] takes a [`Scene`](planar_collision::Scene) (robot,
+//! obstacles, safety distance k, start, goal) and returns a [`Plan`]: the
+//! path's vertices in joint space, each straight motion between them
+//! certified free by the collision crate, and timed waypoints that respect
+//! every joint's velocity and acceleration limits, starting and ending at
+//! rest. Or a [`NoPath`] with a reason a user can act on.
+//!
+//! * [`paper`]: the paper's method (Section 4.2): the end point's path by
+//!   interpolation, the IK seeded by the previous configuration, the
+//!   interference judgment, and the improved IK with the Delta
+//!   compensation of Eqs. (9)-(10). It solves convex obstacles (Fig. 9) and
+//!   fails in concave traps (Fig. 10).
+//! * [`rrt`]: RRT-Connect in joint space towards several goal
+//!   configurations from the IK, where the paper's method fails; then
+//!   [`smooth`] shortcuts the path.
+//! * [`astar`]: A* on a joint-space grid, the paper's comparison baseline.
+//! * [`timing`]: the time-optimal profile along the path and its sampling.
+//!
+//! `docs/planner.md` maps the paper to the code. Depends on
+//! planar-geometry, planar-kinematics, planar-ik-projection and
+//! planar-collision only. Internal units are radians and the robot file's
+//! length unit; seeded generators make plans deterministic.
+//!
+//! # Example
+//! ```
+//! use planar_collision::Scene;
+//! use planar_planner::{Planner, PlannerOptions};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes");
+//! let scene = Scene::load(format!("{dir}/paper-fig9.toml"))?;
+//! let plan = Planner::new(&scene, PlannerOptions::default()).plan()?;
+//! let first = &plan.waypoints[0];
+//! assert_eq!((first.t, first.q.as_slice()), (0.0, scene.start()));
+//! let last = plan.waypoints.last().unwrap();
+//! let end = scene.robot().fk(&last.q);
+//! assert!((end.translation.x - 81.2017).abs() < 1e-6);
+//! assert!((end.translation.y - 88.6496).abs() < 1e-6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod astar;
+mod goal;
+pub mod paper;
+mod plan;
+pub mod rrt;
+pub mod smooth;
+pub mod space;
+pub mod timing;
+
+pub use astar::{AStarFailure, AStarOptions};
+pub use paper::{Compensator, PaperFailure, PaperOptions};
+pub use plan::{
+    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, Plan, Planner, PlannerOptions, Stage,
+};
+pub use rrt::RrtOptions;
+pub use space::Space;
+pub use timing::{Timing, Waypoint};

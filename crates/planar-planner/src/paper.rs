@@ -1,0 +1,498 @@
+//! The paper's method (Section 4.2): the end point's path from the start to
+//! the goal by linear interpolation, the IK at each point seeded by the
+//! previous configuration, the interference judgment of 4.2 1) at every
+//! point and along every motion, and the improved IK with the Delta
+//! compensation of Eqs. (9)-(10) where a point interferes.
+//!
+//! # Reading of Eqs. (9)-(10)
+//!
+//! Eq. (9), Delta = |p| - sum a_i h_i, is the part of the target vector p
+//! that the arm's projection on it does not cover (a_i the cosine between
+//! link i and p). When a link l interferes with obstacle o, the paper turns
+//! the first n-1 joints away from the safety zone and asks that the
+//! projection still meet the target, with the last link's projection
+//! a_n h_n fixed by the end orientation (Eq. (10)). Here
+//! ([`Compensator::repair`]):
+//!
+//! 1. for the joints j = 1, ..., min(l, n-1), from the base (the paper's
+//!    "beginning with joint 1"), joint j is turned by 3, 6, 12, 20, 30
+//!    degrees, first in the direction that moves link l away from the
+//!    obstacle (the sign of d dist(centroid of o, link l) / d theta_j),
+//!    then the other way; the joints before it stay;
+//! 2. the turn changes the projection of joints 1..j on the target vector,
+//!    and so Delta; the joints after j take up the new Delta: the
+//!    projection IK is solved for the sub-chain j+1..n towards the target
+//!    expressed in joint j's frame (seeded by their current values, so in
+//!    pose mode the last link keeps its heading and its projection
+//!    a_n h_n, Eq. (10));
+//! 3. the first turn that gives a free configuration meeting the target is
+//!    taken; otherwise the configuration whose first violation is farthest
+//!    from the base is turned again (three rounds).
+//!
+//! "Once the obstruction interference situations occur, we should repeat
+//! the trajectory planning": where the straight joint motion between two
+//! consecutive configurations interferes (the certified motion check), the
+//! step of the end point's path is halved and planned again, up to
+//! [`PaperOptions::max_depth`] times.
+//!
+//! The method fails where the straight end-point path enters a safety zone
+//! (a concave trap, Fig. 10: no configuration reaches a point inside the
+//! zone) or where no turn of the joints clears the arm.
+
+use std::sync::OnceLock;
+
+use planar_collision::{CollisionChecker, Violation};
+use planar_geometry::{DVec2, Segment, Transform2, wrap_angle};
+use planar_ik_projection::{DlsOptions, Options, Outcome, Solver, Target};
+use planar_kinematics::Robot;
+
+use crate::goal::{GoalSpec, ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
+use crate::plan::Budget;
+
+/// Options of the paper's method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperOptions {
+    /// Step of the end point's path as a fraction of the robot's maximum
+    /// reach.
+    pub step: f64,
+    /// Largest orientation change per step for pose goals, radians.
+    pub angle_step: f64,
+    /// How many times a step may be halved after interference.
+    pub max_depth: usize,
+}
+
+impl Default for PaperOptions {
+    fn default() -> PaperOptions {
+        PaperOptions {
+            step: 0.04,
+            angle_step: 6f64.to_radians(),
+            max_depth: 5,
+        }
+    }
+}
+
+/// Why the paper's method stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PaperFailure {
+    /// No configuration (even with the improved IK) meets the point of the
+    /// end point's path at fraction `s` without interference.
+    #[error(
+        "at {:.0}% of the end point's straight path every configuration tried interferes ({what})",
+        100.0 * .s
+    )]
+    Interference {
+        /// Fraction of the end point's path.
+        s: f64,
+        /// The first violation of the IK's configuration.
+        what: String,
+    },
+    /// The IK found no configuration for the point at `s`.
+    #[error("the inverse kinematics found no configuration at {:.0}% of the end point's path", 100.0 * .s)]
+    NoSolution {
+        /// Fraction of the end point's path.
+        s: f64,
+    },
+    /// The joint motion between the configurations at `s0` and `s1` stays
+    /// blocked however far the step is halved.
+    #[error(
+        "the joint motion between {:.1}% and {:.1}% of the end point's path interferes",
+        100.0 * .s0,
+        100.0 * .s1
+    )]
+    Blocked {
+        /// Start of the step.
+        s0: f64,
+        /// End of the step.
+        s1: f64,
+    },
+    /// The budget ran out.
+    #[error("the time budget ran out")]
+    Timeout,
+}
+
+/// The improved IK: turns joints away from a safety zone and re-solves the
+/// rest of the chain (see the [module documentation](self)). Holds one IK
+/// solver per sub-chain j+1..n, built when first needed.
+#[derive(Debug)]
+pub struct Compensator {
+    robot: Robot,
+    suffix: Vec<OnceLock<Option<Solver>>>,
+}
+
+impl Clone for Compensator {
+    fn clone(&self) -> Compensator {
+        Compensator::new(&self.robot)
+    }
+}
+
+/// IK options for the many solves of the improved IK and of goal
+/// sampling: a short search and a small numeric fallback, since another
+/// seed or another turn is tried next anyway.
+pub(crate) fn quick_options() -> Options {
+    Options {
+        search_attempts: 24,
+        fallback: DlsOptions {
+            restarts: 2,
+            ..DlsOptions::default()
+        },
+        ..Options::default()
+    }
+}
+
+/// Turns tried per joint, degrees.
+const TURNS_DEG: [f64; 5] = [3.0, 6.0, 12.0, 20.0, 30.0];
+
+impl Compensator {
+    /// The compensator for `robot`.
+    pub fn new(robot: &Robot) -> Compensator {
+        Compensator {
+            robot: robot.clone(),
+            suffix: (0..robot.dof()).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// The solver of the sub-chain after joint `j` (base frame: identity).
+    fn suffix(&self, j: usize) -> Option<&Solver> {
+        let cell = self.suffix.get(j)?;
+        cell.get_or_init(|| {
+            let joints = self.robot.joints().get(j + 1..)?.to_vec();
+            if joints.is_empty() {
+                return None;
+            }
+            let sub = Robot::new("suffix", Transform2::IDENTITY, joints).ok()?;
+            Some(Solver::with_options(&sub, quick_options()))
+        })
+        .as_ref()
+    }
+
+    /// The frame after joint `j` at `q` (base, then units 0..=j).
+    fn frame(&self, q: &[f64], j: usize) -> Transform2 {
+        let mut f = self.robot.base();
+        for (joint, &v) in self.robot.joints().iter().zip(q).take(j + 1) {
+            f = f.compose(&Transform2::unit(joint.theta(v), joint.h(v)));
+        }
+        f
+    }
+
+    /// Link `l`'s segment at `q`.
+    fn link(&self, q: &[f64], l: usize) -> Option<Segment> {
+        let c = self.robot.joint_centres(q);
+        Some(Segment::new(*c.get(l)?, *c.get(l + 1)?))
+    }
+
+    /// Whether `q` meets `target` within the planner's tolerances and the
+    /// limits.
+    fn meets(&self, target: &Target, q: &[f64]) -> bool {
+        let end = self.robot.fk(q);
+        let pe = end.translation.distance(target.position());
+        let oe = match *target {
+            Target::Pose { phi, .. } => wrap_angle(phi - end.angle).abs(),
+            Target::Position(_) => 0.0,
+        };
+        pe <= POSITION_TOLERANCE && oe <= ORIENTATION_TOLERANCE && self.robot.within_limits(q, 0.0)
+    }
+
+    /// The improved IK with the Delta compensation of Eqs. (9)-(10): from
+    /// `q` (meeting `target`, interfering), a free configuration meeting
+    /// `target`, or `None`.
+    pub fn repair(
+        &self,
+        checker: &CollisionChecker,
+        target: &Target,
+        q: &[f64],
+    ) -> Option<Vec<f64>> {
+        self.repair_near(checker, target, q, q)
+    }
+
+    /// [`Compensator::repair`], choosing among the free configurations
+    /// found (the smallest turn of each joint) the one nearest `near`.
+    pub fn repair_near(
+        &self,
+        checker: &CollisionChecker,
+        target: &Target,
+        q: &[f64],
+        near: &[f64],
+    ) -> Option<Vec<f64>> {
+        let n = self.robot.dof();
+        if n < 2 {
+            return None;
+        }
+        let joints = self.robot.joints();
+        let mut current = q.to_vec();
+        for _round in 0..3 {
+            let p = match checker.check(&current) {
+                Ok(()) => return Some(current),
+                Err(Violation::Obstacle(p)) => p,
+                Err(_) => return None,
+            };
+            let obstacle = checker.obstacles().get(p.obstacle)?;
+            let vs = obstacle.vertices();
+            let centre = vs.iter().copied().sum::<DVec2>() / vs.len() as f64;
+            let away = |qq: &[f64]| {
+                self.link(qq, p.link)
+                    .map_or(0.0, |s| s.distance_to_point(centre))
+            };
+            // The free candidates (one per joint: its smallest turn), and
+            // the best interfering one: first violation farthest from the
+            // base, then the largest distance.
+            let mut free: Vec<Vec<f64>> = Vec::new();
+            let mut best: Option<((usize, f64), Vec<f64>)> = None;
+            for j in 0..=p.link.min(n - 2) {
+                let joint = &joints[j];
+                if !joint.is_revolute() || joint.max() <= joint.min() {
+                    continue;
+                }
+                let Some(solver) = self.suffix(j) else {
+                    continue;
+                };
+                let e = 1e-6;
+                let mut plus = current.clone();
+                plus[j] += e;
+                let mut minus = current.clone();
+                minus[j] -= e;
+                let sign = if away(&plus) >= away(&minus) {
+                    1.0
+                } else {
+                    -1.0
+                };
+                'turns: for turn in TURNS_DEG {
+                    for s in [sign, -sign] {
+                        let mut trial = current.clone();
+                        trial[j] =
+                            (current[j] + s * turn.to_radians()).clamp(joint.min(), joint.max());
+                        if trial[j] == current[j] {
+                            continue;
+                        }
+                        let frame = self.frame(&trial, j).inverse();
+                        let sub_target = match *target {
+                            Target::Pose { position, phi } => Target::Pose {
+                                position: frame.transform_point(position),
+                                phi: phi + frame.angle,
+                            },
+                            Target::Position(position) => {
+                                Target::Position(frame.transform_point(position))
+                            }
+                        };
+                        let Outcome::Solved(sol) =
+                            solver.solve_seeded(&sub_target, &trial[j + 1..])
+                        else {
+                            continue;
+                        };
+                        trial[j + 1..].copy_from_slice(&sol.q);
+                        if !self.meets(target, &trial) {
+                            continue;
+                        }
+                        match checker.check(&trial) {
+                            Ok(()) => {
+                                free.push(trial);
+                                break 'turns;
+                            }
+                            Err(Violation::Obstacle(v)) => {
+                                let score = (v.link, v.distance);
+                                if best.as_ref().is_none_or(|(b, _)| {
+                                    score.0 > b.0 || (score.0 == b.0 && score.1 > b.1)
+                                }) {
+                                    best = Some((score, trial));
+                                }
+                            }
+                            Err(_) => {}
+                        }
+                    }
+                }
+            }
+            if !free.is_empty() {
+                let d =
+                    |a: &[f64]| -> f64 { a.iter().zip(near).map(|(x, y)| (x - y) * (x - y)).sum() };
+                free.sort_by(|a, b| d(a).total_cmp(&d(b)));
+                return free.into_iter().next();
+            }
+            current = best?.1;
+        }
+        None
+    }
+}
+
+/// The configuration for one point of the end point's path: the IK seeded
+/// by `seed`, repaired by the improved IK where it interferes.
+fn solve_point(
+    checker: &CollisionChecker,
+    solver: &Solver,
+    compensator: &Compensator,
+    target: &Target,
+    seed: &[f64],
+    s: f64,
+) -> Result<Vec<f64>, PaperFailure> {
+    let q = match solver.solve_seeded(target, seed) {
+        Outcome::Solved(sol) => sol.q,
+        _ => return Err(PaperFailure::NoSolution { s }),
+    };
+    match checker.check(&q) {
+        Ok(()) => Ok(q),
+        Err(v) => {
+            compensator
+                .repair(checker, target, &q)
+                .ok_or_else(|| PaperFailure::Interference {
+                    s,
+                    what: v.to_string(),
+                })
+        }
+    }
+}
+
+/// The end point's straight path, as targets by fraction s in [0, 1].
+struct Line {
+    from: DVec2,
+    to: DVec2,
+    /// (start heading, heading change) for pose goals.
+    heading: Option<(f64, f64)>,
+    goal: Target,
+}
+
+impl Line {
+    fn at(&self, s: f64) -> Target {
+        if s >= 1.0 {
+            return self.goal;
+        }
+        let position = self.from + s * (self.to - self.from);
+        match self.heading {
+            Some((phi0, dphi)) => Target::Pose {
+                position,
+                phi: phi0 + s * dphi,
+            },
+            None => Target::Position(position),
+        }
+    }
+}
+
+/// Plans by the paper's method; the path's vertices from `start` to a
+/// configuration meeting the goal, every consecutive motion certified free.
+///
+/// # Errors
+/// [`PaperFailure`] where the method stops.
+pub(crate) fn plan(
+    checker: &CollisionChecker,
+    solver: &Solver,
+    compensator: &Compensator,
+    start: &[f64],
+    goal: &GoalSpec,
+    options: &PaperOptions,
+    budget: &Budget,
+) -> Result<Vec<Vec<f64>>, PaperFailure> {
+    let robot = checker.robot();
+    let target = goal.target(robot);
+    let begin = robot.fk(start);
+    let to = target.position();
+    let heading = match target {
+        Target::Pose { phi, .. } => Some((begin.angle, wrap_angle(phi - begin.angle))),
+        Target::Position(_) => None,
+    };
+    let line = Line {
+        from: begin.translation,
+        to,
+        heading,
+        goal: target,
+    };
+    let step = (options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
+    let by_distance = (begin.translation.distance(to) / step).ceil();
+    let by_angle = heading.map_or(0.0, |(_, d)| {
+        (d.abs() / options.angle_step.max(1e-3)).ceil()
+    });
+    let steps = by_distance.max(by_angle).clamp(1.0, 10_000.0) as usize;
+    let mut path = vec![start.to_vec()];
+    let mut s0 = 0.0;
+    for i in 1..=steps {
+        let s1 = i as f64 / steps as f64;
+        advance(
+            checker,
+            solver,
+            compensator,
+            &line,
+            &mut path,
+            s0,
+            s1,
+            options.max_depth,
+            budget,
+        )?;
+        s0 = s1;
+    }
+    if let GoalSpec::Q(q) = goal {
+        let last = path.last().cloned().unwrap_or_else(|| start.to_vec());
+        if !checker.check_motion(&last, q).is_free() {
+            return Err(PaperFailure::Blocked { s0: 1.0, s1: 1.0 });
+        }
+        path.push(q.clone());
+    }
+    Ok(path)
+}
+
+/// Extends `path` (ending at the configuration for s0) to s1, halving the
+/// step where the motion interferes.
+#[allow(clippy::too_many_arguments)]
+fn advance(
+    checker: &CollisionChecker,
+    solver: &Solver,
+    compensator: &Compensator,
+    line: &Line,
+    path: &mut Vec<Vec<f64>>,
+    s0: f64,
+    s1: f64,
+    depth: usize,
+    budget: &Budget,
+) -> Result<(), PaperFailure> {
+    if budget.expired() {
+        return Err(PaperFailure::Timeout);
+    }
+    let Some(last) = path.last().cloned() else {
+        return Err(PaperFailure::NoSolution { s: s0 });
+    };
+    let attempt = solve_point(checker, solver, compensator, &line.at(s1), &last, s1);
+    let bisect = |path: &mut Vec<Vec<f64>>, failure: PaperFailure| {
+        if depth == 0 {
+            return Err(failure);
+        }
+        let mid = 0.5 * (s0 + s1);
+        advance(
+            checker,
+            solver,
+            compensator,
+            line,
+            path,
+            s0,
+            mid,
+            depth - 1,
+            budget,
+        )?;
+        advance(
+            checker,
+            solver,
+            compensator,
+            line,
+            path,
+            mid,
+            s1,
+            depth - 1,
+            budget,
+        )
+    };
+    match attempt {
+        Ok(q) => {
+            if checker.check_motion(&last, &q).is_free() {
+                path.push(q);
+                Ok(())
+            } else {
+                bisect(path, PaperFailure::Blocked { s0, s1 })
+            }
+        }
+        Err(failure @ PaperFailure::Interference { .. }) => {
+            // A point inside a zone stays unreachable however the step is
+            // cut; a nearer seed may still help once.
+            if depth > 0 && s1 - s0 > 1e-3 {
+                bisect(path, failure)
+            } else {
+                Err(failure)
+            }
+        }
+        Err(failure) => bisect(path, failure),
+    }
+}

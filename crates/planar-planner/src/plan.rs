@@ -1,0 +1,445 @@
+//! The planner: goal analysis, the paper's method first, then RRT-Connect,
+//! shortcutting, a certified re-check of every motion and the time
+//! parameterisation; plans and the reasons there is none.
+
+use std::time::{Duration, Instant};
+
+use planar_collision::{MotionCheck, Scene};
+use planar_ik_projection::Solver;
+use planar_kinematics::seeded_rng;
+
+use crate::astar::{self, AStarOptions};
+use crate::goal::{self, GoalConfigs};
+use crate::paper::{self, Compensator, PaperOptions};
+use crate::rrt::{self, RrtOptions};
+use crate::smooth;
+use crate::space::{Space, simplify};
+use crate::timing::{self, Timing, Waypoint};
+
+/// The default seed of [`PlannerOptions`] (and of `planar plan`).
+pub const DEFAULT_SEED: u64 = 1;
+
+/// The default planning budget of [`PlannerOptions`], milliseconds.
+pub const DEFAULT_TIMEOUT_MS: u64 = 5000;
+
+/// Which planner to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The paper's method first; where it fails, RRT-Connect from the start
+    /// to several goal configurations; then shortcutting (the default).
+    #[default]
+    Full,
+    /// The paper's method alone (Section 4.2): no fallback, no shortcuts.
+    Paper,
+    /// RRT-Connect and shortcutting, without trying the paper's method.
+    Rrt,
+    /// A* on a joint-space grid (the paper's comparison baseline).
+    AStar,
+}
+
+impl Method {
+    /// Every method, in the order the benchmarks report them.
+    pub const ALL: [Method; 4] = [Method::Paper, Method::Full, Method::Rrt, Method::AStar];
+
+    /// A short name: `paper`, `full`, `rrt`, `astar`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Full => "full",
+            Method::Paper => "paper",
+            Method::Rrt => "rrt",
+            Method::AStar => "astar",
+        }
+    }
+}
+
+/// Options of a [`Planner`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerOptions {
+    /// Seed of every random choice: the same seed gives the same plan.
+    pub seed: u64,
+    /// Wall-clock budget; a plan not found within it is
+    /// [`NoPath::Timeout`].
+    pub timeout: Duration,
+    /// Which planner.
+    pub method: Method,
+    /// Time parameterisation.
+    pub timing: Timing,
+    /// The paper's method.
+    pub paper: PaperOptions,
+    /// RRT-Connect.
+    pub rrt: RrtOptions,
+    /// A* on a grid.
+    pub astar: AStarOptions,
+    /// How many distinct collision-free goal configurations the sampling
+    /// planners aim at (for pose and position goals).
+    pub goal_configurations: usize,
+    /// Random shortcut attempts after a sampling planner.
+    pub shortcut_attempts: usize,
+}
+
+impl Default for PlannerOptions {
+    fn default() -> PlannerOptions {
+        PlannerOptions {
+            seed: DEFAULT_SEED,
+            timeout: Duration::from_millis(DEFAULT_TIMEOUT_MS),
+            method: Method::Full,
+            timing: Timing::default(),
+            paper: PaperOptions::default(),
+            rrt: RrtOptions::default(),
+            astar: AStarOptions::default(),
+            goal_configurations: 6,
+            shortcut_attempts: 60,
+        }
+    }
+}
+
+/// Which part of the planner found the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The start already meets the goal.
+    AtGoal,
+    /// The paper's method (interpolation and the improved IK).
+    Paper,
+    /// A straight joint-space motion to a goal configuration.
+    Direct,
+    /// RRT-Connect.
+    Rrt,
+    /// A* on the grid.
+    AStar,
+}
+
+impl Stage {
+    /// A short name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::AtGoal => "at-goal",
+            Stage::Paper => "paper",
+            Stage::Direct => "direct",
+            Stage::Rrt => "rrt",
+            Stage::AStar => "astar",
+        }
+    }
+}
+
+/// A plan: the geometric path and its timed waypoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The path's vertices, internal units, from the start to a
+    /// configuration meeting the goal; every straight motion between two
+    /// consecutive vertices is certified free by
+    /// [`CollisionChecker::check_motion`](planar_collision::CollisionChecker::check_motion).
+    pub path: Vec<Vec<f64>>,
+    /// The timed waypoints: the vertices and samples on the segments
+    /// between them (see [`timing`]).
+    pub waypoints: Vec<Waypoint>,
+    /// Which part of the planner found the path.
+    pub stage: Stage,
+    /// Wall-clock planning time (not part of the deterministic output).
+    pub elapsed: Duration,
+}
+
+/// Why there is no plan: each reads as a sentence a user can act on.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoPath {
+    /// The goal point lies within an obstacle's safety zone: the end point
+    /// cannot get there.
+    #[error(
+        "the goal point is inside the safety zone of obstacle {obstacle} (distance {distance} from it, safety distance {safety_distance}): move the goal or reduce safety_distance"
+    )]
+    GoalInZone {
+        /// 1-based obstacle number.
+        obstacle: usize,
+        /// Distance from the goal point to the obstacle.
+        distance: f64,
+        /// k.
+        safety_distance: f64,
+    },
+    /// The last link, whose position a pose goal fixes, lies within a
+    /// safety zone.
+    #[error(
+        "at the goal pose the last link lies inside the safety zone of obstacle {obstacle}: change the goal orientation or position"
+    )]
+    GoalLinkInZone {
+        /// 1-based obstacle number.
+        obstacle: usize,
+    },
+    /// The inverse kinematics proved the goal out of reach.
+    #[error("the goal is out of the robot's reach ({0}): move the goal closer")]
+    GoalUnreachable(String),
+    /// A joint-vector goal outside the joint limits.
+    #[error(
+        "the goal q{joint} = {value} is outside its limits [{min}, {max}]: give a goal within the limits"
+    )]
+    GoalOutsideLimits {
+        /// 1-based joint number.
+        joint: usize,
+        /// The value, file units.
+        value: f64,
+        /// Lower limit, file units.
+        min: f64,
+        /// Upper limit, file units.
+        max: f64,
+    },
+    /// A joint-vector goal that is in collision.
+    #[error("the goal configuration is not collision-free: {0}; give a free goal")]
+    GoalInCollision(String),
+    /// Configurations meeting the goal were found, but none is free.
+    #[error(
+        "every one of the {found} configurations found that meet the goal collides with an obstacle (the first: {first}): move the goal away from the obstacles"
+    )]
+    NoFreeGoalConfiguration {
+        /// Goal configurations found.
+        found: usize,
+        /// The first one's violation.
+        first: String,
+    },
+    /// The inverse kinematics found no configuration meeting the goal
+    /// (without proving it out of reach).
+    #[error(
+        "the inverse kinematics found no joint vector within the limits that meets the goal: check that the goal is reachable"
+    )]
+    GoalNotSolved,
+    /// The paper's method (alone) failed.
+    #[error("the paper's method found no path: {0}")]
+    PaperFailed(String),
+    /// A* exhausted its budget or the grid.
+    #[error("A* on the joint-space grid found no path: {0}")]
+    AStarFailed(String),
+    /// The budget ran out.
+    #[error(
+        "no path found within {ms} ms: the goal may be unreachable without collision; try a larger --timeout-ms or another --seed"
+    )]
+    Timeout {
+        /// The budget, milliseconds.
+        ms: u128,
+    },
+}
+
+/// A deadline.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Budget {
+    deadline: Instant,
+}
+
+impl Budget {
+    pub(crate) fn new(timeout: Duration) -> Budget {
+        let now = Instant::now();
+        Budget {
+            deadline: now
+                .checked_add(timeout)
+                .unwrap_or(now + Duration::from_secs(86_400)),
+        }
+    }
+
+    pub(crate) fn expired(&self) -> bool {
+        Instant::now() >= self.deadline
+    }
+
+    /// A budget ending after `fraction` of what is left, or at this one's
+    /// deadline, whichever comes first.
+    pub(crate) fn share(&self, fraction: f64, cap: Duration) -> Budget {
+        let now = Instant::now();
+        let left = self.deadline.saturating_duration_since(now);
+        let part = left.mul_f64(fraction.clamp(0.0, 1.0)).min(cap);
+        Budget {
+            deadline: now + part,
+        }
+    }
+}
+
+/// Plans motions in one scene. Build once (it prepares the IK solver),
+/// plan many times.
+#[derive(Debug, Clone)]
+pub struct Planner<'a> {
+    scene: &'a Scene,
+    solver: Solver,
+    quick: Solver,
+    compensator: Compensator,
+    space: Space,
+    options: PlannerOptions,
+}
+
+impl<'a> Planner<'a> {
+    /// A planner for `scene`.
+    pub fn new(scene: &'a Scene, options: PlannerOptions) -> Planner<'a> {
+        Planner {
+            scene,
+            solver: Solver::new(scene.robot()),
+            quick: Solver::with_options(scene.robot(), paper::quick_options()),
+            compensator: Compensator::new(scene.robot()),
+            space: Space::new(scene.robot()),
+            options,
+        }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        self.scene
+    }
+
+    /// The options.
+    pub fn options(&self) -> &PlannerOptions {
+        &self.options
+    }
+
+    /// The weighted joint space the sampling planners search.
+    pub fn space(&self) -> &Space {
+        &self.space
+    }
+
+    /// Plans from the scene's start to its goal with the configured method.
+    ///
+    /// # Errors
+    /// [`NoPath`] with the reason: a goal that no free configuration meets
+    /// (answered quickly, before any search), a failed method, or the
+    /// budget exhausted.
+    pub fn plan(&self) -> Result<Plan, NoPath> {
+        let started = Instant::now();
+        let budget = Budget::new(self.options.timeout);
+        let timeout = NoPath::Timeout {
+            ms: self.options.timeout.as_millis(),
+        };
+        let scene = self.scene;
+        let checker = scene.checker();
+        let start = scene.start().to_vec();
+        let mut rng = seeded_rng(self.options.seed);
+        let goal = goal::analyse(scene, &self.solver)?;
+        if goal.met_by(&self.solver, &start) {
+            return Ok(self.finish(vec![start], Stage::AtGoal, started));
+        }
+
+        // 1. The paper's method.
+        if matches!(self.options.method, Method::Full | Method::Paper) {
+            let paper_budget = match self.options.method {
+                Method::Paper => budget,
+                _ => budget.share(0.5, Duration::from_millis(200)),
+            };
+            match paper::plan(
+                checker,
+                &self.solver,
+                &self.compensator,
+                &start,
+                &goal,
+                &self.options.paper,
+                &paper_budget,
+            ) {
+                Ok(path) => {
+                    let path = if self.options.method == Method::Full {
+                        smooth::greedy(checker, &path)
+                    } else {
+                        path
+                    };
+                    return self.certified(path, Stage::Paper, started);
+                }
+                Err(failure) => {
+                    if self.options.method == Method::Paper {
+                        return Err(if budget.expired() {
+                            timeout
+                        } else {
+                            NoPath::PaperFailed(failure.to_string())
+                        });
+                    }
+                }
+            }
+        }
+
+        // 2. Goal configurations: several, collision-free.
+        let goals = match goal::configurations(
+            scene,
+            &self.quick,
+            &self.compensator,
+            &goal,
+            self.options.goal_configurations,
+            &mut rng,
+            &budget,
+        ) {
+            Ok(g) => g,
+            Err(e) => return Err(if budget.expired() { timeout } else { e }),
+        };
+        let GoalConfigs { configs } = goals;
+
+        if self.options.method == Method::AStar {
+            return match astar::plan(
+                checker,
+                &self.space,
+                &start,
+                &configs,
+                &self.options.astar,
+                &budget,
+            ) {
+                Ok(path) => self.certified(path, Stage::AStar, started),
+                Err(_) if budget.expired() => Err(timeout),
+                Err(e) => Err(NoPath::AStarFailed(e.to_string())),
+            };
+        }
+
+        // 3. A straight motion to a goal configuration, nearest first.
+        let mut order: Vec<usize> = (0..configs.len()).collect();
+        order.sort_by(|&a, &b| {
+            self.space
+                .distance2(&start, &configs[a])
+                .total_cmp(&self.space.distance2(&start, &configs[b]))
+        });
+        for &i in &order {
+            if checker.check_motion(&start, &configs[i]).is_free() {
+                return self.certified(vec![start, configs[i].clone()], Stage::Direct, started);
+            }
+        }
+
+        // 4. RRT-Connect, then shortcuts.
+        match rrt::plan(
+            checker,
+            &self.space,
+            &start,
+            &configs,
+            &self.options.rrt,
+            &mut rng,
+            &budget,
+        ) {
+            Some(path) => {
+                let path = smooth::shortcut(
+                    checker,
+                    &self.space,
+                    path,
+                    self.options.shortcut_attempts,
+                    &mut rng,
+                );
+                let path = smooth::greedy(checker, &path);
+                self.certified(path, Stage::Rrt, started)
+            }
+            None => Err(timeout),
+        }
+    }
+
+    /// Re-checks every motion of the path (certified) and times it.
+    fn certified(
+        &self,
+        path: Vec<Vec<f64>>,
+        stage: Stage,
+        started: Instant,
+    ) -> Result<Plan, NoPath> {
+        let path = simplify(path);
+        let checker = self.scene.checker();
+        for w in path.windows(2) {
+            if let MotionCheck::Blocked { t, cause, .. } = checker.check_motion(&w[0], &w[1]) {
+                // Every accepted edge was checked when it was made; this is a
+                // bug, reported rather than emitted.
+                return Err(NoPath::PaperFailed(format!(
+                    "internal error: a planned motion is blocked at t = {t} ({cause:?})"
+                )));
+            }
+        }
+        Ok(self.finish(path, stage, started))
+    }
+
+    fn finish(&self, path: Vec<Vec<f64>>, stage: Stage, started: Instant) -> Plan {
+        let waypoints = timing::parameterise(self.scene.robot(), &path, &self.options.timing);
+        Plan {
+            path,
+            waypoints,
+            stage,
+            elapsed: started.elapsed(),
+        }
+    }
+}

@@ -1,0 +1,123 @@
+//! The planner on the scenes of `configs/scenes`.
+
+use std::path::PathBuf;
+
+use planar_collision::Scene;
+use planar_planner::{Method, NoPath, Planner, PlannerOptions, Stage};
+
+use crate::recheck::recheck;
+
+fn scene(name: &str) -> Scene {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../configs/scenes/{name}.toml"));
+    Scene::load(path).unwrap()
+}
+
+fn options(method: Method, seed: u64) -> PlannerOptions {
+    PlannerOptions {
+        method,
+        seed,
+        ..PlannerOptions::default()
+    }
+}
+
+#[test]
+fn every_solvable_scene_is_planned_and_rechecked() {
+    for name in ["paper-fig9", "u-trap", "narrow-passage"] {
+        let scene = scene(name);
+        for seed in 0..3 {
+            let plan = Planner::new(&scene, options(Method::Full, seed))
+                .plan()
+                .unwrap_or_else(|e| panic!("{name} seed {seed}: {e}"));
+            eprintln!(
+                "{name} seed {seed}: {:?}, {} vertices, {} waypoints, {:.1} ms, duration {:.2} s",
+                plan.stage,
+                plan.path.len(),
+                plan.waypoints.len(),
+                plan.elapsed.as_secs_f64() * 1e3,
+                plan.waypoints.last().unwrap().t
+            );
+            recheck(&scene, &plan);
+        }
+    }
+}
+
+#[test]
+fn paper_method_solves_the_convex_scene() {
+    let scene = scene("paper-fig9");
+    let plan = Planner::new(&scene, options(Method::Paper, 1))
+        .plan()
+        .unwrap();
+    assert_eq!(plan.stage, Stage::Paper);
+    recheck(&scene, &plan);
+}
+
+#[test]
+fn paper_method_fails_in_the_concave_trap_where_the_full_planner_succeeds() {
+    let scene = scene("u-trap");
+    let err = Planner::new(&scene, options(Method::Paper, 1))
+        .plan()
+        .unwrap_err();
+    assert!(matches!(err, NoPath::PaperFailed(_)), "{err}");
+    eprintln!("u-trap, paper's method: {err}");
+    let plan = Planner::new(&scene, options(Method::Full, 1))
+        .plan()
+        .unwrap();
+    assert_ne!(plan.stage, Stage::Paper);
+    recheck(&scene, &plan);
+}
+
+#[test]
+fn goal_in_zone_is_no_path_quickly() {
+    let scene = scene("goal-in-zone");
+    let started = std::time::Instant::now();
+    let err = Planner::new(&scene, options(Method::Full, 1))
+        .plan()
+        .unwrap_err();
+    assert!(
+        matches!(err, NoPath::GoalInZone { obstacle: 1, .. }),
+        "{err}"
+    );
+    assert!(started.elapsed().as_millis() < 100);
+}
+
+#[test]
+fn same_seed_same_plan() {
+    for name in ["u-trap", "narrow-passage"] {
+        let scene = scene(name);
+        let a = Planner::new(&scene, options(Method::Full, 7))
+            .plan()
+            .unwrap();
+        let b = Planner::new(&scene, options(Method::Full, 7))
+            .plan()
+            .unwrap();
+        assert_eq!(a.waypoints, b.waypoints);
+    }
+}
+
+#[test]
+fn astar_on_the_paper_scene() {
+    let scene = scene("paper-fig9");
+    let plan = Planner::new(&scene, options(Method::AStar, 1))
+        .plan()
+        .unwrap();
+    eprintln!(
+        "A*: {} vertices, {:.1} ms",
+        plan.path.len(),
+        plan.elapsed.as_secs_f64() * 1e3
+    );
+    recheck(&scene, &plan);
+}
+
+#[test]
+fn the_arm_cannot_get_over_the_block_of_paper_toml() {
+    // The stretched arm lies under the block and the goal is over it: no
+    // continuous motion exists (docs/planner.md); the answer is a timeout.
+    let scene = scene("paper");
+    let options = PlannerOptions {
+        timeout: std::time::Duration::from_millis(300),
+        ..options(Method::Full, 1)
+    };
+    let err = Planner::new(&scene, options).plan().unwrap_err();
+    assert!(matches!(err, NoPath::Timeout { ms: 300 }), "{err}");
+}
