@@ -59,6 +59,10 @@ pub struct PaperOptions {
     pub angle_step: f64,
     /// How many times a step may be halved after interference.
     pub max_depth: usize,
+    /// Via points of the end point tried (full planner only) when the
+    /// straight path fails; 0 by default (on the scenes of `configs/` they
+    /// cost more than they found).
+    pub via_attempts: usize,
 }
 
 impl Default for PaperOptions {
@@ -67,6 +71,7 @@ impl Default for PaperOptions {
             step: 0.04,
             angle_step: 6f64.to_radians(),
             max_depth: 5,
+            via_attempts: 0,
         }
     }
 }
@@ -379,42 +384,79 @@ pub(crate) fn plan(
     options: &PaperOptions,
     budget: &Budget,
 ) -> Result<Vec<Vec<f64>>, PaperFailure> {
+    plan_through(
+        checker,
+        solver,
+        compensator,
+        start,
+        &[],
+        goal,
+        options,
+        budget,
+    )
+}
+
+/// The paper's method along a polyline of the end point: straight legs
+/// through the `vias` (position targets) to the goal.
+///
+/// # Errors
+/// [`PaperFailure`] where the method stops.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan_through(
+    checker: &CollisionChecker,
+    solver: &Solver,
+    compensator: &Compensator,
+    start: &[f64],
+    vias: &[DVec2],
+    goal: &GoalSpec,
+    options: &PaperOptions,
+    budget: &Budget,
+) -> Result<Vec<Vec<f64>>, PaperFailure> {
     let robot = checker.robot();
     let target = goal.target(robot);
-    let begin = robot.fk(start);
-    let to = target.position();
-    let heading = match target {
-        Target::Pose { phi, .. } => Some((begin.angle, wrap_angle(phi - begin.angle))),
-        Target::Position(_) => None,
-    };
-    let line = Line {
-        from: begin.translation,
-        to,
-        heading,
-        goal: target,
-    };
-    let step = (options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
-    let by_distance = (begin.translation.distance(to) / step).ceil();
-    let by_angle = heading.map_or(0.0, |(_, d)| {
-        (d.abs() / options.angle_step.max(1e-3)).ceil()
-    });
-    let steps = by_distance.max(by_angle).clamp(1.0, 10_000.0) as usize;
+    let legs = vias
+        .iter()
+        .map(|&p| Target::Position(p))
+        .chain(std::iter::once(target));
     let mut path = vec![start.to_vec()];
-    let mut s0 = 0.0;
-    for i in 1..=steps {
-        let s1 = i as f64 / steps as f64;
-        advance(
-            checker,
-            solver,
-            compensator,
-            &line,
-            &mut path,
-            s0,
-            s1,
-            options.max_depth,
-            budget,
-        )?;
-        s0 = s1;
+    for leg in legs {
+        let Some(from) = path.last() else {
+            return Err(PaperFailure::NoSolution { s: 0.0 });
+        };
+        let begin = robot.fk(from);
+        let to = leg.position();
+        let heading = match leg {
+            Target::Pose { phi, .. } => Some((begin.angle, wrap_angle(phi - begin.angle))),
+            Target::Position(_) => None,
+        };
+        let line = Line {
+            from: begin.translation,
+            to,
+            heading,
+            goal: leg,
+        };
+        let step = (options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
+        let by_distance = (begin.translation.distance(to) / step).ceil();
+        let by_angle = heading.map_or(0.0, |(_, d)| {
+            (d.abs() / options.angle_step.max(1e-3)).ceil()
+        });
+        let steps = by_distance.max(by_angle).clamp(1.0, 10_000.0) as usize;
+        let mut s0 = 0.0;
+        for i in 1..=steps {
+            let s1 = i as f64 / steps as f64;
+            advance(
+                checker,
+                solver,
+                compensator,
+                &line,
+                &mut path,
+                s0,
+                s1,
+                options.max_depth,
+                budget,
+            )?;
+            s0 = s1;
+        }
     }
     if let GoalSpec::Q(q) = goal {
         let last = path.last().cloned().unwrap_or_else(|| start.to_vec());

@@ -100,6 +100,8 @@ pub enum Stage {
     AtGoal,
     /// The paper's method (interpolation and the improved IK).
     Paper,
+    /// The paper's method through a via point of the end point.
+    PaperVia,
     /// A straight joint-space motion to a goal configuration.
     Direct,
     /// RRT-Connect.
@@ -114,6 +116,7 @@ impl Stage {
         match self {
             Stage::AtGoal => "at-goal",
             Stage::Paper => "paper",
+            Stage::PaperVia => "paper-via",
             Stage::Direct => "direct",
             Stage::Rrt => "rrt",
             Stage::AStar => "astar",
@@ -333,6 +336,15 @@ impl<'a> Planner<'a> {
                     return self.certified(path, Stage::Paper, started);
                 }
                 Err(failure) => {
+                    if self.options.method == Method::Full
+                        && let Some(path) = self.paper_via(&goal, &mut rng, &budget)
+                    {
+                        return self.certified(
+                            smooth::greedy(checker, &path),
+                            Stage::PaperVia,
+                            started,
+                        );
+                    }
                     if self.options.method == Method::Paper {
                         return Err(if budget.expired() {
                             timeout
@@ -410,6 +422,53 @@ impl<'a> Planner<'a> {
             }
             None => Err(timeout),
         }
+    }
+
+    /// The paper's method through one via point of the end point: free
+    /// points of the workspace drawn at random (outside every safety zone
+    /// by a margin), each tried as start -> via -> goal, within a share of
+    /// the budget.
+    fn paper_via(
+        &self,
+        goal: &goal::GoalSpec,
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        budget: &Budget,
+    ) -> Option<Vec<Vec<f64>>> {
+        use rand::RngExt;
+        let scene = self.scene;
+        let robot = scene.robot();
+        let base = robot.base().translation;
+        let reach = robot.max_reach();
+        let margin = scene.safety_distance() + 0.05 * reach;
+        let share = budget.share(0.3, Duration::from_millis(600));
+        for _ in 0..self.options.paper.via_attempts {
+            if share.expired() {
+                break;
+            }
+            let r = reach * rng.random_range(0.2f64..0.95).sqrt();
+            let a = rng.random_range(0.0..std::f64::consts::TAU);
+            let via = base + r * planar_geometry::DVec2::from_angle(a);
+            if scene
+                .obstacles()
+                .iter()
+                .any(|o| o.contains_point(via) || o.distance_to_point(via) < margin)
+            {
+                continue;
+            }
+            if let Ok(path) = paper::plan_through(
+                scene.checker(),
+                &self.solver,
+                &self.compensator,
+                scene.start(),
+                &[via],
+                goal,
+                &self.options.paper,
+                &share,
+            ) {
+                return Some(path);
+            }
+        }
+        None
     }
 
     /// Re-checks every motion of the path (certified) and times it.

@@ -4,5 +4,6 @@
 
 mod cli;
 mod ik;
+mod plan;
 mod scenes;
 mod support;

@@ -6,3 +6,4 @@
 
 mod recheck;
 mod scenes;
+mod snapshots;

@@ -1,0 +1,225 @@
+//! `planar plan SCENE`: the JSON of `interfaces.md`, exit codes 0, 2 and 3,
+//! determinism, and an independent re-check of the plan read back from the
+//! output (FK, limits, dense collision sampling, finite differences).
+
+use planar_collision::{Goal, Scene};
+
+use crate::support::{assert_input_error, planar, root, stderr, stdout, temp};
+
+fn json(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_str(&stdout(out)).unwrap()
+}
+
+/// Re-checks a plan given as JSON against the scene file, in file units.
+fn recheck(scene_path: &str, plan: &serde_json::Value) {
+    let scene = Scene::load(root().join(scene_path)).unwrap();
+    let robot = scene.robot();
+    let waypoints = plan["waypoints"].as_array().unwrap();
+    let read = |w: &serde_json::Value| -> (f64, Vec<f64>) {
+        let q: Vec<f64> = w["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        (
+            w["t"].as_f64().unwrap(),
+            robot.q_from_file_units(&q).unwrap(),
+        )
+    };
+    let points: Vec<(f64, Vec<f64>)> = waypoints.iter().map(read).collect();
+    assert_eq!(points[0].0, 0.0);
+    assert_eq!(points[0].1.as_slice(), scene.start());
+    let end = robot.fk(&points[points.len() - 1].1);
+    match scene.goal() {
+        Goal::Pose { position, phi } => {
+            assert!(end.translation.distance(*position) <= 1e-6);
+            assert!(
+                planar_geometry::wrap_angle(end.angle - phi)
+                    .abs()
+                    .to_degrees()
+                    <= 1e-6
+            );
+        }
+        Goal::Position(p) => assert!(end.translation.distance(*p) <= 1e-6),
+        Goal::Q(q) => assert_eq!(&points[points.len() - 1].1, q),
+    }
+    let k = scene.safety_distance();
+    for pair in points.windows(2) {
+        assert!(pair[1].0 >= pair[0].0);
+        for s in 0..=20 {
+            let u = f64::from(s) / 20.0;
+            let q: Vec<f64> = pair[0]
+                .1
+                .iter()
+                .zip(&pair[1].1)
+                .map(|(a, b)| a + u * (b - a))
+                .collect();
+            assert!(robot.within_limits(&q, 1e-12));
+            for row in scene.checker().distance_table(&q) {
+                assert!(row.iter().all(|&d| d >= k - 1e-9));
+            }
+        }
+        let dt = pair[1].0 - pair[0].0;
+        if dt > 0.0 {
+            for (i, joint) in robot.joints().iter().enumerate() {
+                let v = (pair[1].1[i] - pair[0].1[i]).abs() / dt;
+                let limit = joint.max_velocity().unwrap_or(1.0);
+                assert!(v <= limit * (1.0 + 1e-9), "joint {i}: {v} > {limit}");
+            }
+        }
+    }
+}
+
+#[test]
+fn plan_the_fig9_scene() {
+    let out = planar(&["plan", "configs/scenes/paper-fig9.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan = json(&out);
+    assert_eq!(plan["status"], "ok");
+    assert_eq!(plan["robot"], "paper-5dof");
+    recheck("configs/scenes/paper-fig9.toml", &plan);
+}
+
+#[test]
+fn plan_the_u_trap_with_a_seed_is_deterministic() {
+    let a = planar(&["plan", "configs/scenes/u-trap.toml", "--seed", "3"]);
+    let b = planar(&["plan", "configs/scenes/u-trap.toml", "--seed", "3"]);
+    assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
+    assert_eq!(a.stdout, b.stdout, "byte-identical");
+    recheck("configs/scenes/u-trap.toml", &json(&a));
+}
+
+#[test]
+fn plan_every_method_on_the_fig9_scene() {
+    for method in ["full", "paper", "rrt", "astar"] {
+        let out = planar(&["plan", "configs/scenes/paper-fig9.toml", "--method", method]);
+        assert_eq!(out.status.code(), Some(0), "{method}: {}", stderr(&out));
+        recheck("configs/scenes/paper-fig9.toml", &json(&out));
+    }
+}
+
+#[test]
+fn goal_in_zone_is_no_path_exit_3() {
+    let started = std::time::Instant::now();
+    let out = planar(&["plan", "configs/scenes/goal-in-zone.toml"]);
+    assert_eq!(out.status.code(), Some(3));
+    let answer = json(&out);
+    assert_eq!(answer["status"], "no_path");
+    assert!(
+        answer["reason"]
+            .as_str()
+            .unwrap()
+            .contains("safety zone of obstacle 1"),
+        "{answer}"
+    );
+    assert!(started.elapsed().as_secs_f64() < 2.0);
+}
+
+fn scene_with_goal(name: &str, goal: &str) -> String {
+    let robot = root().join("configs/robots/paper-5dof.toml");
+    let text = format!(
+        "robot = \"{}\"\nsafety_distance = 2.0\n[[obstacles]]\npolygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]\n[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0]\n[goal]\n{goal}\n",
+        robot.display()
+    );
+    temp(name, &text).display().to_string()
+}
+
+#[test]
+fn unreachable_goal_is_no_path_quickly() {
+    let path = scene_with_goal("far.toml", "position = [200.0, 0.0]");
+    let started = std::time::Instant::now();
+    let out = planar(&["plan", &path]);
+    assert_eq!(out.status.code(), Some(3));
+    let answer = json(&out);
+    assert!(
+        answer["reason"]
+            .as_str()
+            .unwrap()
+            .contains("out of the robot's reach")
+    );
+    assert!(started.elapsed().as_secs_f64() < 2.0);
+}
+
+#[test]
+fn goal_q_outside_limits_or_in_collision_is_no_path() {
+    let path = scene_with_goal("q-limits.toml", "q = [0.0, 95.0, 0.0, 0.0, 0.0]");
+    let out = planar(&["plan", &path]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(json(&out)["reason"].as_str().unwrap().contains("q2 = 95"));
+    let path = scene_with_goal("q-hit.toml", "q = [30.0, 0.0, 0.0, 0.0, 0.0]");
+    let out = planar(&["plan", &path]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(
+        json(&out)["reason"]
+            .as_str()
+            .unwrap()
+            .contains("not collision-free")
+    );
+}
+
+#[test]
+fn goal_q_is_met_exactly() {
+    let path = scene_with_goal("q-goal.toml", "q = [-30.0, 20.0, 10.0, 0.0, 5.0]");
+    let out = planar(&["plan", &path, "--seed", "2"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan = json(&out);
+    let last = plan["waypoints"]
+        .as_array()
+        .unwrap()
+        .last()
+        .unwrap()
+        .clone();
+    assert_eq!(last["q"], serde_json::json!([-30.0, 20.0, 10.0, 0.0, 5.0]));
+}
+
+#[test]
+fn timeout_is_no_path_with_the_budget_in_the_reason() {
+    let out = planar(&["plan", "configs/scenes/paper.toml", "--timeout-ms", "200"]);
+    assert_eq!(out.status.code(), Some(3));
+    assert!(json(&out)["reason"].as_str().unwrap().contains("200 ms"));
+}
+
+#[test]
+fn bad_input_is_exit_2() {
+    let out = planar(&["plan", "configs/scenes/missing.toml"]);
+    assert_input_error(&out, &["missing.toml"]);
+    let out = planar(&["plan", "configs/scenes/paper-fig9.toml", "--seed", "x"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = planar(&[
+        "plan",
+        "configs/scenes/paper-fig9.toml",
+        "--method",
+        "dijkstra",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let bad = scene_with_goal("bad-start.toml", "position = [50.0, 50.0]")
+        .replace("bad-start", "bad-start");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&bad).unwrap().replace(
+            "q = [0.0, 0.0, 0.0, 0.0, 0.0]",
+            "q = [0.0, 95.0, 0.0, 0.0, 0.0]",
+        ),
+    )
+    .unwrap();
+    let out = planar(&["plan", &bad]);
+    assert_input_error(&out, &["bad-start.toml", "start.q"]);
+}
+
+#[test]
+fn plan_writes_to_out() {
+    let dir = std::env::temp_dir().join(format!("planar-cli-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("plan.json");
+    let out = planar(&[
+        "plan",
+        "configs/scenes/paper-fig9.toml",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stdout.is_empty());
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.starts_with("{\"status\":\"ok\",\"robot\":\"paper-5dof\",\"waypoints\":[{\"t\":0.0,\"q\":[0.0,0.0,0.0,0.0,0.0]}"));
+}
