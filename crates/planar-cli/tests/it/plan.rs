@@ -193,8 +193,7 @@ fn bad_input_is_exit_2() {
         "dijkstra",
     ]);
     assert_eq!(out.status.code(), Some(2));
-    let bad = scene_with_goal("bad-start.toml", "position = [50.0, 50.0]")
-        .replace("bad-start", "bad-start");
+    let bad = scene_with_goal("bad-start.toml", "position = [50.0, 50.0]");
     std::fs::write(
         &bad,
         std::fs::read_to_string(&bad).unwrap().replace(
