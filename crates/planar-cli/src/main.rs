@@ -14,6 +14,7 @@ mod input;
 mod output;
 mod plan;
 mod render;
+mod render_plan;
 mod svg;
 mod workspace;
 

@@ -6,7 +6,8 @@
 //! configuration are drawn in red. The picture is in world units with the
 //! y axis up; its frame holds the robot's maximum-reach circle, the
 //! obstacles with their zones and the goal, with a legend beside it.
-//! `--svg -` writes the SVG to standard output.
+//! `--svg -` writes the SVG to standard output. `--plan PLAN.json` draws
+//! a motion planned by `planar plan` over it ([`crate::render_plan`]).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,6 +35,10 @@ pub(crate) struct Args {
     /// Write the SVG picture to FILE (`-` for standard output).
     #[arg(long, value_name = "FILE")]
     svg: PathBuf,
+    /// A plan written by `planar plan` (status `ok`) to draw: the arm along
+    /// the motion and the end point's trace.
+    #[arg(long, value_name = "PLAN.json")]
+    plan: Option<PathBuf>,
 }
 
 impl Args {
@@ -78,7 +83,27 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         |f| f.to_string_lossy().into_owned(),
     );
     let svg = draw(&robot, scene.as_ref(), &q, q_label, &title);
+    let svg = match &args.plan {
+        Some(path) => with_plan(svg, &robot, &crate::render_plan::load(path, &robot)?),
+        None => svg,
+    };
     Ok(Outcome::ok(svg))
+}
+
+/// Inserts the plan's group under the arm, with the picture's stroke width.
+fn with_plan(svg: String, robot: &Robot, qs: &[Vec<f64>]) -> String {
+    const ARM_GROUP: &str = r#"<g id="arm" stroke-width=""#;
+    let Some(at) = svg.find(ARM_GROUP) else {
+        return svg;
+    };
+    let stroke = svg[at + ARM_GROUP.len()..]
+        .split('"')
+        .next()
+        .and_then(|w| w.parse::<f64>().ok())
+        .map_or(robot.max_reach() / 150.0, |w| w / 3.0);
+    let mut out = svg;
+    out.insert_str(at, &crate::render_plan::group(robot, qs, stroke));
+    out
 }
 
 /// A point inside the polygon to put its label at.

@@ -222,3 +222,57 @@ fn plan_writes_to_out() {
     let text = std::fs::read_to_string(&file).unwrap();
     assert!(text.starts_with("{\"status\":\"ok\",\"robot\":\"paper-5dof\",\"waypoints\":[{\"t\":0.0,\"q\":[0.0,0.0,0.0,0.0,0.0]}"));
 }
+
+#[test]
+fn render_draws_a_plan_and_refuses_bad_ones() {
+    let dir = std::env::temp_dir().join(format!("planar-cli-render-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan = dir.join("plan.json");
+    let out = planar(&[
+        "plan",
+        "configs/scenes/paper-fig9.toml",
+        "--out",
+        plan.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let out = planar(&[
+        "render",
+        "configs/scenes/paper-fig9.toml",
+        "--plan",
+        plan.to_str().unwrap(),
+        "--svg",
+        "-",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let svg = stdout(&out);
+    assert!(svg.contains(r#"<g id="plan""#) && svg.contains("plan-trace"));
+    assert!(svg.find(r#"<g id="plan""#) < svg.find(r#"<g id="arm""#));
+    // A no_path answer, broken JSON, a wrong q length: exit 2 naming the
+    // file and the field.
+    for (name, text, needle) in [
+        (
+            "nopath.json",
+            r#"{"status":"no_path","reason":"x"}"#,
+            "`status` is `no_path`",
+        ),
+        ("broken.json", "{", "not a plan"),
+        (
+            "short.json",
+            r#"{"status":"ok","robot":"paper-5dof","waypoints":[{"t":0,"q":[1,2]}]}"#,
+            "`waypoints[0].q`",
+        ),
+    ] {
+        let path = temp(name, text);
+        let svg = dir.join(format!("{name}.svg"));
+        let out = planar(&[
+            "render",
+            "configs/scenes/paper-fig9.toml",
+            "--plan",
+            path.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ]);
+        assert_input_error(&out, &[name, needle]);
+        assert!(!svg.exists());
+    }
+}
