@@ -468,6 +468,67 @@ pub(crate) fn plan_through(
     Ok(path)
 }
 
+/// The arm pulled back along its own axis from `from`: the end point moves
+/// straight back against the last link's direction by `distance`, by the
+/// paper's method (position targets, the IK seeded by the previous
+/// configuration, the improved IK where it interferes). Returns the
+/// configurations reached, `from` first, as far as the method got; every
+/// consecutive motion is certified free. The sampling planner grows its
+/// goal tree from these branches: a goal deep in a notch or behind a slot
+/// is left the way the arm came in.
+pub(crate) fn retreat(
+    checker: &CollisionChecker,
+    solver: &Solver,
+    compensator: &Compensator,
+    from: &[f64],
+    distance: f64,
+    options: &PaperOptions,
+    budget: &Budget,
+) -> Vec<Vec<f64>> {
+    let robot = checker.robot();
+    let centres = robot.joint_centres(from);
+    let n = centres.len();
+    let mut path = vec![from.to_vec()];
+    if n < 2 {
+        return path;
+    }
+    let axis = centres[n - 1] - centres[n - 2];
+    let Some(dir) = axis.try_normalize() else {
+        return path;
+    };
+    let begin = centres[n - 1];
+    let to = begin - distance * dir;
+    let line = Line {
+        from: begin,
+        to,
+        heading: None,
+        goal: Target::Position(to),
+    };
+    let step = (options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
+    let steps = (distance / step).ceil().clamp(1.0, 1000.0) as usize;
+    let mut s0 = 0.0;
+    for i in 1..=steps {
+        let s1 = i as f64 / steps as f64;
+        if advance(
+            checker,
+            solver,
+            compensator,
+            &line,
+            &mut path,
+            s0,
+            s1,
+            2,
+            budget,
+        )
+        .is_err()
+        {
+            break;
+        }
+        s0 = s1;
+    }
+    path
+}
+
 /// Extends `path` (ending at the configuration for s0) to s1, halving the
 /// step where the motion interferes.
 #[allow(clippy::too_many_arguments)]

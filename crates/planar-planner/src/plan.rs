@@ -75,6 +75,9 @@ pub struct PlannerOptions {
     pub goal_configurations: usize,
     /// Random shortcut attempts after a sampling planner.
     pub shortcut_attempts: usize,
+    /// How far each goal configuration's branch pulls the end point back
+    /// along the last link, as a fraction of the maximum reach (0: none).
+    pub retreat: f64,
 }
 
 impl Default for PlannerOptions {
@@ -87,8 +90,9 @@ impl Default for PlannerOptions {
             paper: PaperOptions::default(),
             rrt: RrtOptions::default(),
             astar: AStarOptions::default(),
-            goal_configurations: 6,
+            goal_configurations: 4,
             shortcut_attempts: 60,
+            retreat: 0.5,
         }
     }
 }
@@ -399,12 +403,28 @@ impl<'a> Planner<'a> {
             }
         }
 
-        // 4. RRT-Connect, then shortcuts.
+        // 4. RRT-Connect from the start to the goal configurations, each
+        // with its branch pulled back along the arm's axis; then shortcuts.
+        let reach = scene.robot().max_reach();
+        let branches: Vec<Vec<Vec<f64>>> = configs
+            .iter()
+            .map(|g| {
+                paper::retreat(
+                    checker,
+                    &self.quick,
+                    &self.compensator,
+                    g,
+                    self.options.retreat * reach,
+                    &self.options.paper,
+                    &budget,
+                )
+            })
+            .collect();
         match rrt::plan(
             checker,
             &self.space,
             &start,
-            &configs,
+            &branches,
             &self.options.rrt,
             &mut rng,
             &budget,

@@ -126,13 +126,15 @@ fn extend(
     }
 }
 
-/// Plans from `start` to any of `goals` (free, within limits); the path's
-/// vertices, or `None` when the budget or the node limit runs out.
+/// Plans from `start` to any of the goal branches (each a chain of free
+/// configurations from a goal configuration, consecutive motions
+/// certified, the goal first); the path's vertices, or `None` when the
+/// budget or the node limit runs out.
 pub(crate) fn plan(
     checker: &CollisionChecker,
     space: &Space,
     start: &[f64],
-    goals: &[Vec<f64>],
+    goals: &[Vec<Vec<f64>>],
     options: &RrtOptions,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
@@ -143,8 +145,14 @@ pub(crate) fn plan(
     let mut a = Tree::default();
     a.add(start.to_vec(), None);
     let mut b = Tree::default();
-    for g in goals {
-        b.add(g.clone(), None);
+    for branch in goals {
+        let mut parent = None;
+        for q in branch {
+            parent = Some(b.add(q.clone(), parent));
+        }
+    }
+    if b.nodes.is_empty() {
+        return None;
     }
     // Whether `a` is the start tree.
     let mut a_is_start = true;
