@@ -4,6 +4,7 @@
 //! `docs/benchmarks.md`.
 
 pub mod collision;
+pub mod planner;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -250,6 +251,7 @@ pub fn report() -> String {
         }
     }
     collision_report(&mut out);
+    out.push_str(&planner::report());
     out
 }
 

@@ -1,0 +1,39 @@
+//! Planning times: the paper's method, the full planner and grid A* on the
+//! scenes of `configs/scenes/` where they succeed (one seed per
+//! iteration, cycling). `docs/benchmarks.md` has the success rates and
+//! path lengths over 20 seeds.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use planar_benches::planner::{options, scene, scene_paths};
+use planar_planner::{Method, Planner};
+
+fn planner(c: &mut Criterion) {
+    for path in scene_paths() {
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let scene = scene(&path);
+        let mut group = c.benchmark_group(format!("plan/{name}"));
+        group.sample_size(10);
+        for method in [Method::Paper, Method::Full, Method::AStar] {
+            // Only what succeeds on seed 0 is timed.
+            if Planner::new(&scene, options(method, 0)).plan().is_err() {
+                continue;
+            }
+            let mut seed = 0u64;
+            group.bench_function(BenchmarkId::new(method.name(), &name), |b| {
+                b.iter(|| {
+                    seed = (seed + 1) % 20;
+                    black_box(Planner::new(&scene, options(method, seed)).plan().is_ok())
+                });
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, planner);
+criterion_main!(benches);
