@@ -84,7 +84,10 @@ pub fn measure(scene: &Scene, method: Method) -> Row {
     let (mut times, mut joint, mut end, mut duration) = (vec![], vec![], vec![], vec![]);
     let mut failure = None;
     for seed in 0..SEEDS {
-        match Planner::new(scene, options(method, seed)).plan() {
+        let started = std::time::Instant::now();
+        let result = Planner::new(scene, options(method, seed)).plan();
+        let elapsed = started.elapsed();
+        match result {
             Ok(plan) => {
                 for w in plan.path.windows(2) {
                     assert!(
@@ -92,7 +95,7 @@ pub fn measure(scene: &Scene, method: Method) -> Row {
                         "a planned motion is blocked"
                     );
                 }
-                times.push(plan.elapsed.as_secs_f64() * 1e3);
+                times.push(elapsed.as_secs_f64() * 1e3);
                 joint.push(joint_path_length(&plan.path));
                 end.push(end_path_length(scene.robot(), &plan.path, 32));
                 duration.push(plan.waypoints.last().map_or(0.0, |w| w.t));
@@ -132,8 +135,9 @@ pub fn report() -> String {
          (the paper's method, then RRT-Connect with shortcuts), `astar` A* on a\n\
          4-degree joint grid (capped at 300,000 expansions). Every successful plan's\n\
          motions are re-checked by the certified motion check. Times are the median\n\
-         over the successes; lengths are the median joint-space length (radians)\n\
-         and end-point path length (cm); duration is the timed motion's. A*/full is\n\
+         over the successes, building the planner (its IK solvers) included;\n\
+         lengths are the median joint-space length (radians) and end-point path\n\
+         length (cm); duration is the timed motion's. A*/full is\n\
          the ratio of median times where both succeed. `paper.toml` has no path\n\
          (docs/planner.md); `goal-in-zone` is answered no_path before any search.\n\n\
          | scene | method | success | median ms | joint length | end-point length | duration s | A*/full | first failure |\n\

@@ -213,6 +213,18 @@ pub enum NoPath {
     /// A* exhausted its budget or the grid.
     #[error("A* on the joint-space grid found no path: {0}")]
     AStarFailed(String),
+    /// RRT-Connect grew its node limit without connecting.
+    #[error(
+        "RRT-Connect grew {nodes} nodes without connecting the start to the goal: the goal may be unreachable without collision; try another --seed"
+    )]
+    SearchExhausted {
+        /// The node limit.
+        nodes: usize,
+    },
+    /// A planned motion failed its final certification (a bug: reported
+    /// rather than emitted).
+    #[error("internal error: {0}; please report it with the scene")]
+    Internal(String),
     /// The budget ran out.
     #[error(
         "no path found within {ms} ms: the goal may be unreachable without collision; try a larger --timeout-ms or another --seed"
@@ -261,7 +273,9 @@ impl Budget {
 pub struct Planner<'a> {
     scene: &'a Scene,
     solver: Solver,
-    quick: Solver,
+    /// The IK with a small budget, for the many solves of goal sampling
+    /// and retreats; built when first needed.
+    quick: std::sync::OnceLock<Solver>,
     compensator: Compensator,
     space: Space,
     options: PlannerOptions,
@@ -273,11 +287,16 @@ impl<'a> Planner<'a> {
         Planner {
             scene,
             solver: Solver::new(scene.robot()),
-            quick: Solver::with_options(scene.robot(), paper::quick_options()),
+            quick: std::sync::OnceLock::new(),
             compensator: Compensator::new(scene.robot()),
             space: Space::new(scene.robot()),
             options,
         }
+    }
+
+    fn quick(&self) -> &Solver {
+        self.quick
+            .get_or_init(|| Solver::with_options(self.scene.robot(), paper::quick_options()))
     }
 
     /// The scene.
@@ -363,7 +382,7 @@ impl<'a> Planner<'a> {
         // 2. Goal configurations: several, collision-free.
         let goals = match goal::configurations(
             scene,
-            &self.quick,
+            self.quick(),
             &self.compensator,
             &goal,
             self.options.goal_configurations,
@@ -411,7 +430,7 @@ impl<'a> Planner<'a> {
             .map(|g| {
                 paper::retreat(
                     checker,
-                    &self.quick,
+                    self.quick(),
                     &self.compensator,
                     g,
                     self.options.retreat * reach,
@@ -440,7 +459,10 @@ impl<'a> Planner<'a> {
                 let path = smooth::greedy(checker, &path);
                 self.certified(path, Stage::Rrt, started)
             }
-            None => Err(timeout),
+            None if budget.expired() => Err(timeout),
+            None => Err(NoPath::SearchExhausted {
+                nodes: self.options.rrt.max_nodes,
+            }),
         }
     }
 
@@ -504,8 +526,8 @@ impl<'a> Planner<'a> {
             if let MotionCheck::Blocked { t, cause, .. } = checker.check_motion(&w[0], &w[1]) {
                 // Every accepted edge was checked when it was made; this is a
                 // bug, reported rather than emitted.
-                return Err(NoPath::PaperFailed(format!(
-                    "internal error: a planned motion is blocked at t = {t} ({cause:?})"
+                return Err(NoPath::Internal(format!(
+                    "a planned motion is blocked at t = {t} ({cause:?})"
                 )));
             }
         }

@@ -22,7 +22,8 @@
 //! # What a checker sees
 //!
 //! The waypoints are the path's vertices and samples of the profile at
-//! equal time steps `dt <= Timing::dt` within each segment, every sample on
+//! equal time steps `dt <= Timing::dt` (longer for a segment that would need
+//! more than [`MAX_STEPS`] samples) within each segment, every sample on
 //! the segment (so each motion between waypoints stays inside a certified
 //! straight motion). At every vertex the arm rests for a dwell of
 //! `max(dt before, dt after)` (two waypoints with the same q). Then, for
@@ -53,6 +54,9 @@ use planar_kinematics::Robot;
 pub const DEFAULT_REVOLUTE_VELOCITY: f64 = 1.0;
 /// Default acceleration limit of a revolute joint, rad/s^2.
 pub const DEFAULT_REVOLUTE_ACCELERATION: f64 = 2.0;
+
+/// The most samples per segment.
+pub const MAX_STEPS: usize = 20_000;
 
 /// Options of the time parameterisation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -193,7 +197,9 @@ pub fn parameterise(robot: &Robot, path: &[Vec<f64>], timing: &Timing) -> Vec<Wa
         }
         let profile = Profile::new(v_s, a_s);
         let duration = profile.duration();
-        let steps = ((duration / dt_max).ceil() as usize).max(2);
+        // At most MAX_STEPS samples per segment: a very slow joint gets
+        // longer (still equal) steps, which keeps every bound above.
+        let steps = ((duration / dt_max).ceil().min(MAX_STEPS as f64) as usize).max(2);
         let dt = duration / steps as f64;
         // Rest at the vertex before this segment, as long as the longer of
         // the neighbouring steps.

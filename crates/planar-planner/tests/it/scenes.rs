@@ -121,3 +121,42 @@ fn the_arm_cannot_get_over_the_block_of_paper_toml() {
     let err = Planner::new(&scene, options).plan().unwrap_err();
     assert!(matches!(err, NoPath::Timeout { ms: 300 }), "{err}");
 }
+
+#[test]
+fn a_very_slow_joint_gives_a_bounded_number_of_waypoints() {
+    let robot = planar_kinematics::Robot::from_toml_str(
+        r#"
+        name = "slow"
+        [[joints]]
+        type = "revolute"
+        link = 1.0
+        limits_deg = [-90.0, 90.0]
+        max_velocity = 1e-9
+        max_acceleration = 1e-9
+        [[joints]]
+        type = "revolute"
+        link = 1.0
+        limits_deg = [-90.0, 90.0]
+        "#,
+    )
+    .unwrap();
+    let goal = planar_collision::Goal::Q(vec![0.5, 0.5]);
+    let scene = Scene::new(robot, vec![], 0.0, vec![0.0, 0.0], goal).unwrap();
+    let plan = Planner::new(&scene, options(Method::Full, 1))
+        .plan()
+        .unwrap();
+    assert!(plan.waypoints.len() <= 2 * planar_planner::timing::MAX_STEPS + 2);
+    recheck(&scene, &plan);
+}
+
+#[test]
+fn start_at_the_goal_is_one_waypoint() {
+    let robot = planar_kinematics::paper_robot();
+    let goal = planar_collision::Goal::Q(vec![0.0; 5]);
+    let scene = Scene::new(robot, vec![], 0.0, vec![0.0; 5], goal).unwrap();
+    let plan = Planner::new(&scene, options(Method::Full, 1))
+        .plan()
+        .unwrap();
+    assert_eq!(plan.waypoints.len(), 1);
+    recheck(&scene, &plan);
+}
