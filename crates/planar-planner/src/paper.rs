@@ -370,34 +370,10 @@ impl Line {
     }
 }
 
-/// Plans by the paper's method; the path's vertices from `start` to a
-/// configuration meeting the goal, every consecutive motion certified free.
-///
-/// # Errors
-/// [`PaperFailure`] where the method stops.
-pub(crate) fn plan(
-    checker: &CollisionChecker,
-    solver: &Solver,
-    compensator: &Compensator,
-    start: &[f64],
-    goal: &GoalSpec,
-    options: &PaperOptions,
-    budget: &Budget,
-) -> Result<Vec<Vec<f64>>, PaperFailure> {
-    plan_through(
-        checker,
-        solver,
-        compensator,
-        start,
-        &[],
-        goal,
-        options,
-        budget,
-    )
-}
-
-/// The paper's method along a polyline of the end point: straight legs
-/// through the `vias` (position targets) to the goal.
+/// The paper's method: the path's vertices from `start` to a
+/// configuration meeting the goal, every consecutive motion certified
+/// free, the end point moving along straight legs through the `vias`
+/// (position targets; none for the paper's own straight path) to the goal.
 ///
 /// # Errors
 /// [`PaperFailure`] where the method stops.
@@ -412,13 +388,43 @@ pub(crate) fn plan_through(
     options: &PaperOptions,
     budget: &Budget,
 ) -> Result<Vec<Vec<f64>>, PaperFailure> {
+    let mut path = vec![start.to_vec()];
+    plan_into(
+        checker,
+        solver,
+        compensator,
+        &mut path,
+        vias,
+        goal,
+        options,
+        budget,
+    )?;
+    Ok(path)
+}
+
+/// [`plan_through`] extending `path` (which holds the start): on failure
+/// `path` keeps the part planned, every motion of it certified.
+///
+/// # Errors
+/// [`PaperFailure`] where the method stops.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan_into(
+    checker: &CollisionChecker,
+    solver: &Solver,
+    compensator: &Compensator,
+    path: &mut Vec<Vec<f64>>,
+    vias: &[DVec2],
+    goal: &GoalSpec,
+    options: &PaperOptions,
+    budget: &Budget,
+) -> Result<(), PaperFailure> {
+    let start = path.first().cloned().unwrap_or_default();
     let robot = checker.robot();
     let target = goal.target(robot);
     let legs = vias
         .iter()
         .map(|&p| Target::Position(p))
         .chain(std::iter::once(target));
-    let mut path = vec![start.to_vec()];
     for leg in legs {
         let Some(from) = path.last() else {
             return Err(PaperFailure::NoSolution { s: 0.0 });
@@ -449,7 +455,7 @@ pub(crate) fn plan_through(
                 solver,
                 compensator,
                 &line,
-                &mut path,
+                path,
                 s0,
                 s1,
                 options.max_depth,
@@ -459,13 +465,13 @@ pub(crate) fn plan_through(
         }
     }
     if let GoalSpec::Q(q) = goal {
-        let last = path.last().cloned().unwrap_or_else(|| start.to_vec());
+        let last = path.last().cloned().unwrap_or_else(|| start.clone());
         if !checker.check_motion(&last, q).is_free() {
             return Err(PaperFailure::Blocked { s0: 1.0, s1: 1.0 });
         }
         path.push(q.clone());
     }
-    Ok(path)
+    Ok(())
 }
 
 /// The arm pulled back along its own axis from `from`: the end point moves

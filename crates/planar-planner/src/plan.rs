@@ -335,21 +335,27 @@ impl<'a> Planner<'a> {
             return Ok(self.finish(vec![start], Stage::AtGoal, started));
         }
 
-        // 1. The paper's method.
+        // 1. The paper's method. Where it fails, the part it planned seeds
+        // the start tree of RRT-Connect.
+        let mut start_branch = vec![start.clone()];
         if matches!(self.options.method, Method::Full | Method::Paper) {
             let paper_budget = match self.options.method {
                 Method::Paper => budget,
                 _ => budget.share(0.5, Duration::from_millis(200)),
             };
-            match paper::plan(
+            let mut prefix = vec![start.clone()];
+            let attempt = paper::plan_into(
                 checker,
                 &self.solver,
                 &self.compensator,
-                &start,
+                &mut prefix,
+                &[],
                 &goal,
                 &self.options.paper,
                 &paper_budget,
-            ) {
+            );
+            start_branch = prefix.clone();
+            match attempt.map(|()| prefix) {
                 Ok(path) => {
                     let path = if self.options.method == Method::Full {
                         smooth::greedy(checker, &path)
@@ -442,7 +448,7 @@ impl<'a> Planner<'a> {
         match rrt::plan(
             checker,
             &self.space,
-            &start,
+            &start_branch,
             &branches,
             &self.options.rrt,
             &mut rng,

@@ -126,14 +126,16 @@ fn extend(
     }
 }
 
-/// Plans from `start` to any of the goal branches (each a chain of free
+/// Plans from the start branch (a chain of free configurations from the
+/// start, consecutive motions certified, the start first) to any of the
+/// goal branches (each a chain of free
 /// configurations from a goal configuration, consecutive motions
 /// certified, the goal first); the path's vertices, or `None` when the
 /// budget or the node limit runs out.
 pub(crate) fn plan(
     checker: &CollisionChecker,
     space: &Space,
-    start: &[f64],
+    start: &[Vec<f64>],
     goals: &[Vec<Vec<f64>>],
     options: &RrtOptions,
     rng: &mut Xoshiro256PlusPlus,
@@ -143,7 +145,13 @@ pub(crate) fn plan(
         return None;
     }
     let mut a = Tree::default();
-    a.add(start.to_vec(), None);
+    let mut parent = None;
+    for q in start {
+        parent = Some(a.add(q.clone(), parent));
+    }
+    if a.nodes.is_empty() {
+        return None;
+    }
     let mut b = Tree::default();
     for branch in goals {
         let mut parent = None;
