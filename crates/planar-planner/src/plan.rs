@@ -341,7 +341,7 @@ impl<'a> Planner<'a> {
         if matches!(self.options.method, Method::Full | Method::Paper) {
             let paper_budget = match self.options.method {
                 Method::Paper => budget,
-                _ => budget.share(0.5, Duration::from_millis(200)),
+                _ => budget.share(0.5, Duration::from_millis(1000)),
             };
             let mut prefix = vec![start.clone()];
             let attempt = paper::plan_into(
