@@ -53,7 +53,8 @@ pub mod timing;
 pub use astar::{AStarFailure, AStarOptions};
 pub use paper::{Compensator, PaperFailure, PaperOptions};
 pub use plan::{
-    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, Plan, Planner, PlannerOptions, Stage,
+    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, PLANNING_MARGIN, Plan, Planner,
+    PlannerOptions, Stage,
 };
 pub use rrt::RrtOptions;
 pub use space::Space;

@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use planar_collision::{MotionCheck, Scene};
+use planar_collision::{CollisionChecker, MotionCheck, Scene};
 use planar_ik_projection::Solver;
 use planar_kinematics::seeded_rng;
 
@@ -15,6 +15,12 @@ use crate::rrt::{self, RrtOptions};
 use crate::smooth;
 use crate::space::{Space, simplify};
 use crate::timing::{self, Timing, Waypoint};
+
+/// The planner keeps every link at least k + PLANNING_MARGIN x (the
+/// robot's maximum reach, at least 1) from every obstacle where the start
+/// and a goal configuration allow (else exactly k): a hair of room for
+/// checkers with other geometry.
+pub const PLANNING_MARGIN: f64 = 1e-6;
 
 /// The default seed of [`PlannerOptions`] (and of `planar plan`).
 pub const DEFAULT_SEED: u64 = 1;
@@ -273,6 +279,9 @@ impl Budget {
 pub struct Planner<'a> {
     scene: &'a Scene,
     solver: Solver,
+    /// The scene's checker with k widened by [`PLANNING_MARGIN`] x the
+    /// reach (at least 1).
+    margin: Option<CollisionChecker>,
     /// The IK with a small budget, for the many solves of goal sampling
     /// and retreats; built when first needed.
     quick: std::sync::OnceLock<Solver>,
@@ -287,6 +296,12 @@ impl<'a> Planner<'a> {
         Planner {
             scene,
             solver: Solver::new(scene.robot()),
+            margin: CollisionChecker::new(
+                scene.robot().clone(),
+                scene.obstacles().to_vec(),
+                scene.safety_distance() + PLANNING_MARGIN * scene.robot().max_reach().max(1.0),
+            )
+            .ok(),
             quick: std::sync::OnceLock::new(),
             compensator: Compensator::new(scene.robot()),
             space: Space::new(scene.robot()),
@@ -327,8 +342,15 @@ impl<'a> Planner<'a> {
             ms: self.options.timeout.as_millis(),
         };
         let scene = self.scene;
-        let checker = scene.checker();
+        let exact = scene.checker();
         let start = scene.start().to_vec();
+        // Plan against the safety distance widened by a hair, where the
+        // start allows: plans then keep a margin against other geometry
+        // kernels; the goal and the output are judged with the exact k.
+        let mut checker = match &self.margin {
+            Some(m) if m.is_free(&start) => m,
+            _ => exact,
+        };
         let mut rng = seeded_rng(self.options.seed);
         let goal = goal::analyse(scene, &self.solver)?;
         if goal.met_by(&self.solver, &start) {
@@ -398,7 +420,14 @@ impl<'a> Planner<'a> {
             Ok(g) => g,
             Err(e) => return Err(if budget.expired() { timeout } else { e }),
         };
-        let GoalConfigs { configs } = goals;
+        let GoalConfigs { mut configs } = goals;
+        if !std::ptr::eq(checker, exact) {
+            if configs.iter().any(|g| checker.is_free(g)) {
+                configs.retain(|g| checker.is_free(g));
+            } else {
+                checker = exact;
+            }
+        }
 
         if self.options.method == Method::AStar {
             return match astar::plan(

@@ -160,3 +160,30 @@ fn start_at_the_goal_is_one_waypoint() {
     assert_eq!(plan.waypoints.len(), 1);
     recheck(&scene, &plan);
 }
+
+#[test]
+fn plans_keep_the_planning_margin() {
+    for name in ["u-trap", "narrow-passage", "paper-fig9"] {
+        let scene = scene(name);
+        let plan = Planner::new(&scene, options(Method::Full, 2))
+            .plan()
+            .unwrap();
+        let margin = planar_planner::PLANNING_MARGIN * scene.robot().max_reach();
+        let k = scene.safety_distance();
+        for w in plan.path.windows(2) {
+            for s in 0..=200 {
+                let u = f64::from(s) / 200.0;
+                let q: Vec<f64> = w[0]
+                    .iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| a + u * (b - a))
+                    .collect();
+                for row in scene.checker().distance_table(&q) {
+                    for d in row {
+                        assert!(d >= k + margin, "{name}: {d} < {k} + {margin}");
+                    }
+                }
+            }
+        }
+    }
+}
