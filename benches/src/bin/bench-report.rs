@@ -1,14 +1,18 @@
 //! Writes the benchmark tables of `docs/benchmarks.md` to standard output:
 //! `cargo run --release -p planar-benches --bin bench-report`
 //! (`cargo xtask bench` runs it after criterion and writes the file).
-//! `bench-report workspace` prints only the workspace section, to look at.
+//! With `--planner-only` or `--workspace-only`, only that section, to look
+//! at.
 
 fn main() {
-    if std::env::args().nth(1).as_deref() == Some("workspace") {
+    let only = |flag: &str| std::env::args().any(|a| a == flag);
+    if only("--planner-only") {
+        print!("{}", planar_benches::planner::report());
+    } else if only("--workspace-only") {
         let mut out = String::new();
         planar_benches::workspace::workspace_report(&mut out);
         print!("{out}");
-        return;
+    } else {
+        print!("{}", planar_benches::report());
     }
-    print!("{}", planar_benches::report());
 }

@@ -14,7 +14,9 @@ mod fk;
 mod ik;
 mod input;
 mod output;
+mod plan;
 mod render;
+mod render_plan;
 mod render_workspace;
 mod svg;
 mod workspace;
@@ -46,6 +48,9 @@ enum Command {
     Check(check::Args),
     /// Draw a robot or a scene (obstacles, safety zones, the arm) as SVG.
     Render(render::Args),
+    /// Plan an obstacle-avoiding, timed motion from a scene's start to its
+    /// goal (Section 4), as JSON; exit 3 when there is no path.
+    Plan(plan::Args),
     /// The paper reproduced on the embedded paper robot: Eq. (5) and Fig. 3,
     /// the workspace of Fig. 4, the plans of Figs. 8-11, as SVGs and a
     /// summary.md in `--out DIR` (default `out/`).
@@ -156,6 +161,7 @@ fn main() -> ExitCode {
         Command::Workspace(args) => (workspace::run(args), args.out.out.as_deref()),
         Command::Demo(args) => (demo::run(args), None),
         Command::Render(args) => (render::run(args), args.output()),
+        Command::Plan(args) => (plan::run(args), args.out.out.as_deref()),
     };
     match result.and_then(|outcome| output::emit(out, outcome)) {
         Ok(code) => ExitCode::from(code),

@@ -1,0 +1,581 @@
+//! The planner: goal analysis, the paper's method first, then RRT-Connect,
+//! shortcutting, a certified re-check of every motion and the time
+//! parameterisation; plans and the reasons there is none.
+
+use std::time::{Duration, Instant};
+
+use planar_collision::{CollisionChecker, MotionCheck, Scene};
+use planar_ik_projection::Solver;
+use planar_kinematics::seeded_rng;
+
+use crate::astar::{self, AStarOptions};
+use crate::goal::{self, GoalConfigs};
+use crate::paper::{self, Compensator, PaperOptions};
+use crate::rrt::{self, RrtOptions};
+use crate::smooth;
+use crate::space::{Space, simplify};
+use crate::timing::{self, Timing, Waypoint};
+
+/// The planner keeps every link at least k + PLANNING_MARGIN x (the
+/// robot's maximum reach, at least 1) from every obstacle where the start
+/// and a goal configuration allow (else exactly k): a hair of room for
+/// checkers with other geometry.
+pub const PLANNING_MARGIN: f64 = 1e-6;
+
+/// The default seed of [`PlannerOptions`] (and of `planar plan`).
+pub const DEFAULT_SEED: u64 = 1;
+
+/// The default planning budget of [`PlannerOptions`], milliseconds.
+pub const DEFAULT_TIMEOUT_MS: u64 = 5000;
+
+/// Which planner to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The paper's method first; where it fails, RRT-Connect from the start
+    /// to several goal configurations; then shortcutting (the default).
+    #[default]
+    Full,
+    /// The paper's method alone (Section 4.2): no fallback, no shortcuts.
+    Paper,
+    /// RRT-Connect and shortcutting, without trying the paper's method.
+    Rrt,
+    /// A* on a joint-space grid (the paper's comparison baseline).
+    AStar,
+}
+
+impl Method {
+    /// Every method, in the order the benchmarks report them.
+    pub const ALL: [Method; 4] = [Method::Paper, Method::Full, Method::Rrt, Method::AStar];
+
+    /// A short name: `paper`, `full`, `rrt`, `astar`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Full => "full",
+            Method::Paper => "paper",
+            Method::Rrt => "rrt",
+            Method::AStar => "astar",
+        }
+    }
+}
+
+/// Options of a [`Planner`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerOptions {
+    /// Seed of every random choice: the same seed gives the same plan.
+    pub seed: u64,
+    /// Wall-clock budget; a plan not found within it is
+    /// [`NoPath::Timeout`].
+    pub timeout: Duration,
+    /// Which planner.
+    pub method: Method,
+    /// Time parameterisation.
+    pub timing: Timing,
+    /// The paper's method.
+    pub paper: PaperOptions,
+    /// RRT-Connect.
+    pub rrt: RrtOptions,
+    /// A* on a grid.
+    pub astar: AStarOptions,
+    /// How many distinct collision-free goal configurations the sampling
+    /// planners aim at (for pose and position goals).
+    pub goal_configurations: usize,
+    /// Random shortcut attempts after a sampling planner.
+    pub shortcut_attempts: usize,
+    /// How far each goal configuration's branch pulls the end point back
+    /// along the last link, as a fraction of the maximum reach (0: none).
+    pub retreat: f64,
+}
+
+impl Default for PlannerOptions {
+    fn default() -> PlannerOptions {
+        PlannerOptions {
+            seed: DEFAULT_SEED,
+            timeout: Duration::from_millis(DEFAULT_TIMEOUT_MS),
+            method: Method::Full,
+            timing: Timing::default(),
+            paper: PaperOptions::default(),
+            rrt: RrtOptions::default(),
+            astar: AStarOptions::default(),
+            goal_configurations: 4,
+            shortcut_attempts: 60,
+            retreat: 0.5,
+        }
+    }
+}
+
+/// Which part of the planner found the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The start already meets the goal.
+    AtGoal,
+    /// The paper's method (interpolation and the improved IK).
+    Paper,
+    /// The paper's method through a via point of the end point.
+    PaperVia,
+    /// A straight joint-space motion to a goal configuration.
+    Direct,
+    /// RRT-Connect.
+    Rrt,
+    /// A* on the grid.
+    AStar,
+}
+
+impl Stage {
+    /// A short name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::AtGoal => "at-goal",
+            Stage::Paper => "paper",
+            Stage::PaperVia => "paper-via",
+            Stage::Direct => "direct",
+            Stage::Rrt => "rrt",
+            Stage::AStar => "astar",
+        }
+    }
+}
+
+/// A plan: the geometric path and its timed waypoints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The path's vertices, internal units, from the start to a
+    /// configuration meeting the goal; every straight motion between two
+    /// consecutive vertices is certified free by
+    /// [`CollisionChecker::check_motion`](planar_collision::CollisionChecker::check_motion).
+    pub path: Vec<Vec<f64>>,
+    /// The timed waypoints: the vertices and samples on the segments
+    /// between them (see [`timing`]).
+    pub waypoints: Vec<Waypoint>,
+    /// Which part of the planner found the path.
+    pub stage: Stage,
+    /// Wall-clock planning time (not part of the deterministic output).
+    pub elapsed: Duration,
+}
+
+/// Why there is no plan: each reads as a sentence a user can act on.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoPath {
+    /// The goal point lies within an obstacle's safety zone: the end point
+    /// cannot get there.
+    #[error(
+        "the goal point is inside the safety zone of obstacle {obstacle} (distance {distance} from it, safety distance {safety_distance}): move the goal or reduce safety_distance"
+    )]
+    GoalInZone {
+        /// 1-based obstacle number.
+        obstacle: usize,
+        /// Distance from the goal point to the obstacle.
+        distance: f64,
+        /// k.
+        safety_distance: f64,
+    },
+    /// The last link, whose position a pose goal fixes, lies within a
+    /// safety zone.
+    #[error(
+        "at the goal pose the last link lies inside the safety zone of obstacle {obstacle}: change the goal orientation or position"
+    )]
+    GoalLinkInZone {
+        /// 1-based obstacle number.
+        obstacle: usize,
+    },
+    /// The inverse kinematics proved the goal out of reach.
+    #[error("the goal is out of the robot's reach ({0}): move the goal closer")]
+    GoalUnreachable(String),
+    /// A joint-vector goal outside the joint limits.
+    #[error(
+        "the goal q{joint} = {value} is outside its limits [{min}, {max}]: give a goal within the limits"
+    )]
+    GoalOutsideLimits {
+        /// 1-based joint number.
+        joint: usize,
+        /// The value, file units.
+        value: f64,
+        /// Lower limit, file units.
+        min: f64,
+        /// Upper limit, file units.
+        max: f64,
+    },
+    /// A joint-vector goal that is in collision.
+    #[error("the goal configuration is not collision-free: {0}; give a free goal")]
+    GoalInCollision(String),
+    /// Configurations meeting the goal were found, but none is free.
+    #[error(
+        "every one of the {found} configurations found that meet the goal collides with an obstacle (the first: {first}): move the goal away from the obstacles"
+    )]
+    NoFreeGoalConfiguration {
+        /// Goal configurations found.
+        found: usize,
+        /// The first one's violation.
+        first: String,
+    },
+    /// The inverse kinematics found no configuration meeting the goal
+    /// (without proving it out of reach).
+    #[error(
+        "the inverse kinematics found no joint vector within the limits that meets the goal: check that the goal is reachable"
+    )]
+    GoalNotSolved,
+    /// The paper's method (alone) failed.
+    #[error("the paper's method found no path: {0}")]
+    PaperFailed(String),
+    /// A* exhausted its budget or the grid.
+    #[error("A* on the joint-space grid found no path: {0}")]
+    AStarFailed(String),
+    /// RRT-Connect grew its node limit without connecting.
+    #[error(
+        "RRT-Connect grew {nodes} nodes without connecting the start to the goal: the goal may be unreachable without collision; try another --seed"
+    )]
+    SearchExhausted {
+        /// The node limit.
+        nodes: usize,
+    },
+    /// A planned motion failed its final certification (a bug: reported
+    /// rather than emitted).
+    #[error("internal error: {0}; please report it with the scene")]
+    Internal(String),
+    /// The budget ran out.
+    #[error(
+        "no path found within {ms} ms: the goal may be unreachable without collision; try a larger --timeout-ms or another --seed"
+    )]
+    Timeout {
+        /// The budget, milliseconds.
+        ms: u128,
+    },
+}
+
+/// A deadline.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Budget {
+    deadline: Instant,
+}
+
+impl Budget {
+    pub(crate) fn new(timeout: Duration) -> Budget {
+        let now = Instant::now();
+        Budget {
+            deadline: now
+                .checked_add(timeout)
+                .unwrap_or(now + Duration::from_secs(86_400)),
+        }
+    }
+
+    pub(crate) fn expired(&self) -> bool {
+        Instant::now() >= self.deadline
+    }
+
+    /// A budget ending after `fraction` of what is left, or at this one's
+    /// deadline, whichever comes first.
+    pub(crate) fn share(&self, fraction: f64, cap: Duration) -> Budget {
+        let now = Instant::now();
+        let left = self.deadline.saturating_duration_since(now);
+        let part = left.mul_f64(fraction.clamp(0.0, 1.0)).min(cap);
+        Budget {
+            deadline: now + part,
+        }
+    }
+}
+
+/// Plans motions in one scene. Build once (it prepares the IK solver),
+/// plan many times.
+#[derive(Debug, Clone)]
+pub struct Planner<'a> {
+    scene: &'a Scene,
+    solver: Solver,
+    /// The scene's checker with k widened by [`PLANNING_MARGIN`] x the
+    /// reach (at least 1).
+    margin: Option<CollisionChecker>,
+    /// The IK with a small budget, for the many solves of goal sampling
+    /// and retreats; built when first needed.
+    quick: std::sync::OnceLock<Solver>,
+    compensator: Compensator,
+    space: Space,
+    options: PlannerOptions,
+}
+
+impl<'a> Planner<'a> {
+    /// A planner for `scene`.
+    pub fn new(scene: &'a Scene, options: PlannerOptions) -> Planner<'a> {
+        Planner {
+            scene,
+            solver: Solver::new(scene.robot()),
+            margin: CollisionChecker::new(
+                scene.robot().clone(),
+                scene.obstacles().to_vec(),
+                scene.safety_distance() + PLANNING_MARGIN * scene.robot().max_reach().max(1.0),
+            )
+            .ok(),
+            quick: std::sync::OnceLock::new(),
+            compensator: Compensator::new(scene.robot()),
+            space: Space::new(scene.robot()),
+            options,
+        }
+    }
+
+    fn quick(&self) -> &Solver {
+        self.quick
+            .get_or_init(|| Solver::with_options(self.scene.robot(), paper::quick_options()))
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        self.scene
+    }
+
+    /// The options.
+    pub fn options(&self) -> &PlannerOptions {
+        &self.options
+    }
+
+    /// The weighted joint space the sampling planners search.
+    pub fn space(&self) -> &Space {
+        &self.space
+    }
+
+    /// Plans from the scene's start to its goal with the configured method.
+    ///
+    /// # Errors
+    /// [`NoPath`] with the reason: a goal that no free configuration meets
+    /// (answered quickly, before any search), a failed method, or the
+    /// budget exhausted.
+    pub fn plan(&self) -> Result<Plan, NoPath> {
+        let started = Instant::now();
+        let budget = Budget::new(self.options.timeout);
+        let timeout = NoPath::Timeout {
+            ms: self.options.timeout.as_millis(),
+        };
+        let scene = self.scene;
+        let exact = scene.checker();
+        let start = scene.start().to_vec();
+        // Plan against the safety distance widened by a hair, where the
+        // start allows: plans then keep a margin against other geometry
+        // kernels; the goal and the output are judged with the exact k.
+        let mut checker = match &self.margin {
+            Some(m) if m.is_free(&start) => m,
+            _ => exact,
+        };
+        let mut rng = seeded_rng(self.options.seed);
+        let goal = goal::analyse(scene, &self.solver)?;
+        if goal.met_by(&self.solver, &start) {
+            return Ok(self.finish(vec![start], Stage::AtGoal, started));
+        }
+
+        // 1. The paper's method. Where it fails, the part it planned seeds
+        // the start tree of RRT-Connect.
+        let mut start_branch = vec![start.clone()];
+        if matches!(self.options.method, Method::Full | Method::Paper) {
+            let paper_budget = match self.options.method {
+                Method::Paper => budget,
+                _ => budget.share(0.5, Duration::from_millis(1000)),
+            };
+            let mut prefix = vec![start.clone()];
+            let attempt = paper::plan_into(
+                checker,
+                &self.solver,
+                &self.compensator,
+                &mut prefix,
+                &[],
+                &goal,
+                &self.options.paper,
+                &paper_budget,
+            );
+            start_branch = prefix.clone();
+            match attempt.map(|()| prefix) {
+                Ok(path) => {
+                    let path = if self.options.method == Method::Full {
+                        smooth::greedy(checker, &path)
+                    } else {
+                        path
+                    };
+                    return self.certified(path, Stage::Paper, started);
+                }
+                Err(failure) => {
+                    if self.options.method == Method::Full
+                        && let Some(path) = self.paper_via(&goal, &mut rng, &budget)
+                    {
+                        return self.certified(
+                            smooth::greedy(checker, &path),
+                            Stage::PaperVia,
+                            started,
+                        );
+                    }
+                    if self.options.method == Method::Paper {
+                        return Err(if budget.expired() {
+                            timeout
+                        } else {
+                            NoPath::PaperFailed(failure.to_string())
+                        });
+                    }
+                }
+            }
+        }
+
+        // 2. Goal configurations: several, collision-free.
+        let goals = match goal::configurations(
+            scene,
+            self.quick(),
+            &self.compensator,
+            &goal,
+            self.options.goal_configurations,
+            &mut rng,
+            &budget,
+        ) {
+            Ok(g) => g,
+            Err(e) => return Err(if budget.expired() { timeout } else { e }),
+        };
+        let GoalConfigs { mut configs } = goals;
+        if !std::ptr::eq(checker, exact) {
+            if configs.iter().any(|g| checker.is_free(g)) {
+                configs.retain(|g| checker.is_free(g));
+            } else {
+                checker = exact;
+            }
+        }
+
+        if self.options.method == Method::AStar {
+            return match astar::plan(
+                checker,
+                &self.space,
+                &start,
+                &configs,
+                &self.options.astar,
+                &budget,
+            ) {
+                Ok(path) => self.certified(path, Stage::AStar, started),
+                Err(_) if budget.expired() => Err(timeout),
+                Err(e) => Err(NoPath::AStarFailed(e.to_string())),
+            };
+        }
+
+        // 3. A straight motion to a goal configuration, nearest first.
+        let mut order: Vec<usize> = (0..configs.len()).collect();
+        order.sort_by(|&a, &b| {
+            self.space
+                .distance2(&start, &configs[a])
+                .total_cmp(&self.space.distance2(&start, &configs[b]))
+        });
+        for &i in &order {
+            if checker.check_motion(&start, &configs[i]).is_free() {
+                return self.certified(vec![start, configs[i].clone()], Stage::Direct, started);
+            }
+        }
+
+        // 4. RRT-Connect from the start to the goal configurations, each
+        // with its branch pulled back along the arm's axis; then shortcuts.
+        let reach = scene.robot().max_reach();
+        let branches: Vec<Vec<Vec<f64>>> = configs
+            .iter()
+            .map(|g| {
+                paper::retreat(
+                    checker,
+                    self.quick(),
+                    &self.compensator,
+                    g,
+                    self.options.retreat * reach,
+                    &self.options.paper,
+                    &budget,
+                )
+            })
+            .collect();
+        match rrt::plan(
+            checker,
+            &self.space,
+            &start_branch,
+            &branches,
+            &self.options.rrt,
+            &mut rng,
+            &budget,
+        ) {
+            Some(path) => {
+                let path = smooth::shortcut(
+                    checker,
+                    &self.space,
+                    path,
+                    self.options.shortcut_attempts,
+                    &mut rng,
+                );
+                let path = smooth::greedy(checker, &path);
+                self.certified(path, Stage::Rrt, started)
+            }
+            None if budget.expired() => Err(timeout),
+            None => Err(NoPath::SearchExhausted {
+                nodes: self.options.rrt.max_nodes,
+            }),
+        }
+    }
+
+    /// The paper's method through one via point of the end point: free
+    /// points of the workspace drawn at random (outside every safety zone
+    /// by a margin), each tried as start -> via -> goal, within a share of
+    /// the budget.
+    fn paper_via(
+        &self,
+        goal: &goal::GoalSpec,
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        budget: &Budget,
+    ) -> Option<Vec<Vec<f64>>> {
+        use rand::RngExt;
+        let scene = self.scene;
+        let robot = scene.robot();
+        let base = robot.base().translation;
+        let reach = robot.max_reach();
+        let margin = scene.safety_distance() + 0.05 * reach;
+        let share = budget.share(0.3, Duration::from_millis(600));
+        for _ in 0..self.options.paper.via_attempts {
+            if share.expired() {
+                break;
+            }
+            let r = reach * rng.random_range(0.2f64..0.95).sqrt();
+            let a = rng.random_range(0.0..std::f64::consts::TAU);
+            let via = base + r * planar_geometry::DVec2::from_angle(a);
+            if scene
+                .obstacles()
+                .iter()
+                .any(|o| o.contains_point(via) || o.distance_to_point(via) < margin)
+            {
+                continue;
+            }
+            if let Ok(path) = paper::plan_through(
+                scene.checker(),
+                &self.solver,
+                &self.compensator,
+                scene.start(),
+                &[via],
+                goal,
+                &self.options.paper,
+                &share,
+            ) {
+                return Some(path);
+            }
+        }
+        None
+    }
+
+    /// Re-checks every motion of the path (certified) and times it.
+    fn certified(
+        &self,
+        path: Vec<Vec<f64>>,
+        stage: Stage,
+        started: Instant,
+    ) -> Result<Plan, NoPath> {
+        let path = simplify(path);
+        let checker = self.scene.checker();
+        for w in path.windows(2) {
+            if let MotionCheck::Blocked { t, cause, .. } = checker.check_motion(&w[0], &w[1]) {
+                // Every accepted edge was checked when it was made; this is a
+                // bug, reported rather than emitted.
+                return Err(NoPath::Internal(format!(
+                    "a planned motion is blocked at t = {t} ({cause:?})"
+                )));
+            }
+        }
+        Ok(self.finish(path, stage, started))
+    }
+
+    fn finish(&self, path: Vec<Vec<f64>>, stage: Stage, started: Instant) -> Plan {
+        let waypoints = timing::parameterise(self.scene.robot(), &path, &self.options.timing);
+        Plan {
+            path,
+            waypoints,
+            stage,
+            elapsed: started.elapsed(),
+        }
+    }
+}
