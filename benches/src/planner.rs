@@ -138,8 +138,8 @@ pub fn report() -> String {
          over the successes, building the planner (its IK solvers) included;\n\
          lengths are the median joint-space length (radians) and end-point path\n\
          length (cm); duration is the timed motion's. A*/full is\n\
-         the ratio of median times where both succeed. `paper.toml` has no path\n\
-         (docs/planner.md); `goal-in-zone` is answered no_path before any search.\n\n\
+         the ratio of median times where both succeed. `goal-in-zone` is answered\n\
+         no_path before any search.\n\n\
          | scene | method | success | median ms | joint length | end-point length | duration s | A*/full | first failure |\n\
          |---|---|---:|---:|---:|---:|---:|---:|---|",
         TIMEOUT.as_millis()

@@ -30,7 +30,7 @@
 //! use planar_planner::{Planner, PlannerOptions};
 //!
 //! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes");
-//! let scene = Scene::load(format!("{dir}/paper-fig9.toml"))?;
+//! let scene = Scene::load(format!("{dir}/paper.toml"))?;
 //! let plan = Planner::new(&scene, PlannerOptions::default()).plan()?;
 //! let first = &plan.waypoints[0];
 //! assert_eq!((first.t, first.q.as_slice()), (0.0, scene.start()));

@@ -73,12 +73,12 @@ fn recheck(scene_path: &str, plan: &serde_json::Value) {
 
 #[test]
 fn plan_the_fig9_scene() {
-    let out = planar(&["plan", "configs/scenes/paper-fig9.toml"]);
+    let out = planar(&["plan", "configs/scenes/paper.toml"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let plan = json(&out);
     assert_eq!(plan["status"], "ok");
     assert_eq!(plan["robot"], "paper-5dof");
-    recheck("configs/scenes/paper-fig9.toml", &plan);
+    recheck("configs/scenes/paper.toml", &plan);
 }
 
 #[test]
@@ -93,9 +93,9 @@ fn plan_the_u_trap_with_a_seed_is_deterministic() {
 #[test]
 fn plan_every_method_on_the_fig9_scene() {
     for method in ["full", "paper", "rrt", "astar"] {
-        let out = planar(&["plan", "configs/scenes/paper-fig9.toml", "--method", method]);
+        let out = planar(&["plan", "configs/scenes/paper.toml", "--method", method]);
         assert_eq!(out.status.code(), Some(0), "{method}: {}", stderr(&out));
-        recheck("configs/scenes/paper-fig9.toml", &json(&out));
+        recheck("configs/scenes/paper.toml", &json(&out));
     }
 }
 
@@ -175,23 +175,19 @@ fn goal_q_is_met_exactly() {
 
 #[test]
 fn timeout_is_no_path_with_the_budget_in_the_reason() {
-    let out = planar(&["plan", "configs/scenes/paper.toml", "--timeout-ms", "200"]);
+    // The trap takes the full planner about 0.1 s: 1 ms is not enough.
+    let out = planar(&["plan", "configs/scenes/u-trap.toml", "--timeout-ms", "1"]);
     assert_eq!(out.status.code(), Some(3));
-    assert!(json(&out)["reason"].as_str().unwrap().contains("200 ms"));
+    assert!(json(&out)["reason"].as_str().unwrap().contains("1 ms"));
 }
 
 #[test]
 fn bad_input_is_exit_2() {
     let out = planar(&["plan", "configs/scenes/missing.toml"]);
     assert_input_error(&out, &["missing.toml"]);
-    let out = planar(&["plan", "configs/scenes/paper-fig9.toml", "--seed", "x"]);
+    let out = planar(&["plan", "configs/scenes/paper.toml", "--seed", "x"]);
     assert_eq!(out.status.code(), Some(2));
-    let out = planar(&[
-        "plan",
-        "configs/scenes/paper-fig9.toml",
-        "--method",
-        "dijkstra",
-    ]);
+    let out = planar(&["plan", "configs/scenes/paper.toml", "--method", "dijkstra"]);
     assert_eq!(out.status.code(), Some(2));
     let bad = scene_with_goal("bad-start.toml", "position = [50.0, 50.0]");
     std::fs::write(
@@ -213,7 +209,7 @@ fn plan_writes_to_out() {
     let file = dir.join("plan.json");
     let out = planar(&[
         "plan",
-        "configs/scenes/paper-fig9.toml",
+        "configs/scenes/paper.toml",
         "--out",
         file.to_str().unwrap(),
     ]);
@@ -230,14 +226,14 @@ fn render_draws_a_plan_and_refuses_bad_ones() {
     let plan = dir.join("plan.json");
     let out = planar(&[
         "plan",
-        "configs/scenes/paper-fig9.toml",
+        "configs/scenes/paper.toml",
         "--out",
         plan.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0));
     let out = planar(&[
         "render",
-        "configs/scenes/paper-fig9.toml",
+        "configs/scenes/paper.toml",
         "--plan",
         plan.to_str().unwrap(),
         "--svg",
@@ -266,7 +262,7 @@ fn render_draws_a_plan_and_refuses_bad_ones() {
         let svg = dir.join(format!("{name}.svg"));
         let out = planar(&[
             "render",
-            "configs/scenes/paper-fig9.toml",
+            "configs/scenes/paper.toml",
             "--plan",
             path.to_str().unwrap(),
             "--svg",

@@ -58,7 +58,7 @@ fn check_paper_scene_reports_the_clearance() {
     assert!(text.contains("robot `paper-5dof`"), "{text}");
     assert!(
         text.contains(
-            "start clearance: 18 cm (link 2 is 20 cm from obstacle 1; safety distance 2 cm)"
+            "start clearance: 58 cm (link 1 is 60 cm from obstacle 1; safety distance 2 cm)"
         ),
         "{text}"
     );
@@ -294,14 +294,14 @@ fn render_marks_links_in_a_zone() {
         "render",
         "configs/scenes/paper.toml",
         "--q",
-        "25,0,0,0,0",
+        "70,-35,0,0,0",
         "--svg",
         "-",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let svg = stdout(&out);
     assert!(
-        svg.contains("id=\"link-2\" x1=\"45.315\" y1=\"-21.131\""),
+        svg.contains("id=\"link-2\" x1=\"17.101\" y1=\"-46.985\""),
         "{svg}"
     );
     assert!(svg.contains("link 2 in the zone of obstacle 1"));

@@ -23,7 +23,7 @@ fn options(method: Method, seed: u64) -> PlannerOptions {
 
 #[test]
 fn every_solvable_scene_is_planned_and_rechecked() {
-    for name in ["paper-fig9", "u-trap", "narrow-passage"] {
+    for name in ["paper", "u-trap", "narrow-passage", "cluttered"] {
         let scene = scene(name);
         for seed in 0..3 {
             let plan = Planner::new(&scene, options(Method::Full, seed))
@@ -44,7 +44,7 @@ fn every_solvable_scene_is_planned_and_rechecked() {
 
 #[test]
 fn paper_method_solves_the_convex_scene() {
-    let scene = scene("paper-fig9");
+    let scene = scene("paper");
     let plan = Planner::new(&scene, options(Method::Paper, 1))
         .plan()
         .unwrap();
@@ -97,7 +97,7 @@ fn same_seed_same_plan() {
 
 #[test]
 fn astar_on_the_paper_scene() {
-    let scene = scene("paper-fig9");
+    let scene = scene("paper");
     let plan = Planner::new(&scene, options(Method::AStar, 1))
         .plan()
         .unwrap();
@@ -107,19 +107,6 @@ fn astar_on_the_paper_scene() {
         plan.elapsed.as_secs_f64() * 1e3
     );
     recheck(&scene, &plan);
-}
-
-#[test]
-fn the_arm_cannot_get_over_the_block_of_paper_toml() {
-    // The stretched arm lies under the block and the goal is over it: no
-    // continuous motion exists (docs/planner.md); the answer is a timeout.
-    let scene = scene("paper");
-    let options = PlannerOptions {
-        timeout: std::time::Duration::from_millis(300),
-        ..options(Method::Full, 1)
-    };
-    let err = Planner::new(&scene, options).plan().unwrap_err();
-    assert!(matches!(err, NoPath::Timeout { ms: 300 }), "{err}");
 }
 
 #[test]
@@ -163,7 +150,7 @@ fn start_at_the_goal_is_one_waypoint() {
 
 #[test]
 fn plans_keep_the_planning_margin() {
-    for name in ["u-trap", "narrow-passage", "paper-fig9"] {
+    for name in ["u-trap", "narrow-passage", "paper"] {
         let scene = scene(name);
         let plan = Planner::new(&scene, options(Method::Full, 2))
             .plan()

@@ -31,17 +31,9 @@ struct Report {
 fn plans_of_config_scenes() {
     insta::glob!("../../../../configs/scenes", "*.toml", |path| {
         let scene = Scene::load(path).unwrap();
-        // The scenes without a path found spend their whole budget: a short
-        // one; the others a generous one, so a loaded machine does not
-        // change the answer.
-        let name = path.file_stem().unwrap().to_string_lossy();
-        let ms = if ["paper", "cluttered"].contains(&name.as_ref()) {
-            1000
-        } else {
-            30_000
-        };
+        // A generous budget, so a loaded machine does not change the answer.
         let options = PlannerOptions {
-            timeout: Duration::from_millis(ms),
+            timeout: Duration::from_millis(30_000),
             ..PlannerOptions::default()
         };
         let report = match Planner::new(&scene, options).plan() {
