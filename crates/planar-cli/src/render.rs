@@ -539,3 +539,10 @@ pub(crate) fn robot_workspace_svg(robot: &Robot, q: &[f64], rays: usize, title: 
 pub(crate) fn scene_svg(scene: &Scene, title: &str) -> String {
     draw(scene.robot(), Some(scene), scene.start(), "start q", title)
 }
+
+/// A scene with a planned motion (joint vectors, internal units) drawn over
+/// it, as `planar render SCENE --plan` draws it (Figs. 9-11).
+pub(crate) fn scene_plan_svg(scene: &Scene, qs: &[Vec<f64>], title: &str) -> String {
+    let svg = draw(scene.robot(), Some(scene), scene.start(), "start q", title);
+    with_plan(svg, scene.robot(), qs)
+}

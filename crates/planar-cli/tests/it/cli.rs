@@ -205,7 +205,15 @@ fn demo_shows_table2_misses_eq5_and_writes_its_figures() {
     assert!(text.contains("| 180 | none |"), "{text}");
     let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     assert_eq!(summary, text);
-    for figure in ["fig3-ik.svg", "fig4-workspace.svg", "fig8-scene.svg"] {
+    assert!(text.contains("the paper's method: no path"), "{text}");
+    for figure in [
+        "fig3-ik.svg",
+        "fig4-workspace.svg",
+        "fig8-scene.svg",
+        "fig9-convex.svg",
+        "fig10-concave.svg",
+        "fig11-full-planner.svg",
+    ] {
         let svg = std::fs::read_to_string(dir.join(figure)).unwrap();
         assert!(
             svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
