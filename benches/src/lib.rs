@@ -2,6 +2,15 @@
 //! robot files of `configs/robots/`, the seeded target sets, the solvers
 //! compared side by side) and the report that `cargo xtask bench` writes to
 //! `docs/benchmarks.md`.
+//!
+//! # Example
+//! ```
+//! // The seeded targets every solver gets: FK of uniform joint vectors.
+//! let robot = planar_benches::robot("paper-5dof");
+//! let targets = planar_benches::targets(&robot, true, 10);
+//! assert_eq!(targets.len(), 10);
+//! assert_eq!(targets, planar_benches::targets(&robot, true, 10));
+//! ```
 
 pub mod collision;
 pub mod planner;
