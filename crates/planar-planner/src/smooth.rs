@@ -1,9 +1,9 @@
 //! Shortcutting: fewer, straighter segments, every new motion certified.
 //!
-//! * [`shortcut`]: random shortcuts between two points on the path (on
+//! * `shortcut`: random shortcuts between two points on the path (on
 //!   segments, not only at vertices), accepted where the straight motion
 //!   between them is proven free and shorter;
-//! * [`greedy`]: from the start, jump to the farthest vertex reachable in
+//! * `greedy`: from the start, jump to the farthest vertex reachable in
 //!   one certified straight motion, and repeat.
 //!
 //! Fewer vertices mean fewer stops in the time parameterisation (the arm
