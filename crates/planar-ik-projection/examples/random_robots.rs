@@ -5,44 +5,9 @@
 //! answer re-checked by FK:
 //! `cargo run --release -p planar-ik-projection --example random_robots [ROBOTS [TARGETS]]`.
 
-use planar_geometry::{DVec2, Transform2, wrap_angle};
+use planar_geometry::wrap_angle;
 use planar_ik_projection::{Outcome, Solver, Target};
-use planar_kinematics::{Joint, Robot, seeded_rng};
-use rand::RngExt;
-
-fn random_robot(rng: &mut impl rand::Rng) -> Robot {
-    let n = rng.random_range(2..=12usize);
-    let joints = (0..n)
-        .map(|_| {
-            if rng.random::<f64>() < 0.2 {
-                let lo = rng.random_range(0.0..30.0);
-                Joint::prismatic(
-                    rng.random_range(-90.0..90.0),
-                    [lo, lo + rng.random_range(0.5..40.0)],
-                )
-                .unwrap()
-            } else {
-                let link = if rng.random::<f64>() < 0.1 {
-                    0.0
-                } else {
-                    rng.random_range(0.5..60.0)
-                };
-                let width: f64 = if rng.random::<f64>() < 0.3 {
-                    rng.random_range(5.0..60.0)
-                } else {
-                    rng.random_range(30.0..340.0)
-                };
-                let lo = rng.random_range(-180.0..(180.0 - width).max(-179.0));
-                Joint::revolute(link, [lo, (lo + width).min(360.0)]).unwrap()
-            }
-        })
-        .collect();
-    let base = Transform2::new(
-        rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-        DVec2::new(rng.random_range(-50.0..50.0), rng.random_range(-50.0..50.0)),
-    );
-    Robot::new("random", base, joints).unwrap()
-}
+use planar_kinematics::{random_robot, seeded_rng};
 
 fn main() {
     let robots: usize = std::env::args()
@@ -58,7 +23,7 @@ fn main() {
         let (mut total, mut ok, mut failed, mut unreachable) = (0usize, 0usize, 0usize, 0usize);
         let mut worst = (1.0f64, String::new());
         for r in 0..robots {
-            let robot = random_robot(&mut rng);
+            let robot = random_robot(&mut rng, 2..=12).unwrap();
             let solver = Solver::new(&robot);
             let mut robot_ok = 0;
             for q in robot.sample_seeded(r as u64, count) {

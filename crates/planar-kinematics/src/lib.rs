@@ -36,7 +36,9 @@ mod robot;
 pub mod toml_util;
 
 pub use error::{JointError, LoadError, RobotError};
-pub use robot::{Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, seeded_rng};
+pub use robot::{
+    Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, random_robot, seeded_rng,
+};
 
 /// The paper's 5-DOF robot (Table 1), as embedded in the binary: links 50,
 /// 40, 30, 10, 5 cm; limits ±70, ±90, ±60, ±100, ±90 degrees.

@@ -577,3 +577,53 @@ pub fn seeded_rng(seed: u64) -> rand::rngs::Xoshiro256PlusPlus {
     use rand::SeedableRng;
     rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed)
 }
+
+/// A random robot for property tests, examples and benchmarks: a number of
+/// joints in `joints`, one in five prismatic (angle in [-90, 90] degrees,
+/// stroke 0.5 to 40 from a minimum in [0, 30]), the rest revolute (one link
+/// in ten of length zero, else 0.5 to 60; limits 5 to 60 degrees wide three
+/// times in ten, else 30 to 340, from a minimum in [-180, 180 - width]),
+/// on a base at a random pose within 50 length units of the origin.
+///
+/// # Errors
+/// None in practice (every value drawn is valid); the constructors' errors
+/// are passed on rather than unwrapped.
+pub fn random_robot<R: rand::Rng + ?Sized>(
+    rng: &mut R,
+    joints: std::ops::RangeInclusive<usize>,
+) -> Result<Robot, RobotError> {
+    let n = rng.random_range(joints).max(1);
+    let joints = (0..n)
+        .map(|i| {
+            let joint = if rng.random::<f64>() < 0.2 {
+                let lo = rng.random_range(0.0..30.0);
+                Joint::prismatic(
+                    rng.random_range(-90.0..90.0),
+                    [lo, lo + rng.random_range(0.5..40.0)],
+                )
+            } else {
+                let link = if rng.random::<f64>() < 0.1 {
+                    0.0
+                } else {
+                    rng.random_range(0.5..60.0)
+                };
+                let width: f64 = if rng.random::<f64>() < 0.3 {
+                    rng.random_range(5.0..60.0)
+                } else {
+                    rng.random_range(30.0..340.0)
+                };
+                let lo = rng.random_range(-180.0..(180.0 - width).max(-179.0));
+                Joint::revolute(link, [lo, (lo + width).min(360.0)])
+            };
+            joint.map_err(|error| RobotError::Joint {
+                joint: i + 1,
+                error,
+            })
+        })
+        .collect::<Result<Vec<Joint>, RobotError>>()?;
+    let base = Transform2::new(
+        rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+        DVec2::new(rng.random_range(-50.0..50.0), rng.random_range(-50.0..50.0)),
+    );
+    Robot::new("random", base, joints)
+}

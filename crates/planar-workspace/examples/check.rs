@@ -5,44 +5,9 @@
 //! re-checked by FK. Both methods, side by side:
 //! `cargo run --release -p planar-workspace --example check [SAMPLES [RANDOM_ROBOTS]]`.
 
-use planar_geometry::{DVec2, Transform2};
-use planar_kinematics::{Joint, Robot, seeded_rng};
+use planar_geometry::DVec2;
+use planar_kinematics::{Robot, random_robot, seeded_rng};
 use planar_workspace::{Interval, Method, Options, Workspace};
-use rand::RngExt;
-
-fn random_robot(rng: &mut impl rand::Rng) -> Robot {
-    let n = rng.random_range(2..=8usize);
-    let joints = (0..n)
-        .map(|_| {
-            if rng.random::<f64>() < 0.2 {
-                let lo = rng.random_range(0.0..30.0);
-                Joint::prismatic(
-                    rng.random_range(-90.0..90.0),
-                    [lo, lo + rng.random_range(0.5..40.0)],
-                )
-                .unwrap()
-            } else {
-                let link = if rng.random::<f64>() < 0.1 {
-                    0.0
-                } else {
-                    rng.random_range(0.5..60.0)
-                };
-                let width: f64 = if rng.random::<f64>() < 0.3 {
-                    rng.random_range(5.0..60.0)
-                } else {
-                    rng.random_range(30.0..340.0)
-                };
-                let lo = rng.random_range(-180.0..(180.0 - width).max(-179.0));
-                Joint::revolute(link, [lo, (lo + width).min(360.0)]).unwrap()
-            }
-        })
-        .collect();
-    let base = Transform2::new(
-        rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-        DVec2::new(rng.random_range(-50.0..50.0), rng.random_range(-50.0..50.0)),
-    );
-    Robot::new("random", base, joints).unwrap()
-}
 
 /// (misses, bad witnesses) of `samples` uniform joint vectors.
 fn check(robot: &Robot, ws: &Workspace, samples: usize, seed: u64) -> (usize, usize) {
@@ -87,7 +52,7 @@ fn main() {
         .collect();
     robots.sort_by(|a, b| a.name().cmp(b.name()));
     let mut rng = seeded_rng(4242);
-    robots.extend((0..randoms).map(|_| random_robot(&mut rng)));
+    robots.extend((0..randoms).map(|_| random_robot(&mut rng, 2..=8).unwrap()));
     println!("robot | dof | exact? | misses exact | misses sampled | misses paper | bad witnesses");
     let mut totals = [0usize; 4];
     for (k, robot) in robots.iter().enumerate() {
