@@ -48,15 +48,20 @@ pub fn robot(name: &str) -> Robot {
     }
 }
 
-/// Every robot in `configs/robots/`, sorted by file name.
-pub fn all_robots() -> Vec<Robot> {
-    let dir = configs_dir().join("robots");
+/// The `.toml` files of `configs/<kind>/` (`robots` or `scenes`), sorted.
+pub fn config_files(kind: &str) -> Vec<PathBuf> {
+    let dir = configs_dir().join(kind);
     let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map(|entries| entries.flatten().map(|e| e.path()).collect())
         .unwrap_or_default();
     paths.retain(|p| p.extension().is_some_and(|e| e == "toml"));
     paths.sort();
     paths
+}
+
+/// Every robot in `configs/robots/`, sorted by file name.
+pub fn all_robots() -> Vec<Robot> {
+    config_files("robots")
         .iter()
         .map(|p| match Robot::load(p) {
             Ok(r) => r,

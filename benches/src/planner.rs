@@ -11,7 +11,6 @@ use planar_collision::Scene;
 use planar_planner::space::{end_path_length, joint_path_length};
 use planar_planner::{Method, Planner, PlannerOptions};
 
-use crate::configs_dir;
 
 /// Seeds per scene and method.
 pub const SEEDS: u64 = 20;
@@ -24,13 +23,7 @@ pub const METHODS: [Method; 3] = [Method::Paper, Method::Full, Method::AStar];
 
 /// Every scene file in `configs/scenes/`, sorted.
 pub fn scene_paths() -> Vec<PathBuf> {
-    let dir = configs_dir().join("scenes");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map(|entries| entries.flatten().map(|e| e.path()).collect())
-        .unwrap_or_default();
-    paths.retain(|p| p.extension().is_some_and(|e| e == "toml"));
-    paths.sort();
-    paths
+    crate::config_files("scenes")
 }
 
 /// Loads a scene of `configs/scenes/`.

@@ -111,29 +111,7 @@ impl Page {
         let legend_height = (lines.len() as f64 + 1.5) * 1.4 * font;
         let (vx, vy) = (self.frame.min.x, -self.frame.max.y - legend_height);
         let (vw, vh) = (size.x, size.y + legend_height);
-        let width = 900.0;
-        let height = (width * vh / vw).round();
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{} {} {} {}" width="{}" height="{}" font-family="sans-serif" font-size="{}">"#,
-            n(vx),
-            n(vy),
-            n(vw),
-            n(vh),
-            n(width),
-            n(height),
-            n(font)
-        );
-        let _ = writeln!(s, "<title>{}</title>", escape(title));
-        let _ = writeln!(
-            s,
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="white"/>"#,
-            n(vx),
-            n(vy),
-            n(vw),
-            n(vh)
-        );
+        let mut s = crate::svg::open([vx, vy, vw, vh], 900.0, font, title);
         let _ = writeln!(
             s,
             r#"<text x="{}" y="{}" font-weight="bold">{}</text>"#,

@@ -19,7 +19,7 @@ use planar_kinematics::Robot;
 use crate::check::{FileKind, file_kind, load_scene, q_text};
 use crate::input::{load_robot, parse_q};
 use crate::output::short;
-use crate::svg::{Bounds, escape, n, polygon_points, pt, zone_path};
+use crate::svg::{self, Bounds, escape, n, polygon_points, pt, zone_path};
 use crate::{Failure, Outcome};
 
 /// Arguments of `planar render`.
@@ -194,30 +194,7 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
     // viewBox in page coordinates (y flipped), the legend to the right.
     let (vx, vy) = (frame.min.x, -frame.max.y);
     let (vw, vh) = (size.x + legend_width, size.y);
-    let px_width = 960.0;
-    let px_height = (px_width * vh / vw).round();
-
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{} {} {} {}" width="{}" height="{}" font-family="sans-serif" font-size="{}">"#,
-        n(vx),
-        n(vy),
-        n(vw),
-        n(vh),
-        n(px_width),
-        n(px_height),
-        n(font)
-    );
-    let _ = writeln!(s, "<title>planar: {}</title>", escape(title));
-    let _ = writeln!(
-        s,
-        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="white"/>"#,
-        n(vx),
-        n(vy),
-        n(vw),
-        n(vh)
-    );
+    let mut s = svg::open([vx, vy, vw, vh], 960.0, font, &format!("planar: {title}"));
 
     // Axes through the world origin, where it is in the frame.
     let _ = writeln!(

@@ -22,6 +22,36 @@ pub(crate) fn pt(p: DVec2) -> String {
     format!("{},{}", n(p.x), n(-p.y))
 }
 
+/// The opening of an SVG picture: the `<svg>` element with the viewBox
+/// `view` = [x, y, width, height] (page coordinates, y down) shown
+/// `px_width` pixels wide, the `<title>` and a white background.
+pub(crate) fn open(view: [f64; 4], px_width: f64, font: f64, title: &str) -> String {
+    let [vx, vy, vw, vh] = view;
+    let px_height = (px_width * vh / vw).round();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{} {} {} {}" width="{}" height="{}" font-family="sans-serif" font-size="{}">"#,
+        n(vx),
+        n(vy),
+        n(vw),
+        n(vh),
+        n(px_width),
+        n(px_height),
+        n(font)
+    );
+    let _ = writeln!(s, "<title>{}</title>", escape(title));
+    let _ = writeln!(
+        s,
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="white"/>"#,
+        n(vx),
+        n(vy),
+        n(vw),
+        n(vh)
+    );
+    s
+}
+
 /// Text escaped for SVG content and attributes.
 pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
