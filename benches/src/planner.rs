@@ -11,7 +11,6 @@ use planar_collision::Scene;
 use planar_planner::space::{end_path_length, joint_path_length};
 use planar_planner::{Method, Planner, PlannerOptions};
 
-
 /// Seeds per scene and method.
 pub const SEEDS: u64 = 20;
 
