@@ -290,15 +290,21 @@ impl Workspace {
         &self.robot
     }
 
+    /// The IK target at radius `r` on ray `alpha`: a pose at the fixed
+    /// orientation, or a position.
+    fn target(&self, alpha: f64, r: f64) -> Target {
+        let base = self.robot.base().translation;
+        let position = base + r * DVec2::new(alpha.cos(), alpha.sin());
+        match self.orientation {
+            Some(phi) => Target::Pose { position, phi },
+            None => Target::Position(position),
+        }
+    }
+
     /// A joint vector reaching the point at radius `r` on ray `alpha`, if
     /// the IK finds one (seeded with `near` when given).
     fn member(&self, alpha: f64, r: f64, near: Option<&[f64]>) -> Option<Vec<f64>> {
-        let base = self.robot.base().translation;
-        let position = base + r * DVec2::new(alpha.cos(), alpha.sin());
-        let target = match self.orientation {
-            Some(phi) => Target::Pose { position, phi },
-            None => Target::Position(position),
-        };
+        let target = self.target(alpha, r);
         let outcome = match near {
             Some(q) => self.solver.solve_seeded(&target, q),
             None => self.solver.solve(&target),
@@ -347,12 +353,10 @@ impl Workspace {
         }
         // The whole gap decides the ray: before calling it unreachable,
         // spend a larger budget, at the middle and at the quarters.
-        let base = self.robot.base().translation;
-        let u = DVec2::new(alpha.cos(), alpha.sin());
         [0.5, 0.25, 0.75].iter().any(|f| {
             let r = a.r + f * (b.r - a.r);
             matches!(
-                self.decisive.solve(&Target::Position(base + r * u)),
+                self.decisive.solve(&self.target(alpha, r)),
                 Outcome::Solved(_)
             )
         })

@@ -3,6 +3,7 @@
 //! rays.
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
+mod closed_form;
 mod snapshots;
 
 use planar_geometry::{DVec2, wrap_angle};
