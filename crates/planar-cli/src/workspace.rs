@@ -99,7 +99,7 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         (None, None) => return Err(Failure::input("give --rays N or --angles FILE")),
     };
     let options = Options {
-        tolerance: args.tolerance,
+        tolerance: Some(args.tolerance),
         ..Options::default()
     };
     let ws = Workspace::new(&robot, args.orientation_deg.map(f64::to_radians), options);

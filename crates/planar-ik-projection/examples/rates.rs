@@ -34,7 +34,7 @@ fn main() {
                 let (mut ok, mut unreachable, mut failed, mut polished) = (0, 0, 0, 0);
                 let mut max_correction = 0.0f64;
                 let mut attempts = 0u64;
-                let mut stages = [0usize; 4];
+                let mut stages = [0usize; 5];
                 let started = Instant::now();
                 for q in &qs {
                     let end = robot.fk(q);
@@ -57,6 +57,7 @@ fn main() {
                                 Stage::Repair => 1,
                                 Stage::Search => 2,
                                 Stage::Fallback => 3,
+                                Stage::Exhaustive => 4,
                             }] += 1;
                         }
                         Outcome::Unreachable(_) => unreachable += 1,

@@ -174,12 +174,26 @@ pub(crate) fn refine_weighted(
             };
             *t = (qi + step).clamp(joint.min(), joint.max());
         }
-        let (e2, pe2, oe2) = residual(robot, target, &trial, weight);
+        let (mut e2, mut pe2, mut oe2) = residual(robot, target, &trial, weight);
         let norm = |v: &[f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        // Past a fold of the workspace (a target on its boundary, where the
+        // answer is singular) the full step overshoots: try shorter steps
+        // along it before damping, which turns the step away from the
+        // direction that closes the error.
+        let mut fraction = 1.0;
+        while norm(&e2) >= norm(&e) && fraction > 0.2 {
+            fraction *= 0.5;
+            for ((t, &qi), joint) in trial.iter_mut().zip(q.iter()).zip(robot.joints()) {
+                *t = (qi + 0.5 * (*t - qi)).clamp(joint.min(), joint.max());
+            }
+            (e2, pe2, oe2) = residual(robot, target, &trial, weight);
+        }
         if norm(&e2) < norm(&e) {
             q.copy_from_slice(&trial);
             (e, pe, oe) = (e2, pe2, oe2);
-            mu = (mu * 0.3).max(1e-14 * weight * weight);
+            if fraction == 1.0 {
+                mu = (mu * 0.3).max(1e-14 * weight * weight);
+            }
         } else {
             mu *= 4.0;
             if mu > 1e6 * weight * weight {
@@ -225,23 +239,50 @@ pub fn dls_solve(
     start: Option<&[f64]>,
     options: &DlsOptions,
 ) -> Option<Vec<f64>> {
-    let started = Instant::now();
     let pos_tol = crate::solver::tight_position_tolerance(robot);
+    let (q, met) = dls_best(robot, target, start, options, pos_tol, 1e-9);
+    met.then_some(q)
+}
+
+/// As [`dls_solve`] to `pos_tol` and `ori_tol`, returning the best joint
+/// vector found (by the larger of its errors relative to the tolerances)
+/// and whether it meets them: a target whose answer is singular (on the
+/// workspace's boundary) converges only linearly, and the best start may
+/// still be polished within a looser tolerance.
+pub(crate) fn dls_best(
+    robot: &Robot,
+    target: &Target,
+    start: Option<&[f64]>,
+    options: &DlsOptions,
+    pos_tol: f64,
+    ori_tol: f64,
+) -> (Vec<f64>, bool) {
+    let started = Instant::now();
     let mut rng = seeded_rng(options.seed);
     let mut q = match start {
         Some(s) if s.len() == robot.dof() => robot.clamp(s),
         _ => robot.mid_configuration(),
     };
+    let weight = robot.max_reach().max(1.0);
+    let score = |q: &[f64]| {
+        let (_, pe, oe) = residual(robot, target, q, weight);
+        (pe / pos_tol).max(oe / ori_tol)
+    };
+    let mut best = (f64::INFINITY, q.clone());
     for attempt in 0..=options.restarts {
         if attempt > 0 {
             q = robot.sample(&mut rng);
         }
-        if refine(robot, target, &mut q, options.iterations, pos_tol, 1e-9) {
-            return Some(q);
+        if refine(robot, target, &mut q, options.iterations, pos_tol, ori_tol) {
+            return (q, true);
+        }
+        let s = score(&q);
+        if s < best.0 {
+            best = (s, q.clone());
         }
         if options.time_budget.is_some_and(|b| started.elapsed() > b) {
             break;
         }
     }
-    None
+    (best.1, false)
 }

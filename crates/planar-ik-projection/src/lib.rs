@@ -41,11 +41,10 @@
 mod angles;
 pub mod ccd;
 pub mod dls;
+mod proof;
 mod reach;
 pub mod solver;
 mod tail;
 
 pub use dls::{DlsOptions, dls_solve};
-pub use solver::{
-    OUTPUT_TOLERANCE, Options, Outcome, Solution, Solver, Stage, Target, Unreachable,
-};
+pub use solver::{Options, Outcome, Solution, Solver, Stage, Target, Tolerance, Unreachable};

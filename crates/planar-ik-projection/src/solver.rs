@@ -35,11 +35,15 @@
 //! choices with a seeded generator, and as a last resort runs limit-clamped
 //! damped least squares from random starts. Every answer is verified by
 //! forward kinematics and polished by Newton steps if it misses by more than
-//! 1e-9. A target is `unreachable` only with a proof: beyond the chain's
-//! maximum reach, inside its provable minimum, an orientation outside the
-//! sum of the revolute limits, or — where the chain has no free joint (n <= 3
-//! in pose mode, n <= 2 in position mode) — after the closed-form enumeration
-//! of every branch. `docs/ik-projection.md` has the details.
+//! 1e-9. A target is `unreachable` only with a proof that no joint vector
+//! within limits comes within the tolerance ([`Options::tolerance`]) of it:
+//! beyond the chain's provable maximum reach, inside its provable minimum,
+//! an orientation outside the sum of the revolute limits, or — where the
+//! chain has no free joint (n <= 3 in pose mode, n <= 2 in position mode) —
+//! after an exhaustive branch and bound over the joint box.
+//! `docs/ik-projection.md` has the details.
+
+use std::sync::OnceLock;
 
 use planar_geometry::{DVec2, Transform2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot, seeded_rng};
@@ -48,19 +52,48 @@ use rand::RngExt;
 use crate::angles::fit_angle;
 use crate::angles::{Tol, fit_angle_eps};
 use crate::dls::{self, DlsOptions};
+use crate::proof::{self, Verdict};
 use crate::reach::ChainReach;
 use crate::tail::{self, Heading};
 
-/// The output tolerance of `interfaces.md`: 1e-6 length units and 1e-6
-/// degrees. Proofs of unreachability leave at least this much room, so a
-/// target rounded in its last digit is never called out of reach.
-pub const OUTPUT_TOLERANCE: (f64, f64) = (1e-6, 1e-6 * std::f64::consts::PI / 180.0);
+/// How closely an answer must meet its target, and how much room a proof
+/// of unreachability leaves: a target is `unreachable` only when no joint
+/// vector within limits comes within this tolerance of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Largest position error, length units.
+    pub position: f64,
+    /// Largest orientation error, radians (pose targets).
+    pub orientation: f64,
+}
 
-/// The position tolerance answers are polished to: 1e-9 scaled by the
-/// reach, but never looser than 1e-7 absolute (well inside the output
-/// tolerance for robots of any size).
+impl Tolerance {
+    /// The output tolerance of `interfaces.md` (docs/formats.md): 1e-6
+    /// length units and 1e-6 degrees.
+    pub const OUTPUT: Tolerance = Tolerance {
+        position: 1e-6,
+        orientation: 1e-6 * std::f64::consts::PI / 180.0,
+    };
+
+    /// This tolerance, capped at `fraction` of `robot`'s reach (position)
+    /// and `fraction` radians (orientation): for robots so small that a
+    /// tolerance in length units would be a sizeable part of them.
+    pub fn relative_to(self, robot: &Robot, fraction: f64) -> Tolerance {
+        Tolerance {
+            position: self
+                .position
+                .min(fraction * robot.max_reach())
+                .max(f64::MIN_POSITIVE),
+            orientation: self.orientation.min(fraction).max(f64::MIN_POSITIVE),
+        }
+    }
+}
+
+/// The position tolerance answers are polished to: 1e-9 of the reach, but
+/// never looser than 1e-7 absolute (well inside the output tolerance for
+/// robots of any size).
 pub(crate) fn tight_position_tolerance(robot: &Robot) -> f64 {
-    (1e-9 * robot.max_reach().max(1.0)).min(1e-7)
+    (1e-9 * robot.max_reach()).clamp(f64::MIN_POSITIVE, 1e-7)
 }
 
 /// What the end of the arm must meet.
@@ -98,6 +131,9 @@ pub enum Stage {
     Search,
     /// The damped-least-squares fallback.
     Fallback,
+    /// The exhaustive search of the joint box, where the chain has no free
+    /// choice (see [`Options::proof_cells`]).
+    Exhaustive,
 }
 
 /// A joint vector meeting the target.
@@ -200,6 +236,13 @@ pub struct Options {
     pub search_attempts: usize,
     /// The damped-least-squares fallback's budget.
     pub fallback: DlsOptions,
+    /// How closely an answer must meet the target (and the room every
+    /// proof of unreachability leaves).
+    pub tolerance: Tolerance,
+    /// Cells the exhaustive search of the joint box may spend where the
+    /// chain has no free choice (n <= 3 in pose mode, n <= 2 in position
+    /// mode): it proves a target out of reach or finds it.
+    pub proof_cells: usize,
 }
 
 impl Default for Options {
@@ -213,6 +256,8 @@ impl Default for Options {
                 restarts: 200,
                 ..DlsOptions::default()
             },
+            tolerance: Tolerance::OUTPUT,
+            proof_cells: 20_000,
         }
     }
 }
@@ -364,6 +409,24 @@ pub struct Solver {
     /// The two best first-attempt strategies (reversed, aim first) for pose
     /// and for position targets, ranked per robot on a small seeded sample.
     strategies: [[(bool, bool); 2]; 2],
+    /// Proven span bounds, computed on first need.
+    proven: OnceLock<Proven>,
+}
+
+/// Levenberg–Marquardt steps spent on the fallback's best start when it
+/// ended close to the target: singular answers (targets on the workspace's
+/// boundary) converge only linearly.
+const FALLBACK_POLISH: usize = 2_000;
+
+/// Cells the proof of each span bound may spend.
+const SPAN_CELLS: usize = 20_000;
+
+/// Provable (lower, upper) bounds of the distance from the base to the end
+/// (`position`) and, in pose mode, to the centre of joint o (`pose`).
+#[derive(Debug, Clone, Copy)]
+struct Proven {
+    position: (f64, f64),
+    pose: Option<(f64, f64)>,
 }
 
 /// Free choices of one projection attempt.
@@ -435,6 +498,7 @@ impl Solver {
             default_lambda: vec![options.lambda; slots],
             no_flags: vec![false; slots],
             strategies: [[(false, false), (false, true)]; 2],
+            proven: OnceLock::new(),
         };
         if !options.paper_only {
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
@@ -522,6 +586,19 @@ impl Solver {
 
     fn solve_near(&self, target: &Target, seed: Option<&[f64]>) -> Outcome {
         let n = self.robot.dof();
+        // A target that is not a point of the plane has no answer to find.
+        let target = &match *target {
+            Target::Pose { position, phi } if position.is_finite() && phi.is_finite() => {
+                // One representative of the orientation, however many turns
+                // it was given with.
+                Target::Pose {
+                    position,
+                    phi: wrap_angle(phi),
+                }
+            }
+            Target::Position(position) if position.is_finite() => *target,
+            _ => return Outcome::Failed,
+        };
         if let Some(reason) = self.disprove(target) {
             return Outcome::Unreachable(reason);
         }
@@ -606,12 +683,35 @@ impl Solver {
             return Outcome::Solved(s);
         }
         if self.free_count(target) == 0 && !closed && !loose_closed {
-            // The closed form enumerated every branch, even with slack:
-            // nothing within limits meets the target within tolerance.
-            return Outcome::Unreachable(Unreachable::Exhaustive);
+            // The closed form found no branch, even with slack. With no
+            // free choice the joint box is small (at most three joints):
+            // search it exhaustively, which either finds an answer within
+            // the tolerance or proves there is none.
+            let (position, phi) = match *target {
+                Target::Pose { position, phi } => (position, Some(phi)),
+                Target::Position(position) => (position, None),
+            };
+            match proof::search(
+                self.robot.joints(),
+                self.robot.base(),
+                position,
+                phi,
+                self.options.tolerance,
+                0.95,
+                self.options.proof_cells,
+            ) {
+                Verdict::Met(mut q) => {
+                    if let Some(s) = self.finish(target, &mut q, Stage::Exhaustive, attempts) {
+                        return Outcome::Solved(s);
+                    }
+                }
+                Verdict::Impossible => return Outcome::Unreachable(Unreachable::Exhaustive),
+                Verdict::Undecided => {}
+            }
         }
         // 2. Repair: the first attempt's free joints are usually close.
-        let tight = tight_position_tolerance(&self.robot);
+        let (tight, tight_angle) = self.tight();
+        let tol = self.options.tolerance;
         if self.options.repair_iterations > 0 {
             let met = dls::refine(
                 &self.robot,
@@ -619,13 +719,12 @@ impl Solver {
                 &mut q,
                 self.options.repair_iterations,
                 tight,
-                1e-9,
+                tight_angle,
             );
             // Over-determined targets have no exact solution: when the
             // repair came close, let `finish` balance the errors.
             let (pe, oe) = self.errors(target, &q);
-            let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
-            if (met || (pe <= 10.0 * pos_tol && oe <= 10.0 * ori_tol))
+            if (met || (pe <= 10.0 * tol.position && oe <= 10.0 * tol.orientation))
                 && let Some(s) = self.finish(target, &mut q, Stage::Repair, attempts)
             {
                 return Outcome::Solved(s);
@@ -674,10 +773,31 @@ impl Solver {
             }
         }
         // 4. Numeric fallback.
-        if let Some(mut q) =
-            dls::dls_solve(&self.robot, target, Some(prefer), &self.options.fallback)
-            && let Some(s) = self.finish(target, &mut q, Stage::Fallback, attempts)
-        {
+        // The best start, if it did not converge to the tight tolerance
+        // (a singular answer on the workspace's boundary converges only
+        // linearly), is polished within the solver's own.
+        let (mut q, _) = dls::dls_best(
+            &self.robot,
+            target,
+            Some(prefer),
+            &self.options.fallback,
+            tight,
+            tight_angle,
+        );
+        let (pe, oe) = self.errors(target, &q);
+        if pe <= 1e-2 * self.robot.max_reach() && oe <= 1e-2 {
+            // Close: a singular answer converges slowly but surely.
+            dls::refine_weighted(
+                &self.robot,
+                target,
+                &mut q,
+                FALLBACK_POLISH,
+                0.5 * tol.position,
+                0.5 * tol.orientation,
+                tol.position / tol.orientation,
+            );
+        }
+        if let Some(s) = self.finish(target, &mut q, Stage::Fallback, attempts) {
             return Outcome::Solved(s);
         }
         Outcome::Failed
@@ -693,13 +813,42 @@ impl Solver {
         }
     }
 
+    /// The tolerances answers are polished to: 1e-9 of the reach (1e-7 at
+    /// most) and 1e-9 rad, or half the solver's tolerance where that is
+    /// tighter.
+    fn tight(&self) -> (f64, f64) {
+        let tol = self.options.tolerance;
+        (
+            tight_position_tolerance(&self.robot).min(0.5 * tol.position),
+            1e-9f64.min(0.5 * tol.orientation),
+        )
+    }
+
+    /// Provable bounds of the distances the position chain and, in pose
+    /// mode, the chain before joint o span: computed once, on first need,
+    /// by the branch and bound of [`proof::span_bounds`].
+    fn proven(&self) -> &Proven {
+        self.proven.get_or_init(|| {
+            let gap = 1e-6 * self.robot.max_reach();
+            let joints = self.robot.joints();
+            Proven {
+                position: proof::span_bounds(joints, gap, SPAN_CELLS),
+                pose: self
+                    .pose
+                    .as_ref()
+                    .map(|p| proof::span_bounds(&joints[..p.o], gap, SPAN_CELLS)),
+            }
+        })
+    }
+
     /// A proof that `target` is out of reach, if a cheap one exists.
     fn disprove(&self, target: &Target) -> Option<Unreachable> {
         let base = self.robot.base();
-        // Room for the output tolerance: a target beyond the reach by less
-        // than 1e-6 is still met within tolerance by the stretched arm.
-        let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
-        let margin = 2.0 * pos_tol + 1e-9 * (1.0 + self.robot.max_reach());
+        // Room for the tolerance: a target beyond the reach by less than
+        // the tolerance is still met by the stretched arm; and for the
+        // rounding of the bounds.
+        let tol = self.options.tolerance;
+        let margin = 2.0 * tol.position + 1e-12 * self.robot.max_reach();
         let span_check = |distance: f64, (lower, upper): (f64, f64)| {
             if distance > upper + margin {
                 Some(Unreachable::TooFar {
@@ -715,8 +864,16 @@ impl Solver {
                 None
             }
         };
+        // The trivial bounds first, then, where the distance lies outside
+        // the estimated range (so a proof may exist), the proven ones.
+        let outside = |distance: f64, (lo, hi): (f64, f64)| distance < lo || distance > hi;
         let distance = (target.position() - base.translation).length();
         if let Some(r) = span_check(distance, self.position.bound[0]) {
+            return Some(r);
+        }
+        if outside(distance, self.position.estimate[0])
+            && let Some(r) = span_check(distance, self.proven().position)
+        {
             return Some(r);
         }
         let Target::Pose { position, phi } = *target else {
@@ -725,6 +882,7 @@ impl Solver {
         // The revolute angles must sum to phi - base - fixed turns (mod 2 pi).
         let need = phi - base.angle - self.fixed_turn;
         let (lo, hi) = self.revolute_span;
+        let ori_tol = tol.orientation;
         if self.pose.is_none() {
             if wrap_angle(need).abs() > 2.0 * ori_tol {
                 return Some(Unreachable::Orientation);
@@ -741,8 +899,14 @@ impl Solver {
             let d = (wrist - base.translation).length();
             // phi's tolerance moves the wrist too.
             let slack = 2.0 * ori_tol * link;
-            let (lower, upper) = p.reach.bound[0];
-            if let Some(r) = span_check(d, (lower - slack, upper + slack)) {
+            let widen = |(lower, upper): (f64, f64)| (lower - slack, upper + slack);
+            if let Some(r) = span_check(d, widen(p.reach.bound[0])) {
+                return Some(r);
+            }
+            if outside(d, p.reach.estimate[0])
+                && let Some(bounds) = self.proven().pose
+                && let Some(r) = span_check(d, widen(bounds))
+            {
                 return Some(r);
             }
         }
@@ -750,7 +914,8 @@ impl Solver {
     }
 
     /// Verifies `q` by FK and polishes it if it misses by more than 1e-9
-    /// (1e-7 absolute at most). On success the solution takes `q`'s buffer.
+    /// (1e-7 absolute at most, or half the tolerance). On success the
+    /// solution takes `q`'s buffer.
     fn finish(
         &self,
         target: &Target,
@@ -758,12 +923,12 @@ impl Solver {
         stage: Stage,
         attempts: u32,
     ) -> Option<Solution> {
-        let tight = tight_position_tolerance(&self.robot);
+        let (tight, tight_angle) = self.tight();
         if !self.robot.within_limits(q, 0.0) {
             return None;
         }
         let (pe, oe) = self.errors(target, q);
-        if pe <= tight && oe <= 1e-9 {
+        if pe <= tight && oe <= tight_angle {
             return Some(Solution {
                 q: std::mem::take(q),
                 position_error: pe,
@@ -775,22 +940,29 @@ impl Solver {
             });
         }
         let mut polished = q.to_vec();
-        let weight = self.robot.max_reach().max(1.0);
-        let mut met =
-            dls::refine_weighted(&self.robot, target, &mut polished, 8, tight, 1e-9, weight);
+        let weight = self.robot.max_reach().max(f64::MIN_POSITIVE);
+        let mut met = dls::refine_weighted(
+            &self.robot,
+            target,
+            &mut polished,
+            8,
+            tight,
+            tight_angle,
+            weight,
+        );
+        let tol = self.options.tolerance;
         if !met {
             // An over-determined target (rounded input, a zero-length link)
             // has no exact solution: balance its position and orientation
-            // errors against the output tolerance (1e-6 length = 1e-6 deg).
-            let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
+            // errors against the tolerance.
             met = dls::refine_weighted(
                 &self.robot,
                 target,
                 &mut polished,
                 20,
-                0.5 * pos_tol,
-                0.5 * ori_tol,
-                pos_tol / ori_tol,
+                0.5 * tol.position,
+                0.5 * tol.orientation,
+                tol.position / tol.orientation,
             );
         }
         let (pe2, oe2) = self.errors(target, &polished);
@@ -799,10 +971,9 @@ impl Solver {
             .zip(q.iter())
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        let (pos_tol, ori_tol) = OUTPUT_TOLERANCE;
-        // Up to the output tolerance, less a margin for the checker's own
+        // Up to the tolerance, less a margin for the checker's own
         // rounding.
-        let within = |pe: f64, oe: f64| pe <= 0.95 * pos_tol && oe <= 0.95 * ori_tol;
+        let within = |pe: f64, oe: f64| pe <= 0.95 * tol.position && oe <= 0.95 * tol.orientation;
         let (q, pe, oe, correction) = if met || within(pe2, oe2) {
             (polished, pe2, oe2, correction)
         } else {

@@ -201,8 +201,8 @@ struct Suffix<'r> {
     complete: bool,
     /// Anchors that turn with the sweep (the first piece had length zero).
     sweep_slack: u64,
-    /// Joints visited so far, against [`VISIT_BUDGET`].
-    visits: usize,
+    /// Joint visits left of the enumeration's budget.
+    budget: usize,
     scale: f64,
 }
 
@@ -403,11 +403,11 @@ impl<'r> Suffix<'r> {
     /// piece's anchor relative to p_s and the line, if known.
     fn visit(&mut self, j: usize, piece: Piece, pos: DVec2, ell: Option<DVec2>) {
         let n = self.robot.dof();
-        self.visits += 1;
-        if self.visits > VISIT_BUDGET {
+        if self.budget == 0 {
             self.complete = false;
             return;
         }
+        self.budget -= 1;
         if j == n {
             self.close(piece, pos, ell, true, &mut |me, end, _, ell, _| {
                 me.finish(end, ell);
@@ -713,13 +713,36 @@ fn fit_linear(t: f64, lo: f64, hi: f64, eps: f64) -> Option<f64> {
 impl BoundaryCurves {
     /// Enumerates the critical families of `robot` (see the module docs).
     /// The count grows like 3^n; a chain of 12 joints takes milliseconds.
+    /// Past 2,000,000 joint visits (about a second) the enumeration
+    /// stops and reports itself incomplete.
     pub fn new(robot: &Robot) -> BoundaryCurves {
+        let mut budget = VISIT_BUDGET;
+        BoundaryCurves::with_budget(robot, &mut budget)
+    }
+
+    /// As [`BoundaryCurves::new`], spending at most `budget` joint visits
+    /// (what is left is written back): several enumerations can share one
+    /// budget.
+    pub(crate) fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
         let n = robot.dof();
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
         let mut families = Vec::new();
         let mut prefix_columns = Vec::new();
         let mut complete = true;
-        let mut visits = 0;
+        if robot.joints().iter().all(|j| j.min() == j.max()) {
+            // Every joint fixed: the workspace is one point.
+            let q: Vec<f64> = robot.joints().iter().map(|j| j.min()).collect();
+            let at = robot.fk(&q).translation;
+            prefix_columns.push(Vec::new());
+            families.push(Family {
+                s: 0,
+                q,
+                sweep: Sweep::Point { at },
+                normals: [true, true],
+                prefix: 0,
+                sweep_slack: 0,
+            });
+        }
         for s in 0..n {
             let joint = robot.joints()[s];
             if joint.min() == joint.max() {
@@ -735,7 +758,7 @@ impl BoundaryCurves {
                 out: Vec::new(),
                 complete: true,
                 sweep_slack: 0,
-                visits,
+                budget: *budget,
                 scale,
             };
             suffix.states[s] = State::Free;
@@ -754,14 +777,25 @@ impl BoundaryCurves {
             let ell = prismatic_sweep.then_some(DVec2::Y);
             suffix.visit(s + 1, piece, DVec2::ZERO, ell);
             complete &= suffix.complete;
-            visits = suffix.visits;
+            *budget = suffix.budget;
             if !complete {
                 break;
             }
             if suffix.out.is_empty() {
                 continue;
             }
-            // Every combination of limits before s.
+            // Every combination of limits before s, within the budget.
+            let movable = robot.joints()[..s]
+                .iter()
+                .filter(|j| j.min() != j.max())
+                .count();
+            let count = 1usize.checked_shl(movable as u32).unwrap_or(usize::MAX);
+            let cost = count.saturating_mul(suffix.out.len());
+            if cost > *budget {
+                complete = false;
+                break;
+            }
+            *budget -= cost;
             let prefixes = prefix_choices(robot, s);
             for prefix in &prefixes {
                 let mut c = robot.base().angle;
@@ -834,7 +868,8 @@ impl BoundaryCurves {
         self.families.len()
     }
 
-    /// Whether no family was listed (a robot with every joint fixed).
+    /// Whether no family was listed (no joint can move the end to a
+    /// boundary point, or the enumeration stopped at its budget).
     pub fn is_empty(&self) -> bool {
         self.families.is_empty()
     }
@@ -938,15 +973,57 @@ impl BoundaryCurves {
         if !self.prefix_holds(family, x) {
             return;
         }
-        let joint = robot.joints()[family.s];
-        let mut q = family.q.clone();
-        q[family.s] = value.min(joint.max());
-        if family.sweep_slack != 0 {
-            let extra = value - q[family.s];
-            distribute(robot, &mut q, family.sweep_slack, extra);
-        }
         let r = (x - origin).dot(u).max(0.0);
-        out.push(Candidate { r, q });
+        out.push(Candidate {
+            r,
+            q: witness(robot, family, value),
+        });
+    }
+
+    /// The points of the families where the end moves parallel to `w` (a
+    /// nonzero vector) along the family, or not at all, that pass the sign
+    /// test there: the end and its configuration. These are where a free
+    /// slide along `w` appended to the chain adds a boundary segment (the
+    /// constant-orientation reduction). A segment family parallel to `w`
+    /// gives its two ends; one that is not, nothing.
+    pub(crate) fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
+        let mut out = Vec::new();
+        let w = w.normalize();
+        for family in &self.families {
+            let joint = robot.joints()[family.s];
+            let mut found: Vec<(f64, DVec2)> = Vec::new();
+            match family.sweep {
+                Sweep::Point { at } => found.push((joint.min(), at)),
+                Sweep::Arc {
+                    centre,
+                    frame,
+                    w: v,
+                } => {
+                    let rho = v.length();
+                    let hi = joint.max() + width(robot, family.sweep_slack);
+                    for side in [1.0, -1.0] {
+                        let x = centre + side * rho * w.perp();
+                        let theta = angle_of(x - centre) - frame - angle_of(v);
+                        if let Some(theta) = fit(theta, joint.min(), hi, ANGLE_EPS) {
+                            found.push((theta, x));
+                        }
+                    }
+                }
+                Sweep::Segment { start, dir: d } => {
+                    if d.perp_dot(w).abs() <= ANGLE_EPS {
+                        for h in [joint.min(), joint.max()] {
+                            found.push((h, start + h * d));
+                        }
+                    }
+                }
+            }
+            for (value, x) in found {
+                if self.prefix_holds(family, x) {
+                    out.push((x, witness(robot, family, value)));
+                }
+            }
+        }
+        out
     }
 
     /// The sign test of the joints before the sweeping one, with the end
@@ -985,6 +1062,19 @@ impl BoundaryCurves {
         }
         true
     }
+}
+
+/// The configuration of `family` with its sweeping joint at `value` (which
+/// may run into the range of the joints turning with it).
+fn witness(robot: &Robot, family: &Family, value: f64) -> Vec<f64> {
+    let joint = robot.joints()[family.s];
+    let mut q = family.q.clone();
+    q[family.s] = value.min(joint.max());
+    if family.sweep_slack != 0 {
+        let extra = value - q[family.s];
+        distribute(robot, &mut q, family.sweep_slack, extra);
+    }
+    q
 }
 
 /// Every combination of limit values for the joints before `s` (one value

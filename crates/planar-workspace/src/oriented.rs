@@ -1,95 +1,449 @@
 //! The boundary curves of the constant-orientation workspace W_phi, reduced
 //! to those of position workspaces of sub-chains.
 //!
-//! With the orientation fixed at phi and the last joint revolute, the end is
-//! the last joint's centre plus h_n u(phi), and the last joint's limits
-//! bound the orientation c_{n-1} of the sub-chain 1..n-1 to an interval
-//! I_n. So W_phi is the set V of sub-chain end points with c_{n-1} in I_n,
-//! translated. A boundary point of V has a preimage either with c_{n-1}
-//! inside I_n, where the constraint does not bind and the preimage is a
-//! critical configuration of the sub-chain's position map
-//! ([`BoundaryCurves`] of joints 1..n-1), or with c_{n-1} at an end of
-//! I_n, where joint n is at a limit and the point is on the boundary of
-//! the sub-chain's own constant-orientation workspace at phi - limit. The
-//! recursion ends at a single joint. So the candidates on a ray are the
-//! crossings of translated copies of the sub-chains' boundary curves: level
-//! d (joints 1..d free, joint d+1 turning to meet the orientation, joints
-//! d+2..n at limits) for each assignment of those limits.
+//! # The argument
+//! The orientation c_n = b + (sum of the revolute angles) + (the prismatic
+//! joints' fixed angles) is linear in q, so W_phi is the image of the slice
+//! {q in Q : c_n(q) = phi} of the joint box. A point e(q) of the slice is
+//! interior to W_phi when the moves that stay in the slice (free joints,
+//! the free revolute angles summing to zero, one-sided moves at limits)
+//! reach every direction; so the preimages of a boundary point are
+//! *critical*: the free revolute centres lie on one line L and the free
+//! slides are perpendicular to L (the image of the moves in the slice has
+//! rank <= 1). Sort them by the last free revolute joint t, the *turning*
+//! joint, which takes up the orientation:
+//! - **Joints after t** are revolute joints at a limit, prismatic joints at
+//!   a limit, or free slides. With their angles fixed and c_n = phi, the
+//!   orientation of every frame after t is known, so they add a fixed
+//!   vector to p_t (the *tail*), plus s w for a free slide of world
+//!   direction w.
+//! - **Joints before t** (the sub-chain 1..t-1, whose end is p_t) have their
+//!   free revolute centres and p_t on L and their free slides perpendicular
+//!   to L: a critical configuration of the sub-chain's position map
+//!   ([`BoundaryCurves`] of joints 1..t-1), or a *corner* (every joint at
+//!   a limit).
+//! - **Candidates.** Without a free slide in the tail the end runs along a
+//!   sub-chain curve translated by the tail, or sits at a corner plus the
+//!   tail. With one, the slide's direction w must be perpendicular to L,
+//!   i.e. parallel to the sub-chain curve's tangent: the end runs along a
+//!   segment from a point of a sub-chain curve with tangent parallel to w
+//!   (`BoundaryCurves::tangent_points`), or from a corner. Two free slides
+//!   in the tail are parallel; their segment is the union of those with
+//!   one of them free and the other at a limit, so one free slide at a time
+//!   suffices.
+//! - **No turning joint** (every revolute joint at a limit, their sum
+//!   meeting phi): the tail is the whole chain, and its corners and slides
+//!   are the candidates.
 //!
-//! The reduction needs joints 2..n revolute; a prismatic one among them
-//! leaves the method incomplete and the caller falls back to the sampled
-//! search.
+//! The sub-chain's sign tests (first and second order) stay valid: the
+//! sub-chain's moves, with t taking up their turn, move the end exactly as
+//! they move p_t, since the tail keeps its orientation. Where t itself sits
+//! at a limit the configuration is listed again with t in the tail, under
+//! the next turning joint below it (or none).
+//!
+//! Each candidate's witness is the full joint vector: the sub-chain's
+//! configuration, the turning angle theta_t = c_t - c_{t-1} fitted into
+//! t's limits (revolute sub-chain joints whose centre is on p_t turn
+//! without moving it and share that work), and the tail's values.
+//!
+//! The work is bounded: the sub-chain enumerations share one visit budget,
+//! and the corners, tails and the per-ray work have budgets of their own;
+//! past any of them the reduction reports itself incomplete and the caller
+//! falls back to the sampled search.
 
-use planar_geometry::DVec2;
-use planar_kinematics::{JointKind, Robot};
+use std::f64::consts::TAU;
 
-use crate::boundary::{BoundaryCurves, Candidate};
+use planar_geometry::{DVec2, wrap_angle};
+use planar_kinematics::{Joint, JointKind, Robot};
 
-/// One level of the reduction: the sub-chain of the first `d` joints.
+use crate::boundary::{BoundaryCurves, Candidate, VISIT_BUDGET};
+
+/// Most corners, tails, points and slides kept in all (memory).
+const ITEM_BUDGET: usize = 1 << 18;
+
+/// Most family-crossing tests one ray may cost (time per ray).
+const RAY_WORK_BUDGET: usize = 1 << 21;
+
+/// Angular tolerance of the fits, radians.
+const ANGLE_EPS: f64 = 1e-12;
+
+/// The joints after the turning one in one assignment: their values, the
+/// orientation after the turning joint, and the vector from the turning
+/// joint's centre to the end (a free slide at its minimum).
 #[derive(Debug, Clone)]
-struct Level {
-    d: usize,
-    sub: Robot,
-    curves: BoundaryCurves,
-    /// The limit values of joints d+1.. (0-based) in each assignment.
-    assignments: Vec<Vec<f64>>,
+struct Tail {
+    /// Orientation after the turning joint (before the tail's first joint).
+    c: f64,
+    /// From the turning joint's centre (or the base, with no turning joint)
+    /// to the end, the turning joint's own link included.
+    shift: DVec2,
+    /// The tail's joint values, base to tip.
+    q: Vec<f64>,
+    /// A free slide: its index in `q`, world direction and stroke.
+    slide: Option<(usize, DVec2, f64)>,
 }
 
-/// The boundary curves of every constant-orientation workspace of a robot.
+/// A corner of a sub-chain: every joint at a limit.
+#[derive(Debug, Clone)]
+struct Corner {
+    /// The sub-chain's end (the turning joint's centre), world.
+    end: DVec2,
+    /// Orientation at the sub-chain's end.
+    c: f64,
+    q: Vec<f64>,
+}
+
+/// One level: turning joint `t`, its sub-chain's curves and the tails
+/// without a free slide.
+#[derive(Debug, Clone)]
+struct Level {
+    t: usize,
+    /// The sub-chain of joints 0..t (`None` for t = 0).
+    sub: Option<(Robot, BoundaryCurves)>,
+    tails: Vec<Tail>,
+}
+
+/// A boundary segment: the end at `start + s dir`, s in [0, len], with
+/// `q[joint] = lo + s`.
+#[derive(Debug, Clone)]
+struct Slide {
+    start: DVec2,
+    dir: DVec2,
+    len: f64,
+    joint: usize,
+    lo: f64,
+    q: Vec<f64>,
+}
+
+/// The boundary curves of the workspace of a robot at one orientation.
 #[derive(Debug, Clone)]
 pub(crate) struct OrientedCurves {
     levels: Vec<Level>,
+    /// Isolated candidates: corners with a fixed tail (a workspace can be a
+    /// single point), world.
+    points: Vec<(DVec2, Vec<f64>)>,
+    slides: Vec<Slide>,
     complete: bool,
+    /// Length scale of the tolerances.
+    scale: f64,
 }
 
-/// Every combination of limit values of `joints` (one value when fixed).
-fn assignments(robot: &Robot, from: usize) -> Vec<Vec<f64>> {
-    let mut out = vec![Vec::new()];
-    for joint in &robot.joints()[from..] {
-        let values: Vec<f64> = if joint.min() == joint.max() {
-            vec![joint.min()]
-        } else {
-            vec![joint.min(), joint.max()]
-        };
-        out = out
-            .into_iter()
-            .flat_map(|a| {
-                values.iter().map(move |&v| {
-                    let mut next = a.clone();
-                    next.push(v);
-                    next
-                })
-            })
-            .collect();
+/// Every tail of `joints[from..]` at end orientation `phi`: each joint at
+/// a limit (one value when fixed), or at most one prismatic joint free.
+/// `None` past `budget` tails.
+fn tails(joints: &[Joint], from: usize, phi: f64, budget: &mut usize) -> Option<Vec<Tail>> {
+    let mut out = Vec::new();
+    let mut q = vec![0.0; joints.len() - from];
+    let start = Tail {
+        c: phi,
+        shift: DVec2::ZERO,
+        q: Vec::new(),
+        slide: None,
+    };
+    walk_tail(joints, from, joints.len(), start, &mut q, &mut out, budget).then_some(out)
+}
+
+/// Depth-first from the tip: joint `j - 1` next, `state.c` the orientation
+/// after it.
+fn walk_tail(
+    joints: &[Joint],
+    from: usize,
+    j: usize,
+    state: Tail,
+    q: &mut [f64],
+    out: &mut Vec<Tail>,
+    budget: &mut usize,
+) -> bool {
+    if j == from {
+        if *budget == 0 {
+            return false;
+        }
+        *budget -= 1;
+        out.push(Tail {
+            q: q.to_vec(),
+            ..state
+        });
+        return true;
     }
-    out
+    let joint = joints[j - 1];
+    let k = j - 1 - from;
+    let u = DVec2::from_angle(state.c);
+    let values: &[f64] = if joint.min() == joint.max() {
+        &[joint.min()]
+    } else {
+        &[joint.min(), joint.max()]
+    };
+    for &v in values {
+        q[k] = v;
+        let next = Tail {
+            c: state.c - joint.theta(v),
+            shift: state.shift + joint.h(v) * u,
+            ..state.clone()
+        };
+        if !walk_tail(joints, from, j - 1, next, q, out, budget) {
+            return false;
+        }
+    }
+    if let JointKind::Prismatic { angle } = joint.kind()
+        && joint.min() < joint.max()
+        && state.slide.is_none()
+    {
+        q[k] = joint.min();
+        let next = Tail {
+            c: state.c - angle,
+            shift: state.shift + joint.min() * u,
+            slide: Some((k, u, joint.max() - joint.min())),
+            ..state
+        };
+        if !walk_tail(joints, from, j - 1, next, q, out, budget) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The corners of the sub-chain grown by `joint`: each corner with the
+/// joint at either limit (once when fixed). `None` past `budget`.
+fn grow(corners: &[Corner], joint: &Joint, budget: &mut usize) -> Option<Vec<Corner>> {
+    let values: &[f64] = if joint.min() == joint.max() {
+        &[joint.min()]
+    } else {
+        &[joint.min(), joint.max()]
+    };
+    let count = corners.len() * values.len();
+    if count > *budget {
+        return None;
+    }
+    *budget -= count - corners.len();
+    let mut out = Vec::with_capacity(count);
+    for corner in corners {
+        for &v in values {
+            let c = corner.c + joint.theta(v);
+            let mut q = corner.q.clone();
+            q.push(v);
+            out.push(Corner {
+                end: corner.end + joint.h(v) * DVec2::from_angle(c),
+                c,
+                q,
+            });
+        }
+    }
+    Some(out)
 }
 
 impl OrientedCurves {
-    /// The levels of `robot`'s reduction.
-    pub(crate) fn new(robot: &Robot) -> OrientedCurves {
-        let n = robot.dof();
-        let revolute_tail = robot.joints()[1..].iter().all(|j| j.is_revolute());
-        let mut levels = Vec::new();
-        let mut complete = revolute_tail && n >= 2;
-        if complete {
-            for d in 1..n {
-                let Ok(sub) = Robot::new(robot.name(), robot.base(), robot.joints()[..d].to_vec())
-                else {
-                    complete = false;
-                    break;
+    /// The reduction for `robot` at orientation `phi` (radians).
+    pub(crate) fn new(robot: &Robot, phi: f64) -> OrientedCurves {
+        let scale = robot.max_reach().max(f64::MIN_POSITIVE);
+        let mut curves = OrientedCurves {
+            levels: Vec::new(),
+            points: Vec::new(),
+            slides: Vec::new(),
+            complete: false,
+            scale,
+        };
+        curves.complete = curves.build(robot, phi).is_some();
+        if !curves.complete {
+            curves.levels.clear();
+            curves.points.clear();
+            curves.slides.clear();
+        }
+        curves
+    }
+
+    /// Fills the levels, points and slides; `None` past a budget or where a
+    /// sub-chain enumeration is incomplete.
+    fn build(&mut self, robot: &Robot, phi: f64) -> Option<()> {
+        let joints = robot.joints();
+        let n = joints.len();
+        let base = robot.base();
+        let mut visits = VISIT_BUDGET;
+        let mut items = ITEM_BUDGET;
+        let mut work = 0usize;
+        // The corners of joints 0..t, grown level by level.
+        let mut sub_corners = vec![Corner {
+            end: base.translation,
+            c: base.angle,
+            q: Vec::new(),
+        }];
+        for t in 0..n {
+            let turning = joints[t];
+            if turning.is_revolute() && turning.min() < turning.max() {
+                let sub = if t == 0 {
+                    None
+                } else {
+                    let sub = Robot::new(robot.name(), base, joints[..t].to_vec()).ok()?;
+                    let curves =
+                        BoundaryCurves::with_budget(&sub, &mut visits).with_scale(self.scale);
+                    if !curves.is_complete() {
+                        return None;
+                    }
+                    Some((sub, curves))
                 };
-                let curves = BoundaryCurves::new(&sub).with_scale(robot.max_reach());
-                complete &= curves.is_complete();
-                levels.push(Level {
-                    d,
+                let mut level = Level {
+                    t,
                     sub,
-                    curves,
-                    assignments: assignments(robot, d + 1),
+                    tails: Vec::new(),
+                };
+                for tail in tails(joints, t + 1, phi, &mut items)? {
+                    self.add_tail(
+                        robot,
+                        &mut level,
+                        &sub_corners,
+                        tail,
+                        &mut items,
+                        &mut visits,
+                    )?;
+                }
+                let families = level.sub.as_ref().map_or(0, |(_, c)| c.len());
+                work = work.saturating_add(level.tails.len().saturating_mul(families));
+                if work > RAY_WORK_BUDGET {
+                    return None;
+                }
+                self.levels.push(level);
+            }
+            sub_corners = grow(&sub_corners, &turning, &mut items)?;
+        }
+        // No turning joint: every revolute joint at a limit, their sum
+        // meeting phi.
+        for tail in tails(joints, 0, phi, &mut items)? {
+            if wrap_angle(tail.c - base.angle).abs() > ANGLE_EPS {
+                continue;
+            }
+            let start = base.translation + tail.shift;
+            self.push_item(start, tail.q.clone(), tail.slide, &mut items)?;
+        }
+        if self.points.len() + self.slides.len() > RAY_WORK_BUDGET {
+            return None;
+        }
+        Some(())
+    }
+
+    /// A corner or slide whose end (at the slide's minimum) is `start`.
+    fn push_item(
+        &mut self,
+        start: DVec2,
+        q: Vec<f64>,
+        slide: Option<(usize, DVec2, f64)>,
+        items: &mut usize,
+    ) -> Option<()> {
+        if *items == 0 {
+            return None;
+        }
+        *items -= 1;
+        match slide {
+            None => self.points.push((start, q)),
+            Some((joint, dir, len)) => {
+                let lo = q[joint];
+                self.slides.push(Slide {
+                    start,
+                    dir,
+                    len,
+                    joint,
+                    lo,
+                    q,
                 });
             }
         }
-        OrientedCurves { levels, complete }
+        Some(())
+    }
+
+    /// Adds the candidates of one tail at `level`: its corners and, with a
+    /// free slide, the slides from the sub-chain's tangent points; without
+    /// one, the tail itself (the sub-chain curves are met per ray).
+    fn add_tail(
+        &mut self,
+        robot: &Robot,
+        level: &mut Level,
+        sub_corners: &[Corner],
+        tail: Tail,
+        items: &mut usize,
+        visits: &mut usize,
+    ) -> Option<()> {
+        let turning = robot.joints()[level.t];
+        let JointKind::Revolute { link } = turning.kind() else {
+            return Some(());
+        };
+        let shift = tail.shift + link * DVec2::from_angle(tail.c);
+        // The slide's index among all joints.
+        let slide = tail.slide.map(|(k, dir, len)| (level.t + 1 + k, dir, len));
+        for corner in sub_corners {
+            if let Some(q) = self.turn(robot, level, &corner.q, corner.c, &tail) {
+                self.push_item(corner.end + shift, q, slide, items)?;
+            }
+        }
+        if let Some((_, dir, _)) = slide {
+            if let Some((sub, curves)) = &level.sub {
+                *visits = visits.checked_sub(curves.len())?;
+                for (end, q_sub) in curves.tangent_points(sub, dir) {
+                    let c = sub.fk(&q_sub).angle;
+                    if let Some(q) = self.turn(robot, level, &q_sub, c, &tail) {
+                        self.push_item(end + shift, q, slide, items)?;
+                    }
+                }
+            }
+        } else {
+            if *items == 0 {
+                return None;
+            }
+            *items -= 1;
+            level.tails.push(Tail { shift, ..tail });
+        }
+        Some(())
+    }
+
+    /// The full joint vector from a sub-chain configuration `q_sub` (its
+    /// end orientation `c_sub`), the turning joint of `level` turned to
+    /// meet the tail's orientation, and the tail; `None` when the turning
+    /// joint's limits do not allow it. Revolute sub-chain joints whose
+    /// centre is on the sub-chain's end turn without moving it: they share
+    /// the turning joint's work (from their minima).
+    fn turn(
+        &self,
+        robot: &Robot,
+        level: &Level,
+        q_sub: &[f64],
+        c_sub: f64,
+        tail: &Tail,
+    ) -> Option<Vec<f64>> {
+        let turning = robot.joints()[level.t];
+        let mut q = q_sub.to_vec();
+        let mut spare = 0.0;
+        let mut idle = Vec::new();
+        let mut before = c_sub;
+        if let Some((sub, _)) = &level.sub {
+            let centres = sub.joint_centres(&q);
+            let end = centres[level.t];
+            let eps = 1e-12 * self.scale;
+            for (j, joint) in sub.joints().iter().enumerate() {
+                if joint.is_revolute()
+                    && joint.min() < joint.max()
+                    && centres[j].distance(end) <= eps
+                {
+                    spare += joint.max() - joint.min();
+                    before += joint.min() - q[j];
+                    q[j] = joint.min();
+                    idle.push(j);
+                }
+            }
+        }
+        let theta = tail.c - before;
+        let k = ((turning.min() - ANGLE_EPS - theta) / TAU).ceil();
+        let mut t = theta + k * TAU;
+        if !t.is_finite() || t > turning.max() + spare + ANGLE_EPS {
+            return None;
+        }
+        let mut extra = (t - turning.max()).max(0.0);
+        t = t.clamp(turning.min(), turning.max());
+        for j in idle {
+            let joint = robot.joints()[j];
+            let add = extra.clamp(0.0, joint.max() - joint.min());
+            q[j] = joint.min() + add;
+            extra -= add;
+        }
+        q.push(t);
+        q.extend_from_slice(&tail.q);
+        Some(q)
     }
 
     /// Whether the candidates are a proof (see the module docs).
@@ -98,71 +452,57 @@ impl OrientedCurves {
     }
 
     /// The crossings, at r >= 0, of the ray from `origin` along `u` with the
-    /// boundary curves of the workspace at orientation `phi` (radians), each
-    /// with a full joint vector reaching it at that orientation.
-    pub(crate) fn on_ray(
-        &self,
-        robot: &Robot,
-        phi: f64,
-        origin: DVec2,
-        u: DVec2,
-    ) -> Vec<Candidate> {
+    /// boundary curves of the workspace, each with a full joint vector
+    /// reaching it at the orientation.
+    pub(crate) fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
         let mut out = Vec::new();
-        let joints = robot.joints();
+        let eps = 1e-12 * self.scale;
         for level in &self.levels {
-            let d = level.d;
-            let turning = joints[d];
-            for assignment in &level.assignments {
-                // Orientations from the tip down: c_{n-1} = phi, and each
-                // joint at its limit takes its angle off.
-                let mut c = phi;
-                let mut shift = DVec2::ZERO;
-                for (joint, &value) in joints[d + 1..].iter().zip(assignment).rev() {
-                    shift += joint.h(value) * DVec2::from_angle(c);
-                    c -= joint.theta(value);
+            let Some((sub, curves)) = &level.sub else {
+                continue;
+            };
+            for tail in &level.tails {
+                for found in curves.on_ray(sub, origin - tail.shift, u) {
+                    let c = sub.fk(&found.q).angle;
+                    if let Some(q) = self.turn(robot, level, &found.q, c, tail) {
+                        out.push(Candidate { r: found.r, q });
+                    }
                 }
-                // c is now c_d, the orientation after the turning joint.
-                let link = match turning.kind() {
-                    JointKind::Revolute { link } => link,
-                    JointKind::Prismatic { .. } => continue,
-                };
-                shift += link * DVec2::from_angle(c);
-                for found in level.curves.on_ray(&level.sub, origin - shift, u) {
-                    let mut q = found.q;
-                    // Revolute joints with the sub-chain's end on their
-                    // centre turn it without moving it: they share the
-                    // turning joint's work (placeholders at their minima).
-                    let centres = level.sub.joint_centres(&q);
-                    let end = centres[d];
-                    let eps = 1e-12 * robot.max_reach();
-                    let mut spare = 0.0;
-                    let mut idle = Vec::new();
-                    for (j, joint) in level.sub.joints().iter().enumerate() {
-                        if joint.is_revolute() && centres[j].distance(end) <= eps {
-                            spare += joint.max() - joint.min();
-                            q[j] = joint.min();
-                            idle.push(j);
-                        }
-                    }
-                    let before = level.sub.fk(&q).angle;
-                    let theta = c - before;
-                    let k = ((turning.min() - theta) / std::f64::consts::TAU).ceil();
-                    let mut t = theta + k * std::f64::consts::TAU;
-                    if t > turning.max() + spare + 1e-12 {
-                        continue;
-                    }
-                    let mut extra = (t - turning.max()).max(0.0);
-                    t = t.clamp(turning.min(), turning.max());
-                    for j in idle {
-                        let joint = level.sub.joints()[j];
-                        let add = extra.clamp(0.0, joint.max() - joint.min());
-                        q[j] = joint.min() + add;
-                        extra -= add;
-                    }
-                    q.push(t);
-                    q.extend_from_slice(assignment);
-                    out.push(Candidate { r: found.r, q });
+            }
+        }
+        for (at, q) in &self.points {
+            let m = *at - origin;
+            if m.perp_dot(u).abs() <= eps && m.dot(u) >= -eps {
+                out.push(Candidate {
+                    r: m.dot(u).max(0.0),
+                    q: q.clone(),
+                });
+            }
+        }
+        for slide in &self.slides {
+            // start + s dir = origin + r u.
+            let m = origin - slide.start;
+            let det = slide.dir.perp_dot(u);
+            let mut hits: [Option<f64>; 2] = [None, None];
+            if det.abs() <= 1e-12 {
+                if m.perp_dot(u).abs() <= eps {
+                    hits = [Some(0.0), Some(slide.len)];
                 }
+            } else {
+                let s = m.perp_dot(u) / det;
+                if s >= -eps && s <= slide.len + eps {
+                    hits[0] = Some(s.clamp(0.0, slide.len));
+                }
+            }
+            for s in hits.into_iter().flatten() {
+                let x = slide.start + s * slide.dir;
+                let r = (x - origin).dot(u);
+                if r < -eps || (x - origin).perp_dot(u).abs() > 1e3 * eps {
+                    continue;
+                }
+                let mut q = slide.q.clone();
+                q[slide.joint] = slide.lo + s;
+                out.push(Candidate { r: r.max(0.0), q });
             }
         }
         out
@@ -173,7 +513,26 @@ impl OrientedCurves {
 mod tests {
     use super::*;
     use planar_geometry::Transform2;
-    use planar_kinematics::Joint;
+
+    fn check(robot: &Robot, phi: f64, alpha: f64, want: &[f64]) {
+        let curves = OrientedCurves::new(robot, phi);
+        assert!(curves.is_complete());
+        let u = DVec2::from_angle(alpha);
+        let found = curves.on_ray(robot, robot.base().translation, u);
+        for c in &found {
+            assert!(robot.within_limits(&c.q, 0.0), "{c:?}");
+            let end = robot.fk(&c.q);
+            let x = robot.base().translation + c.r * u;
+            assert!(end.translation.distance(x) < 1e-9, "{c:?}");
+            assert!(wrap_angle(end.angle - phi).abs() < 1e-9, "{c:?}");
+        }
+        for r in want {
+            assert!(
+                found.iter().any(|c| (c.r - r).abs() < 1e-12),
+                "r = {r} not among {found:?}"
+            );
+        }
+    }
 
     #[test]
     fn a_point_workspace_is_found() {
@@ -187,11 +546,71 @@ mod tests {
             ],
         )
         .unwrap();
-        let phi = 2.611f64;
-        let curves = OrientedCurves::new(&robot);
+        check(&robot, 2.611, 2.611, &[0.5]);
+    }
+
+    #[test]
+    fn a_fixed_slide_and_a_link_make_a_point() {
+        let robot = Robot::new(
+            "point",
+            Transform2::IDENTITY,
+            vec![
+                Joint::prismatic(0.0, [0.0, 0.0]).unwrap(),
+                Joint::revolute(5.0, [-90.0, 90.0]).unwrap(),
+            ],
+        )
+        .unwrap();
+        check(&robot, 0.0, 0.0, &[5.0]);
+    }
+
+    #[test]
+    fn a_slide_and_a_link_make_a_segment() {
+        let robot = Robot::new(
+            "segment",
+            Transform2::IDENTITY,
+            vec![
+                Joint::prismatic(0.0, [0.0, 10.0]).unwrap(),
+                Joint::revolute(5.0, [-90.0, 90.0]).unwrap(),
+            ],
+        )
+        .unwrap();
+        check(&robot, 0.0, 0.0, &[5.0, 15.0]);
+        // Across it at 45 degrees from (10, 0) down: the ray from the base
+        // at atan(4/10) meets it... the segment lies on the x axis, so a
+        // ray off the axis meets it only at the base side: none.
+        let robot_up = Robot::new(
+            "segment",
+            Transform2::IDENTITY,
+            vec![
+                Joint::revolute(0.0, [-10.0, 10.0]).unwrap(),
+                Joint::prismatic(90.0, [0.0, 10.0]).unwrap(),
+                Joint::revolute(5.0, [-90.0, 90.0]).unwrap(),
+            ],
+        )
+        .unwrap();
+        // phi = 0 needs theta1 + 90 + theta3 = 0: theta1 in [-10, 10] and
+        // theta3 = -90 - theta1 in [-90, 90] leaves theta1 in [-10, 0].
+        check(&robot_up, 0.0, 90f64.to_radians(), &[]);
+    }
+
+    #[test]
+    fn a_slide_after_the_turning_joint_bounds_the_workspace() {
+        // R (turning, link 0), P (free slide), R at a limit: the end runs
+        // along segments from the base.
+        let robot = Robot::new(
+            "rpr",
+            Transform2::IDENTITY,
+            vec![
+                Joint::revolute(0.0, [-45.0, 45.0]).unwrap(),
+                Joint::prismatic(0.0, [2.0, 6.0]).unwrap(),
+                Joint::revolute(1.0, [-30.0, 30.0]).unwrap(),
+            ],
+        )
+        .unwrap();
+        // At phi = 0 with theta3 = 30: theta1 = -30, the slide runs along
+        // -30 degrees from 2 to 6, then the link adds u(0).
+        let curves = OrientedCurves::new(&robot, 0.0);
         assert!(curves.is_complete());
-        let u = DVec2::from_angle(phi);
-        let found = curves.on_ray(&robot, phi, robot.base().translation, u);
-        assert!(found.iter().any(|c| (c.r - 0.5).abs() < 1e-12), "{found:?}");
+        assert!(!curves.slides.is_empty());
     }
 }

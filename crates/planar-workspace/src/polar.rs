@@ -5,7 +5,7 @@ use planar_geometry::{DVec2, angle_diff};
 
 use crate::boundary::{BoundaryCurves, Candidate};
 use crate::oriented::OrientedCurves;
-use planar_ik_projection::{DlsOptions, Options as IkOptions, Outcome, Solver, Target};
+use planar_ik_projection::{DlsOptions, Options as IkOptions, Outcome, Solver, Target, Tolerance};
 use planar_kinematics::Robot;
 
 /// One reachable interval [r_min, r_max] on a ray, with a witness joint
@@ -22,8 +22,11 @@ pub struct Interval {
 /// Tuning of the ray search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Accuracy of the interval endpoints, length units.
-    pub tolerance: f64,
+    /// Accuracy of the interval endpoints, length units; `None`: 1e-6, or
+    /// 1e-8 of the robot's reach where that is smaller (a tolerance in
+    /// length units would be a sizeable part of a tiny robot). With the
+    /// exact method it only decides when two intervals touch.
+    pub tolerance: Option<f64>,
     /// Coarse radii per ray, equally spaced in [0, R_max].
     pub coarse: usize,
     /// Seeded Monte Carlo samples of the arm whose crossings of a ray add
@@ -55,7 +58,7 @@ pub enum Method {
 impl Default for Options {
     fn default() -> Options {
         Options {
-            tolerance: 1e-6,
+            tolerance: None,
             coarse: 64,
             samples: 20_000,
             band: 0.5f64.to_radians(),
@@ -73,6 +76,8 @@ pub struct Workspace {
     decisive: Solver,
     orientation: Option<f64>,
     options: Options,
+    /// `options.tolerance`, resolved for this robot.
+    tolerance: f64,
     /// Monte Carlo end points as (polar angle, radius), sorted by angle.
     seeds: Vec<(f64, f64)>,
     /// The critical families, when their enumeration is complete (position
@@ -141,7 +146,12 @@ impl Workspace {
     pub fn new(robot: &Robot, orientation: Option<f64>, options: Options) -> Workspace {
         // Membership tests near a boundary are often out of reach: a smaller
         // search budget than for single targets keeps them cheap.
+        // The IK's tolerance is the output tolerance, capped relative to the
+        // robot's size: a membership test must not call a point reachable
+        // because the boundary passes within 1e-6 of a tiny robot's gap.
+        let tolerance = Tolerance::OUTPUT.relative_to(robot, 1e-8);
         let ik = IkOptions {
+            tolerance,
             search_attempts: 8,
             fallback: DlsOptions {
                 restarts: 2,
@@ -150,6 +160,7 @@ impl Workspace {
             ..IkOptions::default()
         };
         let decisive = IkOptions {
+            tolerance,
             search_attempts: 64,
             fallback: DlsOptions {
                 restarts: 16,
@@ -161,8 +172,9 @@ impl Workspace {
         let curves = (orientation.is_none() && exact)
             .then(|| BoundaryCurves::new(robot))
             .filter(BoundaryCurves::is_complete);
-        let oriented = (orientation.is_some() && exact)
-            .then(|| OrientedCurves::new(robot))
+        let oriented = orientation
+            .filter(|_| exact)
+            .map(|phi| OrientedCurves::new(robot, phi))
             .filter(OrientedCurves::is_complete);
         let is_exact = curves.is_some() || oriented.is_some();
         let mut seeds = if is_exact || options.method == Method::Paper {
@@ -182,6 +194,9 @@ impl Workspace {
             decisive: Solver::with_options(robot, decisive),
             orientation,
             options,
+            tolerance: options
+                .tolerance
+                .unwrap_or_else(|| 1e-6f64.min(1e-8 * robot.max_reach())),
             seeds,
             curves,
             oriented,
@@ -281,8 +296,7 @@ impl Workspace {
         if let Some(curves) = &self.curves {
             return Some(curves.on_ray(&self.robot, base, u));
         }
-        let phi = self.orientation?;
-        Some(self.oriented.as_ref()?.on_ray(&self.robot, phi, base, u))
+        Some(self.oriented.as_ref()?.on_ray(&self.robot, base, u))
     }
 
     /// The robot.
@@ -325,7 +339,7 @@ impl Workspace {
         mut inside: f64,
         mut q: Vec<f64>,
     ) -> (f64, Vec<f64>) {
-        while (inside - out).abs() > self.options.tolerance {
+        while (inside - out).abs() > self.tolerance {
             let mid = 0.5 * (inside + out);
             match self.member(alpha, mid, Some(&q)) {
                 Some(found) => {
@@ -365,7 +379,8 @@ impl Workspace {
     /// Whether a sample of the arm certifies a point of the open gap
     /// (lo, hi) on ray `alpha`: a sample near the ray with its radius in the
     /// gap, turned onto the ray by joint 1 (a revolute joint turns the arm
-    /// about the base) within its limits, or else solved from.
+    /// about the base) within its limits, or else the seed of a membership
+    /// test at the gap's middle.
     fn sample_in_gap(&self, alpha: f64, lo: f64, hi: f64) -> bool {
         let band = self.options.band;
         let first = self.robot.joints()[0];
@@ -393,9 +408,13 @@ impl Workspace {
                     return true;
                 }
             }
+            // Otherwise the sample seeds a membership test at the middle of
+            // the gap, the point farthest from the candidates on either side
+            // (a test near an end could meet the boundary within the
+            // tolerance from outside).
             if tried < 2 {
                 tried += 1;
-                if self.member(alpha, *r, Some(q)).is_some() {
+                if self.member(alpha, 0.5 * (lo + hi), Some(q)).is_some() {
                     return true;
                 }
             }
@@ -420,7 +439,7 @@ impl Workspace {
         let mut last: Option<Candidate> = None;
         for c in candidates {
             let joined = last.as_ref().is_some_and(|prev| {
-                c.r - prev.r <= self.options.tolerance || self.gap_reachable(alpha, prev, &c)
+                c.r - prev.r <= self.tolerance || self.gap_reachable(alpha, prev, &c)
             });
             match intervals.last_mut() {
                 Some(open) if joined => {
@@ -470,7 +489,7 @@ impl Workspace {
                 .map(|&(_, r)| r),
         );
         radii.sort_by(f64::total_cmp);
-        radii.dedup_by(|a, b| (*a - *b).abs() <= 0.5 * self.options.tolerance);
+        radii.dedup_by(|a, b| (*a - *b).abs() <= 0.5 * self.tolerance);
         let mut hits: Vec<Option<Vec<f64>>> = Vec::with_capacity(radii.len());
         let mut last: Option<Vec<f64>> = None;
         for &r in &radii {
@@ -504,7 +523,7 @@ impl Workspace {
             };
             match intervals.last_mut() {
                 // Touching intervals are merged.
-                Some(prev) if lo - prev.r[1] <= self.options.tolerance => {
+                Some(prev) if lo - prev.r[1] <= self.tolerance => {
                     prev.r[1] = hi;
                     prev.witness[1] = q_hi;
                 }

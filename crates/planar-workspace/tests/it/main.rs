@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
 mod closed_form;
+mod oriented;
 mod snapshots;
 
 use planar_geometry::{DVec2, wrap_angle};
@@ -177,45 +178,23 @@ mod random_robots {
             })
     }
 
-    fn revolute_tail_robot() -> impl Strategy<Value = Robot> {
-        (
-            joint(),
-            prop::collection::vec(
-                (
-                    prop_oneof![1 => Just(0.0), 9 => 0.5f64..40.0],
-                    -180.0f64..150.0,
-                    5.0f64..300.0,
-                )
-                    .prop_map(|(link, lo, w)| {
-                        Joint::revolute(link, [lo, (lo + w).min(360.0)]).unwrap()
-                    }),
-                1..=5,
-            ),
-            -3.0f64..3.0,
-        )
-            .prop_map(|(first, rest, a)| {
-                let mut joints = vec![first];
-                joints.extend(rest);
-                Robot::new("random", Transform2::new(a, DVec2::new(3.0, -2.0)), joints).unwrap()
-            })
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
         /// The same at a fixed orientation, exact by the reduction to the
-        /// sub-chains.
+        /// sub-chains, prismatic joints anywhere.
         #[test]
-        fn constant_orientation_of_random_robots(robot in revolute_tail_robot(), phi in -3.1f64..3.1, seed in 0u64..1000) {
+        fn constant_orientation_of_random_robots(robot in robot(), phi in -3.1f64..3.1, seed in 0u64..1000) {
             let ws = Workspace::new(&robot, Some(phi), Options::default());
             prop_assert!(ws.is_exact());
-            for (alpha, r) in super::oriented_samples(&robot, phi, 30, seed) {
+            for (alpha, r) in super::oriented::oriented_samples(&robot, phi, 30, seed) {
                 let intervals = ws.ray(alpha);
                 check_witnesses(&robot, alpha, &intervals, Some(phi));
                 prop_assert!(
                     intervals.iter().any(|i| r >= i.r[0] - 1e-6 && r <= i.r[1] + 1e-6),
                     "r = {r} outside {:?}", intervals.iter().map(|i| i.r).collect::<Vec<_>>()
                 );
+                prop_assert_eq!(super::false_claims(&robot, alpha, &intervals, Some(phi)), 0);
             }
         }
 
@@ -232,43 +211,46 @@ mod random_robots {
                     intervals.iter().any(|i| r >= i.r[0] - 1e-6 && r <= i.r[1] + 1e-6),
                     "r = {r} outside {:?}", intervals.iter().map(|i| i.r).collect::<Vec<_>>()
                 );
+                prop_assert_eq!(super::false_claims(&robot, alpha, &intervals, None), 0);
             }
         }
     }
 }
 
-/// End points at orientation `phi`: uniform joints 1..n-1, the last joint
-/// turned to meet `phi` where its limits allow, as (polar angle, radius).
-fn oriented_samples(robot: &Robot, phi: f64, count: usize, seed: u64) -> Vec<(f64, f64)> {
-    let n = robot.dof();
-    let last = robot.joints()[n - 1];
+/// Points inside the claimed intervals (the middles) that the IK proves
+/// out of reach: each would be a radius claimed that cannot be reached.
+fn false_claims(robot: &Robot, alpha: f64, intervals: &[Interval], phi: Option<f64>) -> usize {
+    use planar_ik_projection::{Outcome, Solver, Target};
+    let solver = Solver::new(robot);
     let base = robot.base().translation;
-    robot
-        .sample_seeded(seed, count)
-        .into_iter()
-        .filter_map(|mut q| {
-            q[n - 1] = 0.0;
-            let want = phi - robot.fk(&q).angle;
-            let k = ((last.min() - want) / std::f64::consts::TAU).ceil();
-            let theta = want + k * std::f64::consts::TAU;
-            (theta <= last.max()).then(|| {
-                q[n - 1] = theta;
-                let v = robot.fk(&q).translation - base;
-                (v.y.atan2(v.x), v.length())
-            })
+    intervals
+        .iter()
+        .filter(|i| {
+            let position = base + 0.5 * (i.r[0] + i.r[1]) * DVec2::from_angle(alpha);
+            let target = match phi {
+                Some(phi) => Target::Pose { position, phi },
+                None => Target::Position(position),
+            };
+            matches!(solver.solve(&target), Outcome::Unreachable(_))
         })
-        .collect()
+        .count()
 }
 
 #[test]
 fn constant_orientation_samples_fall_inside() {
-    for name in ["paper-5dof", "planar-3r", "redundant-7r", "planar-2r"] {
+    for name in [
+        "paper-5dof",
+        "planar-3r",
+        "redundant-7r",
+        "planar-2r",
+        "mixed-rprpr",
+    ] {
         let robot = config_robot(name);
         for phi_deg in [-30.0f64, 45.0, 150.0] {
             let phi = phi_deg.to_radians();
             let ws = Workspace::new(&robot, Some(phi), Options::default());
             assert!(ws.is_exact(), "{name}");
-            for (alpha, r) in oriented_samples(&robot, phi, 40, 5) {
+            for (alpha, r) in oriented::oriented_samples(&robot, phi, 40, 5) {
                 let intervals = ws.ray(alpha);
                 check_witnesses(&robot, alpha, &intervals, Some(phi));
                 assert!(
@@ -278,6 +260,46 @@ fn constant_orientation_samples_fall_inside() {
                     "{name} phi {phi_deg}: r = {r} outside {:?}",
                     intervals.iter().map(|i| i.r).collect::<Vec<_>>()
                 );
+            }
+        }
+    }
+}
+
+/// Tolerances relative to the robot's size: an arm of links 1e-6, 7e-7 and
+/// 3e-7 has the workspace of the arm of links 10, 7, 3 scaled by 1e-7,
+/// inner radius included, in both modes and with or without a tolerance.
+#[test]
+fn a_tiny_arm_has_the_workspace_of_a_large_one_scaled() {
+    use planar_geometry::Transform2;
+    use planar_kinematics::Joint;
+    let arm = |scale: f64| {
+        let joint = |link: f64| Joint::revolute(link * scale, [-170.0, 170.0]).unwrap();
+        Robot::new(
+            "arm",
+            Transform2::IDENTITY,
+            vec![joint(10.0), joint(7.0), joint(3.0)],
+        )
+        .unwrap()
+    };
+    let (large, tiny) = (arm(1.0), arm(1e-7));
+    for phi in [None, Some(30f64.to_radians())] {
+        for tolerance in [None, Some(1e-12 * 1e-7)] {
+            let options = Options {
+                tolerance,
+                ..Options::default()
+            };
+            let big = Workspace::new(&large, phi, Options::default());
+            let small = Workspace::new(&tiny, phi, options);
+            for k in 0..12 {
+                let alpha = (k as f64 * 30.0).to_radians();
+                let want: Vec<[f64; 2]> = big.ray(alpha).iter().map(|i| i.r).collect();
+                let got: Vec<[f64; 2]> = small.ray(alpha).iter().map(|i| i.r).collect();
+                assert_eq!(want.len(), got.len(), "{phi:?} {alpha}: {want:?} {got:?}");
+                for (w, g) in want.iter().zip(&got) {
+                    for (a, b) in w.iter().zip(g) {
+                        assert!((a * 1e-7 - b).abs() <= 1e-9 * 20.0 * 1e-7, "{w:?} {g:?}");
+                    }
+                }
             }
         }
     }
