@@ -92,42 +92,68 @@ fn estimate_span(joints: &[Joint], seed: u64) -> (f64, f64) {
         &mut lo,
         &mut hi,
     );
-    for _ in 0..256 {
+    // Long chains get fewer samples and rounds: an estimate only steers, and
+    // a solver is built for every sub-chain of a long arm by the planner.
+    let samples = (4096 / joints.len()).clamp(16, 256);
+    for _ in 0..samples {
         consider(sample(&mut rng), &mut lo, &mut hi);
     }
-    let refine = |mut q: Vec<f64>, maximise: bool| -> f64 {
-        let mut best = span(joints, &q);
-        for round in 0..6 {
-            let steps = if round < 3 { 16 } else { 32 };
-            for i in 0..joints.len() {
-                let (a, b) = (joints[i].min(), joints[i].max());
-                if a >= b {
-                    continue;
-                }
-                // Search around the current value, narrowing with the rounds.
-                let width = (b - a) / (1 << round) as f64;
-                let (s0, s1) = ((q[i] - width).max(a), (q[i] + width).min(b));
-                let keep = q[i];
-                let mut best_v = keep;
-                for k in 0..=steps {
-                    q[i] = s0 + (s1 - s0) * k as f64 / steps as f64;
-                    let d = span(joints, &q);
-                    if (maximise && d > best) || (!maximise && d < best) {
-                        best = d;
-                        best_v = q[i];
-                    }
-                }
-                q[i] = best_v;
-            }
-        }
-        best
-    };
+    let refine = |q: Vec<f64>, maximise: bool| refine_span(joints, q, maximise);
     // Non-finite spans (absurdly long links) leave no extreme to refine:
     // fall back to the provable bounds, which the caller clamps to.
     if lo.1.is_empty() || hi.1.is_empty() {
         return (0.0, f64::INFINITY);
     }
     (refine(lo.1, false), refine(hi.1, true))
+}
+
+/// Coordinate search for the extreme of [`span`] from `q`: each round sweeps
+/// the joints in order, trying values around the current one (narrowing
+/// with the rounds). A joint's trial costs one rotation: with the others
+/// held, the span is P_j + R(c_j + theta_j) (h_j x + W_j), the part before
+/// the joint and the rest after it fixed, so a sweep is linear in the
+/// chain's length.
+fn refine_span(joints: &[Joint], mut q: Vec<f64>, maximise: bool) -> f64 {
+    let n = joints.len();
+    let mut best = span(joints, &q);
+    // w[j]: the vector from the end of unit j to the chain's end, in the
+    // frame of unit j (after its rotation).
+    let mut w = vec![DVec2::ZERO; n];
+    let rounds = if n <= 16 { 6 } else { 3 };
+    for round in 0..rounds {
+        let steps = if round < 3 { 16 } else { 32 };
+        let mut tail = DVec2::ZERO;
+        for j in (0..n).rev() {
+            w[j] = tail;
+            tail = DVec2::from_angle(joints[j].theta(q[j]))
+                .rotate(joints[j].h(q[j]) * DVec2::X + tail);
+        }
+        let mut c = 0.0;
+        let mut p = DVec2::ZERO;
+        for (j, joint) in joints.iter().enumerate() {
+            let (a, b) = (joint.min(), joint.max());
+            if a < b {
+                // Search around the current value, narrowing with the rounds.
+                let width = (b - a) / (1 << round) as f64;
+                let (s0, s1) = ((q[j] - width).max(a), (q[j] + width).min(b));
+                let mut best_v = q[j];
+                for k in 0..=steps {
+                    let v = s0 + (s1 - s0) * k as f64 / steps as f64;
+                    let d = (p + DVec2::from_angle(c + joint.theta(v))
+                        .rotate(joint.h(v) * DVec2::X + w[j]))
+                    .length();
+                    if (maximise && d > best) || (!maximise && d < best) {
+                        best = d;
+                        best_v = v;
+                    }
+                }
+                q[j] = best_v;
+            }
+            c += joint.theta(q[j]);
+            p += joint.h(q[j]) * DVec2::from_angle(c);
+        }
+    }
+    best
 }
 
 impl ChainReach {

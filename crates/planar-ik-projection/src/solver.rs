@@ -239,6 +239,10 @@ pub struct Options {
     /// How closely an answer must meet the target (and the room every
     /// proof of unreachability leaves).
     pub tolerance: Tolerance,
+    /// Levenberg–Marquardt steps spent on the fallback's best start when it
+    /// ended within 1% of the reach: singular answers (targets on the
+    /// workspace's boundary) converge only linearly.
+    pub boundary_polish: usize,
     /// Cells the exhaustive search of the joint box may spend where the
     /// chain has no free choice (n <= 3 in pose mode, n <= 2 in position
     /// mode): it proves a target out of reach or finds it.
@@ -257,6 +261,7 @@ impl Default for Options {
                 ..DlsOptions::default()
             },
             tolerance: Tolerance::OUTPUT,
+            boundary_polish: 2_000,
             proof_cells: 20_000,
         }
     }
@@ -413,11 +418,6 @@ pub struct Solver {
     proven: OnceLock<Proven>,
 }
 
-/// Levenberg–Marquardt steps spent on the fallback's best start when it
-/// ended close to the target: singular answers (targets on the workspace's
-/// boundary) converge only linearly.
-const FALLBACK_POLISH: usize = 2_000;
-
 /// Cells the proof of each span bound may spend.
 const SPAN_CELLS: usize = 20_000;
 
@@ -501,6 +501,25 @@ impl Solver {
             proven: OnceLock::new(),
         };
         if !options.paper_only {
+            solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
+        }
+        solver
+    }
+
+    /// This solver's robot with other `options`: what the solver derived
+    /// from the robot alone (sub-chain reaches, proven bounds) is kept, so
+    /// this is much cheaper than [`Solver::with_options`] on a long chain.
+    pub fn with_options_of(&self, options: Options) -> Solver {
+        let slots = self.default_lambda.len();
+        let mut solver = Solver {
+            options,
+            default_lambda: vec![options.lambda; slots],
+            ..self.clone()
+        };
+        if options.paper_only {
+            solver.strategies = [[(false, false), (false, true)]; 2];
+        } else if self.options.paper_only || self.options.lambda != options.lambda {
+            // The ranking depends on the first attempt's choices.
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
         }
         solver
@@ -785,13 +804,13 @@ impl Solver {
             tight_angle,
         );
         let (pe, oe) = self.errors(target, &q);
-        if pe <= 1e-2 * self.robot.max_reach() && oe <= 1e-2 {
+        if self.options.boundary_polish > 0 && pe <= 1e-2 * self.robot.max_reach() && oe <= 1e-2 {
             // Close: a singular answer converges slowly but surely.
             dls::refine_weighted(
                 &self.robot,
                 target,
                 &mut q,
-                FALLBACK_POLISH,
+                self.options.boundary_polish,
                 0.5 * tol.position,
                 0.5 * tol.orientation,
                 tol.position / tol.orientation,

@@ -195,7 +195,7 @@ pub(crate) fn configurations(
             {
                 first_violation = Some(v.to_string());
             }
-            match compensator.repair(checker, &target, &q) {
+            match compensator.repair_within(checker, &target, &q, budget) {
                 Some(r) => r,
                 None => return,
             }

@@ -141,6 +141,7 @@ pub(crate) fn quick_options() -> Options {
             restarts: 2,
             ..DlsOptions::default()
         },
+        boundary_polish: 100,
         ..Options::default()
     }
 }
@@ -210,6 +211,18 @@ impl Compensator {
         self.repair_near(checker, target, q, q)
     }
 
+    /// [`Compensator::repair`] within `budget`: past its deadline no further
+    /// joint is tried.
+    pub(crate) fn repair_within(
+        &self,
+        checker: &CollisionChecker,
+        target: &Target,
+        q: &[f64],
+        budget: &Budget,
+    ) -> Option<Vec<f64>> {
+        self.repair_bounded(checker, target, q, q, Some(budget))
+    }
+
     /// [`Compensator::repair`], choosing among the free configurations
     /// found (the smallest turn of each joint) the one nearest `near`.
     pub fn repair_near(
@@ -218,6 +231,18 @@ impl Compensator {
         target: &Target,
         q: &[f64],
         near: &[f64],
+    ) -> Option<Vec<f64>> {
+        self.repair_bounded(checker, target, q, near, None)
+    }
+
+    /// [`Compensator::repair_near`], stopping at `budget`'s deadline.
+    fn repair_bounded(
+        &self,
+        checker: &CollisionChecker,
+        target: &Target,
+        q: &[f64],
+        near: &[f64],
+        budget: Option<&Budget>,
     ) -> Option<Vec<f64>> {
         let n = self.robot.dof();
         if n < 2 {
@@ -244,6 +269,9 @@ impl Compensator {
             let mut free: Vec<Vec<f64>> = Vec::new();
             let mut best: Option<((usize, f64), Vec<f64>)> = None;
             for j in 0..=p.link.min(n - 2) {
+                if budget.is_some_and(Budget::expired) {
+                    return None;
+                }
                 let joint = &joints[j];
                 if !joint.is_revolute() || joint.max() <= joint.min() {
                     continue;
@@ -327,6 +355,7 @@ fn solve_point(
     target: &Target,
     seed: &[f64],
     s: f64,
+    budget: &Budget,
 ) -> Result<Vec<f64>, PaperFailure> {
     let q = match solver.solve_seeded(target, seed) {
         Outcome::Solved(sol) => sol.q,
@@ -334,14 +363,12 @@ fn solve_point(
     };
     match checker.check(&q) {
         Ok(()) => Ok(q),
-        Err(v) => {
-            compensator
-                .repair(checker, target, &q)
-                .ok_or_else(|| PaperFailure::Interference {
-                    s,
-                    what: v.to_string(),
-                })
-        }
+        Err(v) => compensator
+            .repair_within(checker, target, &q, budget)
+            .ok_or_else(|| PaperFailure::Interference {
+                s,
+                what: v.to_string(),
+            }),
     }
 }
 
@@ -555,7 +582,15 @@ fn advance(
     let Some(last) = path.last().cloned() else {
         return Err(PaperFailure::NoSolution { s: s0 });
     };
-    let attempt = solve_point(checker, solver, compensator, &line.at(s1), &last, s1);
+    let attempt = solve_point(
+        checker,
+        solver,
+        compensator,
+        &line.at(s1),
+        &last,
+        s1,
+        budget,
+    );
     let bisect = |path: &mut Vec<Vec<f64>>, failure: PaperFailure| {
         if depth == 0 {
             return Err(failure);

@@ -311,7 +311,7 @@ impl<'a> Planner<'a> {
 
     fn quick(&self) -> &Solver {
         self.quick
-            .get_or_init(|| Solver::with_options(self.scene.robot(), paper::quick_options()))
+            .get_or_init(|| self.solver.with_options_of(paper::quick_options()))
     }
 
     /// The scene.

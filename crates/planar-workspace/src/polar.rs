@@ -153,6 +153,7 @@ impl Workspace {
         let ik = IkOptions {
             tolerance,
             search_attempts: 8,
+            boundary_polish: 100,
             fallback: DlsOptions {
                 restarts: 2,
                 ..DlsOptions::default()
@@ -162,6 +163,7 @@ impl Workspace {
         let decisive = IkOptions {
             tolerance,
             search_attempts: 64,
+            boundary_polish: 100,
             fallback: DlsOptions {
                 restarts: 16,
                 ..DlsOptions::default()

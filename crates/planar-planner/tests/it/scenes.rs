@@ -174,3 +174,45 @@ fn plans_keep_the_planning_margin() {
         }
     }
 }
+
+/// The budget holds on long arms: a 100-joint chain with a crowded
+/// position goal answers within a few times its 300 ms budget (it used to
+/// run 30 s and more: sub-chain IK solvers built without a look at the
+/// clock, each quadratic to cubic in the chain's length).
+#[test]
+fn a_long_arm_keeps_to_its_budget() {
+    use planar_collision::Goal;
+    use planar_geometry::{DVec2, Polygon, Transform2};
+    use planar_kinematics::{Joint, Robot};
+    let n = 100;
+    let joints = (0..n)
+        .map(|_| Joint::revolute(1.0 / n as f64, [-30.0, 30.0]).unwrap())
+        .collect();
+    let robot = Robot::new("chain-100", Transform2::IDENTITY, joints).unwrap();
+    let block = Polygon::new(vec![
+        DVec2::new(0.6, 0.3),
+        DVec2::new(0.8, 0.3),
+        DVec2::new(0.8, 0.5),
+        DVec2::new(0.6, 0.5),
+    ])
+    .unwrap();
+    let scene = Scene::new(
+        robot,
+        vec![block],
+        0.01,
+        vec![0.0; n],
+        Goal::Position(DVec2::new(0.3, 0.6)),
+    )
+    .unwrap();
+    let started = std::time::Instant::now();
+    let options = PlannerOptions {
+        timeout: std::time::Duration::from_millis(300),
+        ..PlannerOptions::default()
+    };
+    let result = Planner::new(&scene, options).plan();
+    let elapsed = started.elapsed();
+    assert!(elapsed.as_secs_f64() < 5.0, "{elapsed:?}: {result:?}");
+    if let Ok(plan) = result {
+        recheck(&scene, &plan);
+    }
+}

@@ -237,3 +237,29 @@ fn a_robot_with_every_joint_fixed_reaches_one_point() {
     let ws = Workspace::new(&robot, Some(0.0), Options::default());
     assert!(radii(&ws, alpha).is_empty());
 }
+
+/// Position targets on the boundary of mixed-rprpr's workspace (the
+/// interval endpoints, exact to their witnesses) are all solved: their
+/// answers are singular, where the IK's Newton steps used to stall.
+#[test]
+fn boundary_targets_of_mixed_rprpr_are_solved() {
+    let robot = config_robot("mixed-rprpr");
+    let ws = Workspace::new(&robot, None, Options::default());
+    let solver = Solver::new(&robot);
+    let base = robot.base().translation;
+    let (mut solved, mut total) = (0, 0);
+    for k in 0..150 {
+        let alpha = 0.01 + 0.0419 * k as f64;
+        for interval in ws.ray(alpha) {
+            for r in interval.r {
+                total += 1;
+                let target = Target::Position(base + r * DVec2::from_angle(alpha));
+                if matches!(solver.solve(&target), Outcome::Solved(_)) {
+                    solved += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(solved, total);
+    assert!(total >= 250, "{total}");
+}
