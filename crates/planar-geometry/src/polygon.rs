@@ -86,7 +86,17 @@ impl Polygon {
     /// * [`PolygonError::ZeroArea`] when all vertices are collinear;
     /// * [`PolygonError::SelfIntersecting`] when two non-adjacent edges
     ///   intersect or touch, or two adjacent edges overlap along a stretch
-    ///   (the polygon folds back on itself). This check is `O(n^2)`.
+    ///   (the polygon folds back on itself).
+    ///
+    /// Validation takes about `O(n log n)` time for the polygons met in
+    /// practice (100,000 vertices in some tens of milliseconds): repeated
+    /// vertices are found by hashing, and the only edge pairs tested for
+    /// intersection are those whose bounding boxes (widened by far more
+    /// than the collinearity tolerance) overlap, found with a hierarchy of
+    /// oriented boxes around runs of consecutive edges. The exact pairwise
+    /// test then decides as it would if every pair were tested, and the
+    /// pair reported is the first in the order `(i, j)`, `i < j`, as such
+    /// a test reports it.
     pub fn new(vertices: Vec<DVec2>) -> Result<Self, PolygonError> {
         let n = vertices.len();
         if n < 3 {
@@ -95,10 +105,8 @@ impl Polygon {
         if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
             return Err(PolygonError::NonFinite { index });
         }
-        for (index, v) in vertices.iter().enumerate() {
-            if let Some(first) = vertices[..index].iter().position(|w| w == v) {
-                return Err(PolygonError::RepeatedVertex { index, first });
-            }
+        if let Some((index, first)) = find_repeated_vertex(&vertices) {
+            return Err(PolygonError::RepeatedVertex { index, first });
         }
         if all_collinear(&vertices) {
             return Err(PolygonError::ZeroArea);
@@ -309,26 +317,273 @@ fn all_collinear(vertices: &[DVec2]) -> bool {
     vertices.iter().all(|&v| orientation(origin, far, v) == 0)
 }
 
-/// The first pair of edges `(i, j)`, `i < j`, that intersect improperly:
-/// non-adjacent edges that meet at all, or adjacent edges that overlap along
-/// a stretch.
+/// The first vertex (by index) equal to an earlier one, with the earliest
+/// vertex it repeats: `(index, first)`. Equality is that of `DVec2` (so
+/// `-0.0` equals `0.0`); the vertices are finite.
+fn find_repeated_vertex(vertices: &[DVec2]) -> Option<(usize, usize)> {
+    use std::collections::HashMap;
+    // -0.0 and 0.0 compare equal: give them one key.
+    let key = |v: DVec2| {
+        let bits = |x: f64| if x == 0.0 { 0u64 } else { x.to_bits() };
+        (bits(v.x), bits(v.y))
+    };
+    let mut seen: HashMap<(u64, u64), usize> = HashMap::with_capacity(vertices.len());
+    for (index, &v) in vertices.iter().enumerate() {
+        if let Some(&first) = seen.get(&key(v)) {
+            return Some((index, first));
+        }
+        seen.insert(key(v), index);
+    }
+    None
+}
+
+/// Whether edges `i < j` of an `n`-gon meet improperly: non-adjacent edges
+/// that meet at all, or adjacent edges that overlap along a stretch.
+fn improper(edges: &[Segment], i: usize, j: usize) -> bool {
+    let n = edges.len();
+    let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+    match edges[i].intersect(&edges[j]) {
+        SegmentIntersection::None => false,
+        SegmentIntersection::Overlap { .. } => true,
+        SegmentIntersection::Point { .. } => !adjacent,
+    }
+}
+
+/// The first pair of edges `(i, j)`, `i < j`, that intersect improperly
+/// (see [`improper`]), in lexicographic order.
+///
+/// Broad phase: a pair of edges more than twice [`broad_phase_margin`]
+/// apart is far beyond the tolerance of [`Segment::intersect`], which
+/// therefore finds no intersection there. Edges are grouped into a binary
+/// hierarchy of runs of consecutive edges ([`StripTree`]), each bounded by
+/// an oriented box widened by the margin, so only the pairs whose boxes
+/// overlap need the exact test; testing them in order gives the same answer
+/// as testing every pair. Oriented boxes around runs of consecutive edges
+/// stay thin where the boundary is dense (the spikes of a star, the teeth
+/// of a comb at any angle), where axis-aligned boxes would overlap by the
+/// thousand.
 fn find_self_intersection(vertices: &[DVec2]) -> Option<(usize, usize)> {
-    let n = vertices.len();
     let edges: Vec<Segment> = edges_of(vertices).collect();
-    for i in 0..n {
-        for j in (i + 1)..n {
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            let bad = match edges[i].intersect(&edges[j]) {
-                SegmentIntersection::None => false,
-                SegmentIntersection::Overlap { .. } => true,
-                SegmentIntersection::Point { .. } => !adjacent,
-            };
-            if bad {
-                return Some((i, j));
-            }
+    let margin = broad_phase_margin(vertices);
+    if !margin.is_finite() {
+        // Coordinates near the f64 range: differences overflow, and so
+        // would the boxes. Test every pair as the tolerance does.
+        return (0..edges.len()).find_map(|i| {
+            ((i + 1)..edges.len())
+                .find(|&j| improper(&edges, i, j))
+                .map(|j| (i, j))
+        });
+    }
+    let tree = StripTree::new(vertices, margin);
+    let mut candidates = Vec::new();
+    for (i, e) in edges.iter().enumerate() {
+        candidates.clear();
+        let query = OrientedBox::of_segment(e, margin);
+        tree.overlapping(&query, i + 1, &mut candidates);
+        candidates.sort_unstable();
+        if let Some(&j) = candidates.iter().find(|&&j| improper(&edges, i, j)) {
+            return Some((i, j));
         }
     }
     None
+}
+
+/// How far each bounding box is widened for the broad phase: a thousand
+/// times the largest distance at which [`Segment::intersect`]'s tolerance
+/// lets two segments meet (`COLLINEAR_EPS` times a length within the
+/// polygon plus a few ulps of its coordinates; a few such terms add up in
+/// the collinear case), and far more than the rounding of the boxes.
+fn broad_phase_margin(vertices: &[DVec2]) -> f64 {
+    let Some(&first) = vertices.first() else {
+        return 0.0;
+    };
+    let (lo, hi) = vertices
+        .iter()
+        .fold((first, first), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let diameter = (hi - lo).length();
+    let magnitude = lo.abs().max(hi.abs()).max_element();
+    1e-9 * diameter + 1e-12 * magnitude
+}
+
+/// A closed rectangle at any orientation: `centre`, the unit axis `u` (and
+/// `v = u.perp()`), and the half extents along `u` and `v`.
+#[derive(Clone, Copy, Debug)]
+struct OrientedBox {
+    centre: DVec2,
+    u: DVec2,
+    half: DVec2,
+}
+
+impl OrientedBox {
+    /// The box along `axis` (any non-zero vector; the x axis otherwise)
+    /// around `points`, widened by `margin` on every side.
+    fn around(points: impl Iterator<Item = DVec2> + Clone, axis: DVec2, margin: f64) -> Self {
+        let u = axis.try_normalize().unwrap_or(DVec2::X);
+        let v = u.perp();
+        let origin = points.clone().next().unwrap_or(DVec2::ZERO);
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for p in points {
+            let d = p - origin;
+            let local = DVec2::new(d.dot(u), d.dot(v));
+            lo = lo.min(local);
+            hi = hi.max(local);
+        }
+        let mid = 0.5 * (lo + hi);
+        OrientedBox {
+            centre: origin + mid.x * u + mid.y * v,
+            u,
+            half: 0.5 * (hi - lo) + DVec2::splat(margin),
+        }
+    }
+
+    /// The box around one segment, widened by `margin`.
+    fn of_segment(s: &Segment, margin: f64) -> Self {
+        Self::around([s.a, s.b].into_iter(), s.b - s.a, margin)
+    }
+
+    /// Half the width of the box's shadow on the unit vector `axis`.
+    fn radius_on(&self, axis: DVec2) -> f64 {
+        self.half.x * self.u.dot(axis).abs() + self.half.y * self.u.perp().dot(axis).abs()
+    }
+
+    /// Whether the boxes overlap (no separating axis among the four).
+    fn overlaps(&self, other: &OrientedBox) -> bool {
+        let d = other.centre - self.centre;
+        [self.u, self.u.perp(), other.u, other.u.perp()]
+            .into_iter()
+            .all(|axis| d.dot(axis).abs() <= self.radius_on(axis) + other.radius_on(axis))
+    }
+}
+
+/// A binary hierarchy over runs of consecutive edges (after Ballard's strip
+/// trees): the root holds every edge, each node's children the two halves
+/// of its run, leaves at most [`StripTree::LEAF`] edges; each node is
+/// bounded by the oriented box around its run's vertices along its chord.
+struct StripTree {
+    nodes: Vec<StripNode>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct StripNode {
+    bounds: OrientedBox,
+    /// The run: edges `start..end`.
+    start: usize,
+    end: usize,
+    /// Children (indices into `nodes`), for an inner node.
+    children: Option<(usize, usize)>,
+}
+
+impl StripTree {
+    const LEAF: usize = 4;
+
+    fn new(vertices: &[DVec2], margin: f64) -> StripTree {
+        let mut tree = StripTree {
+            nodes: Vec::with_capacity(vertices.len() / 2 + 1),
+        };
+        if !vertices.is_empty() {
+            tree.build(vertices, margin, 0, vertices.len());
+        }
+        tree
+    }
+
+    /// Builds the node over edges `start..end` (non-empty); returns its
+    /// index.
+    fn build(&mut self, vertices: &[DVec2], margin: f64, start: usize, end: usize) -> usize {
+        let n = vertices.len();
+        // Edges start..end run through vertices start..=end (the last one
+        // wrapping to vertex 0).
+        let run = (start..=end).map(|k| vertices[k % n]);
+        let chord = vertices[end % n] - vertices[start];
+        let bounds = OrientedBox::around(run, chord, margin);
+        let at = self.nodes.len();
+        self.nodes.push(StripNode {
+            bounds,
+            start,
+            end,
+            children: None,
+        });
+        if end - start > Self::LEAF {
+            let mid = start + (end - start) / 2;
+            let left = self.build(vertices, margin, start, mid);
+            let right = self.build(vertices, margin, mid, end);
+            self.nodes[at].children = Some((left, right));
+        }
+        at
+    }
+
+    /// Pushes onto `found` every edge `j >= from` in a leaf whose box
+    /// overlaps `query`.
+    fn overlapping(&self, query: &OrientedBox, from: usize, found: &mut Vec<usize>) {
+        let mut stack = Vec::with_capacity(64);
+        if !self.nodes.is_empty() {
+            stack.push(0);
+        }
+        while let Some(at) = stack.pop() {
+            let node = self.nodes[at];
+            if node.end <= from || !node.bounds.overlaps(query) {
+                continue;
+            }
+            match node.children {
+                Some((left, right)) => {
+                    stack.push(left);
+                    stack.push(right);
+                }
+                None => found.extend(node.start.max(from)..node.end),
+            }
+        }
+    }
+}
+
+/// The quadratic checks that [`find_repeated_vertex`] and
+/// [`find_self_intersection`] replace, kept as references for the tests.
+#[cfg(test)]
+mod reference {
+    use super::*;
+
+    /// Every earlier vertex against every later one.
+    pub(super) fn repeated_vertex(vertices: &[DVec2]) -> Option<(usize, usize)> {
+        for (index, v) in vertices.iter().enumerate() {
+            if let Some(first) = vertices[..index].iter().position(|w| w == v) {
+                return Some((index, first));
+            }
+        }
+        None
+    }
+
+    /// Every pair of edges, in order.
+    pub(super) fn self_intersection(vertices: &[DVec2]) -> Option<(usize, usize)> {
+        let n = vertices.len();
+        let edges: Vec<Segment> = edges_of(vertices).collect();
+        for i in 0..n {
+            for j in (i + 1)..n {
+                if improper(&edges, i, j) {
+                    return Some((i, j));
+                }
+            }
+        }
+        None
+    }
+
+    /// `Polygon::new` as it was, with the quadratic checks.
+    pub(super) fn validate(vertices: &[DVec2]) -> Result<(), PolygonError> {
+        let n = vertices.len();
+        if n < 3 {
+            return Err(PolygonError::TooFewVertices { count: n });
+        }
+        if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
+            return Err(PolygonError::NonFinite { index });
+        }
+        if let Some((index, first)) = repeated_vertex(vertices) {
+            return Err(PolygonError::RepeatedVertex { index, first });
+        }
+        if all_collinear(vertices) {
+            return Err(PolygonError::ZeroArea);
+        }
+        if let Some((edge_a, edge_b)) = self_intersection(vertices) {
+            return Err(PolygonError::SelfIntersecting { edge_a, edge_b });
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -703,6 +958,161 @@ mod tests {
             if let Ok(r) = rotated {
                 prop_assert!((r.signed_area() - poly.signed_area()).abs() <= 1e-9);
             }
+        }
+    }
+
+    /// A star of `n` vertices (n even), radii alternating 1 and 2: simple,
+    /// concave at every other vertex.
+    fn big_star(n: usize) -> Vec<DVec2> {
+        (0..n)
+            .map(|k| {
+                let a = TAU * k as f64 / n as f64;
+                let r = if k % 2 == 0 { 2.0 } else { 1.0 };
+                r * v(a.cos(), a.sin())
+            })
+            .collect()
+    }
+
+    /// A comb of `teeth` teeth, each 1 wide and 100 tall with gaps of 1,
+    /// on a base 1 high: 4 * teeth vertices.
+    fn big_comb(teeth: usize) -> Vec<DVec2> {
+        let mut points = Vec::with_capacity(4 * teeth);
+        for t in 0..teeth {
+            let x = 2.0 * t as f64;
+            points.push(v(x, 101.0));
+            points.push(v(x + 1.0, 101.0));
+            points.push(v(x + 1.0, 1.0));
+            points.push(v(x + 2.0, 1.0));
+        }
+        // Close along the bottom: the last gap's corner drops to the base.
+        let last = points.len() - 1;
+        points[last] = v(2.0 * teeth as f64 - 1.0, 0.0);
+        points.push(v(0.0, 0.0));
+        points
+    }
+
+    #[test]
+    fn hundred_thousand_vertices_validate_fast() {
+        let spiky: Vec<DVec2> = big_star(100_000)
+            .into_iter()
+            .enumerate()
+            .map(|(k, p)| if k % 2 == 1 { p * 0.05 } else { p })
+            .collect();
+        for (what, points) in [
+            ("star", big_star(100_000)),
+            ("spiky star", spiky),
+            ("comb", big_comb(25_000)),
+        ] {
+            let n = points.len();
+            let start = std::time::Instant::now();
+            let p = Polygon::new(points);
+            let took = start.elapsed();
+            assert!(p.is_ok(), "{what}: {p:?}");
+            assert!(n >= 100_000, "{what}: {n}");
+            assert!(
+                took.as_secs_f64() < 1.0,
+                "{what}: {n} vertices took {took:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn big_polygons_with_a_defect_name_the_same_pair() {
+        // A spike pushed through a neighbouring edge, far into the loop.
+        let mut star = big_star(2_000);
+        star[1_500] = -star[1_500];
+        let err = Polygon::new(star.clone());
+        assert_eq!(
+            err.as_ref().err(),
+            reference::validate(&star).err().as_ref()
+        );
+        assert!(
+            matches!(err, Err(PolygonError::SelfIntersecting { .. })),
+            "{err:?}"
+        );
+        // A repeated vertex late in the list.
+        let mut comb = big_comb(500);
+        comb[1_900] = comb[7];
+        assert_eq!(
+            Polygon::new(comb),
+            Err(PolygonError::RepeatedVertex {
+                index: 1_900,
+                first: 7
+            })
+        );
+        // -0.0 repeats 0.0.
+        assert_eq!(
+            poly(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (-0.0, 0.0)]),
+            Err(PolygonError::RepeatedVertex { index: 3, first: 0 })
+        );
+    }
+
+    /// Small vertex lists full of degeneracies: points of a 4 x 4 grid
+    /// (collinear and overlapping edges, vertices touching edges, repeated
+    /// points), scaled and shifted, some nudged by about the collinearity
+    /// tolerance.
+    fn degenerate_vertices() -> impl Strategy<Value = Vec<DVec2>> {
+        (
+            proptest::collection::vec((0u8..4, 0u8..4, 0u8..4), 3..10),
+            prop_oneof![Just(1.0), Just(1e-6), Just(3.7e5)],
+            (-1e3f64..1e3, -1e3f64..1e3),
+            prop_oneof![Just(0.0), Just(1e-13), Just(1e-11), Just(1e-9)],
+        )
+            .prop_map(|(points, scale, (dx, dy), nudge)| {
+                points
+                    .into_iter()
+                    .map(|(x, y, k)| {
+                        let wiggle = nudge * (f64::from(k) - 1.5);
+                        v(
+                            f64::from(x) * scale + dx + wiggle * scale,
+                            f64::from(y) * scale + dy - wiggle * scale,
+                        )
+                    })
+                    .collect()
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2_000))]
+
+        #[test]
+        fn broad_phase_check_matches_the_quadratic_one(points in degenerate_vertices()) {
+            prop_assert_eq!(
+                find_self_intersection(&points),
+                reference::self_intersection(&points)
+            );
+            prop_assert_eq!(find_repeated_vertex(&points), reference::repeated_vertex(&points));
+            prop_assert_eq!(
+                Polygon::new(points.clone()).map(|_| ()),
+                reference::validate(&points)
+            );
+        }
+
+        #[test]
+        fn broad_phase_check_matches_on_random_loops(
+            points in proptest::collection::vec((-10.0f64..10.0, -10.0f64..10.0), 3..40)
+        ) {
+            let points: Vec<DVec2> = points.into_iter().map(|(x, y)| v(x, y)).collect();
+            prop_assert_eq!(
+                find_self_intersection(&points),
+                reference::self_intersection(&points)
+            );
+        }
+
+        #[test]
+        fn broad_phase_check_matches_on_stars(poly in star_polygon(), k in 0usize..12, x in -6.0f64..6.0, y in -6.0f64..6.0) {
+            // A valid star, then one vertex moved anywhere: often a crossing.
+            let mut points = poly.vertices().to_vec();
+            let n = points.len();
+            points[k % n] = v(x, y);
+            prop_assert_eq!(
+                find_self_intersection(&points),
+                reference::self_intersection(&points)
+            );
+            prop_assert_eq!(
+                Polygon::new(points.clone()).map(|_| ()),
+                reference::validate(&points)
+            );
         }
     }
 }
