@@ -6,6 +6,8 @@
 
 use std::path::PathBuf;
 
+use crate::toml_util::{clip, number_text, size_text};
+
 /// A problem with one joint of a robot; wrapped in [`RobotError::Joint`],
 /// which adds the joint number.
 #[non_exhaustive]
@@ -18,7 +20,7 @@ pub enum JointError {
         field: &'static str,
     },
     /// A field that no joint has (a typo, say).
-    #[error("unknown field `{field}` (a {kind} joint has: {expected})")]
+    #[error("unknown field `{}` (a {kind} joint has: {expected})", clip(.field))]
     UnknownField {
         /// The field as written.
         field: String,
@@ -28,7 +30,10 @@ pub enum JointError {
         expected: &'static str,
     },
     /// A field of the other joint type, e.g. `limits` on a revolute joint.
-    #[error("field `{field}` does not apply to a {kind} joint (did you mean `{instead}`?)")]
+    #[error(
+        "field `{}` does not apply to a {kind} joint (did you mean `{instead}`?)",
+        clip(.field)
+    )]
     WrongKindField {
         /// The field as written.
         field: String,
@@ -40,14 +45,18 @@ pub enum JointError {
     /// A top-level key (e.g. `name`) written after a `[[joints]]` header,
     /// where TOML puts it into that joint's table.
     #[error(
-        "field `{field}` is a top-level key: move it above the first [[joints]] table (TOML puts keys written after a table header into that table)"
+        "field `{}` is a top-level key: move it above the first [[joints]] table (TOML puts keys written after a table header into that table)",
+        clip(.field)
     )]
     TopLevelKey {
         /// The key as written.
         field: String,
     },
     /// `type` is neither `revolute` nor `prismatic`.
-    #[error("unknown joint type `{found}` (expected \"revolute\" or \"prismatic\")")]
+    #[error(
+        "unknown joint type `{}` (expected \"revolute\" or \"prismatic\")",
+        clip(.found)
+    )]
     UnknownType {
         /// The type as written.
         found: String,
@@ -96,6 +105,21 @@ pub enum JointError {
         /// The value in degrees.
         value: f64,
     },
+    /// A length (a revolute `link`, a prismatic upper limit) beyond
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH).
+    #[error(
+        "field `{field}` = {} is larger than {}, the largest length a robot file may give",
+        number_text(*.value),
+        number_text(*.limit)
+    )]
+    TooLarge {
+        /// The field.
+        field: &'static str,
+        /// The value as given.
+        value: f64,
+        /// The limit, [`MAX_LENGTH`](crate::MAX_LENGTH).
+        limit: f64,
+    },
     /// `max_velocity` or `max_acceleration` is not strictly positive.
     #[error("field `{field}` = {value} must be > 0")]
     NotPositive {
@@ -127,7 +151,7 @@ pub enum RobotError {
         key: &'static str,
     },
     /// A top-level key that robot files do not have.
-    #[error("unknown key `{key}` (a robot file has: {expected})")]
+    #[error("unknown key `{}` (a robot file has: {expected})", clip(.key))]
     UnknownKey {
         /// The key as written.
         key: String,
@@ -149,6 +173,21 @@ pub enum RobotError {
     BadBase {
         /// What is wrong.
         problem: String,
+    },
+    /// The maximum reach (the sum of every joint's largest h_i, from the
+    /// base) passes [`MAX_LENGTH`](crate::MAX_LENGTH) at this joint.
+    #[error(
+        "joint {joint}: the maximum reach up to this joint, {}, is larger than {}, the largest a robot may have",
+        number_text(*.reach),
+        number_text(*.limit)
+    )]
+    ReachTooLarge {
+        /// Joint number, 1-based, where the sum passes the limit.
+        joint: usize,
+        /// The sum of the largest h_i up to that joint.
+        reach: f64,
+        /// The limit, [`MAX_LENGTH`](crate::MAX_LENGTH).
+        limit: f64,
     },
     /// The robot has no joints.
     #[error("`joints` is empty: a robot needs at least one joint")]
@@ -175,6 +214,15 @@ pub enum LoadError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The file is larger than the limit of robot files,
+    /// [`ROBOT_FILE_LIMIT`](crate::ROBOT_FILE_LIMIT) (or never ends).
+    #[error("{}: the file is larger than {}, the limit of robot files", path.display(), size_text(*limit))]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit, bytes.
+        limit: u64,
+    },
     /// The file was read but is not a valid robot.
     #[error("{}: {source}", path.display())]
     Invalid {
@@ -190,7 +238,7 @@ impl LoadError {
     pub fn robot_error(&self) -> Option<&RobotError> {
         match self {
             LoadError::Invalid { source, .. } => Some(source),
-            LoadError::Io { .. } => None,
+            LoadError::Io { .. } | LoadError::TooLarge { .. } => None,
         }
     }
 }

@@ -36,6 +36,18 @@ mod robot;
 pub mod toml_util;
 
 pub use error::{JointError, LoadError, RobotError};
+
+/// The largest length a robot may have, in its own length unit: every
+/// `link`, every prismatic upper limit, the maximum reach (their sum) and
+/// each base coordinate must be at most this (in absolute value). Far
+/// beyond any real robot, it keeps every square and sum of squares that
+/// kinematics and geometry compute finite (1e200 at most).
+pub const MAX_LENGTH: f64 = 1e100;
+
+/// The largest robot file read, in bytes (1 MiB, some ten thousand
+/// joints): a larger file, or one that never ends (`/dev/zero`), is refused
+/// after reading this much.
+pub const ROBOT_FILE_LIMIT: u64 = 1 << 20;
 pub use robot::{
     Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, random_robot, seeded_rng,
 };

@@ -12,7 +12,7 @@ use toml::{Table, Value};
 
 use crate::error::{JointError, LoadError, RobotError};
 use crate::robot::{Joint, Robot};
-use crate::toml_util::{as_number, type_name};
+use crate::toml_util::{ReadError, as_number, number_text, type_name};
 
 const ROBOT_KEYS: &str = "name, length_unit, base, joints";
 
@@ -137,16 +137,26 @@ impl Robot {
         })
     }
 
-    /// Reads, parses and validates a robot file.
+    /// Reads, parses and validates a robot file, of at most
+    /// [`ROBOT_FILE_LIMIT`](crate::ROBOT_FILE_LIMIT) bytes.
     ///
     /// # Errors
-    /// [`LoadError`] naming the file, and inside it the key, joint and field.
+    /// [`LoadError`] naming the file, and inside it the key, joint and field;
+    /// [`LoadError::TooLarge`] for a larger file (read no further).
     pub fn load(path: impl AsRef<Path>) -> Result<Robot, LoadError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::toml_util::read_to_string_capped(path, crate::ROBOT_FILE_LIMIT).map_err(
+            |e| match e {
+                ReadError::TooLarge { limit } => LoadError::TooLarge {
+                    path: path.to_path_buf(),
+                    limit,
+                },
+                ReadError::Io(source) => LoadError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                },
+            },
+        )?;
         Robot::from_toml_str(&text).map_err(|source| LoadError::Invalid {
             path: path.to_path_buf(),
             source,
@@ -168,6 +178,13 @@ fn parse_base(value: &Value) -> Result<Transform2, RobotError> {
             .ok_or_else(|| bad(format!("{label} is {}, not a number", type_name(item))))?;
         if !number.is_finite() {
             return Err(bad(format!("{label} = {number} is not finite")));
+        }
+        if label != "angle_deg" && number.abs() > crate::MAX_LENGTH {
+            return Err(bad(format!(
+                "{label} = {} is beyond ±{}, the largest coordinate a robot file may give",
+                number_text(number),
+                number_text(crate::MAX_LENGTH)
+            )));
         }
         *slot = number;
     }

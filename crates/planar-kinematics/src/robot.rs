@@ -57,6 +57,18 @@ fn finite(field: &'static str, value: f64) -> Result<f64, JointError> {
     }
 }
 
+/// A length within [`MAX_LENGTH`](crate::MAX_LENGTH).
+fn not_too_long(field: &'static str, value: f64) -> Result<(), JointError> {
+    if value > crate::MAX_LENGTH {
+        return Err(JointError::TooLarge {
+            field,
+            value,
+            limit: crate::MAX_LENGTH,
+        });
+    }
+    Ok(())
+}
+
 fn ordered(field: &'static str, [min, max]: [f64; 2]) -> Result<(), JointError> {
     finite(field, min)?;
     finite(field, max)?;
@@ -72,7 +84,9 @@ impl Joint {
     ///
     /// # Errors
     /// [`JointError`] naming `link` or `limits_deg` when a value is not
-    /// finite, the link is negative, min > max or a limit is out of range.
+    /// finite, the link is negative or longer than
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH), min > max or a limit is out of
+    /// range.
     pub fn revolute(link: f64, limits_deg: [f64; 2]) -> Result<Joint, JointError> {
         finite("link", link)?;
         if link < 0.0 {
@@ -81,6 +95,7 @@ impl Joint {
                 value: link,
             });
         }
+        not_too_long("link", link)?;
         ordered("limits_deg", limits_deg)?;
         for value in limits_deg {
             if !(-360.0..=360.0).contains(&value) {
@@ -101,7 +116,8 @@ impl Joint {
     }
 
     /// A prismatic joint at fixed angle `angle_deg` (degrees) with length
-    /// limits `limits` = [min, max] (0 <= min <= max).
+    /// limits `limits` = [min, max] (0 <= min <= max <=
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH)).
     ///
     /// # Errors
     /// [`JointError`] naming `angle_deg` or `limits`.
@@ -114,6 +130,7 @@ impl Joint {
                 value: limits[0],
             });
         }
+        not_too_long("limits", limits[1])?;
         Ok(Joint {
             kind: JointKind::Prismatic {
                 angle: angle_deg.to_radians(),
@@ -312,7 +329,9 @@ impl Robot {
     ///
     /// # Errors
     /// [`RobotError::NoJoints`] for an empty chain; [`RobotError::BadBase`]
-    /// for a non-finite base.
+    /// for a non-finite base or a base coordinate beyond
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH); [`RobotError::ReachTooLarge`]
+    /// when the maximum reach passes it.
     pub fn new(
         name: impl Into<String>,
         base: Transform2,
@@ -325,6 +344,25 @@ impl Robot {
             return Err(RobotError::BadBase {
                 problem: "values must be finite".into(),
             });
+        }
+        if base.translation.abs().max_element() > crate::MAX_LENGTH {
+            return Err(RobotError::BadBase {
+                problem: format!(
+                    "coordinates must be within ±{}",
+                    crate::toml_util::number_text(crate::MAX_LENGTH)
+                ),
+            });
+        }
+        let mut reach = 0.0;
+        for (i, joint) in joints.iter().enumerate() {
+            reach += joint.max_h();
+            if reach > crate::MAX_LENGTH {
+                return Err(RobotError::ReachTooLarge {
+                    joint: i + 1,
+                    reach,
+                    limit: crate::MAX_LENGTH,
+                });
+            }
         }
         Ok(Robot {
             name: name.into(),

@@ -354,3 +354,122 @@ fn pair_with_a_string_says_so() {
         "{e}"
     );
 }
+
+#[test]
+fn overflowing_reach_is_refused_at_load() {
+    // The robot: links of 1e308 sum to infinity.
+    let (joint, e) = joint_err(&GOOD.replace("link = 50.0", "link = 1e308"));
+    assert_eq!(joint, 1);
+    assert!(
+        matches!(e, JointError::TooLarge { field: "link", value, .. } if value == 1e308),
+        "{e}"
+    );
+    assert!(e.to_string().contains("1e308"), "{e}");
+    let (joint, e) = joint_err(&GOOD.replace("[20.0, 45.0]", "[20.0, 1e101]"));
+    assert_eq!(joint, 2);
+    assert!(
+        matches!(
+            e,
+            JointError::TooLarge {
+                field: "limits",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // Each length within the bound, their sum beyond it: named at joint 2.
+    let text = GOOD
+        .replace("link = 50.0", "link = 6e99")
+        .replace("[20.0, 45.0]", "[20.0, 6e99]");
+    let e = err(&text);
+    assert!(
+        matches!(e, RobotError::ReachTooLarge { joint: 2, .. }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("joint 2"), "{e}");
+    // Base coordinates too.
+    let e = err(&GOOD.replace("[1.0, 2.0, 30.0]", "[1.0, -1e300, 30.0]"));
+    assert!(
+        matches!(&e, RobotError::BadBase { problem } if problem.contains("y = -1e300")),
+        "{e}"
+    );
+    // At the bound, fine.
+    let robot = Robot::from_toml_str(&GOOD.replace("link = 50.0", "link = 1e99")).unwrap();
+    assert!(robot.max_reach().is_finite());
+}
+
+#[test]
+fn echoed_values_are_clipped() {
+    let long = "x".repeat(20_000);
+    let (_, e) = joint_err(&GOOD.replace("type = \"prismatic\"", &format!("type = \"{long}\"")));
+    let message = e.to_string();
+    assert!(message.len() < 200, "{} bytes", message.len());
+    assert!(
+        message.contains(&format!("`{}…`", "x".repeat(60))),
+        "{message}"
+    );
+    let e = err(&GOOD.replace("name = \"two\"", &format!("name = \"two\"\n{long} = 1")));
+    assert!(e.to_string().len() < 200, "{e}");
+}
+
+/// A temporary directory for one test.
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("planar-kin-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn files_beyond_the_limit_are_refused() {
+    let dir = temp_dir("limit");
+    let path = dir.join("big.toml");
+    // A valid file padded with a comment to one byte over the limit.
+    let limit = planar_kinematics::ROBOT_FILE_LIMIT as usize;
+    let mut text = GOOD.to_string();
+    text.push('#');
+    text.push_str(&" ".repeat(limit - text.len()));
+    std::fs::write(&path, &text).unwrap();
+    assert!(Robot::load(&path).is_ok(), "exactly at the limit loads");
+    text.push(' ');
+    std::fs::write(&path, &text).unwrap();
+    let e = Robot::load(&path).unwrap_err();
+    assert!(
+        matches!(e, LoadError::TooLarge { limit: 1048576, .. }),
+        "{e}"
+    );
+    assert!(e.to_string().contains("1 MiB"), "{e}");
+    assert!(e.to_string().contains("big.toml"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_inputs_are_refused_quickly() {
+    let start = std::time::Instant::now();
+    let e = Robot::load("/dev/zero").unwrap_err();
+    assert!(matches!(e, LoadError::TooLarge { .. }), "{e}");
+    // A FIFO whose writer never stops.
+    let dir = temp_dir("fifo");
+    let fifo = dir.join("robot.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let writer_path = fifo.clone();
+    let writer = std::thread::spawn(move || {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(writer_path)
+            .unwrap();
+        let chunk = vec![b'#'; 65536];
+        // Until the reader closes its end (EPIPE).
+        while f.write_all(&chunk).is_ok() {}
+    });
+    let e = Robot::load(&fifo).unwrap_err();
+    assert!(matches!(e, LoadError::TooLarge { .. }), "{e}");
+    writer.join().unwrap();
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
