@@ -33,10 +33,21 @@
 use planar_geometry::parry::bounding_volume::{Aabb, BoundingVolume};
 use planar_geometry::parry::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 use planar_geometry::{DVec2, Polygon, Segment};
-use planar_kinematics::{Joint, Robot};
+use planar_kinematics::{Joint, MAX_LENGTH, Robot};
 
 use crate::distance::{aabb_gap2, penetrates, polygon_distance, segment_distance};
-use crate::error::SceneError;
+use crate::error::{ObstacleError, SceneError};
+
+/// The first vertex (numbered from 1) with a finite coordinate beyond
+/// [`MAX_LENGTH`], and that coordinate.
+pub(crate) fn too_far(vertices: &[DVec2]) -> Option<(usize, f64)> {
+    vertices.iter().enumerate().find_map(|(i, v)| {
+        [v.x, v.y]
+            .into_iter()
+            .find(|c| c.is_finite() && c.abs() > MAX_LENGTH)
+            .map(|c| (i + 1, c))
+    })
+}
 
 /// How a [`CollisionChecker`] finds the obstacle edges near a link.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -252,8 +263,11 @@ impl CollisionChecker {
     /// distance `safety_distance` (k, length units, >= 0).
     ///
     /// # Errors
-    /// [`SceneError::NotFinite`] or [`SceneError::NegativeSafetyDistance`]
-    /// naming `safety_distance`.
+    /// [`SceneError::NotFinite`], [`SceneError::NegativeSafetyDistance`] or
+    /// [`SceneError::TooLarge`] naming `safety_distance` (at most
+    /// [`MAX_LENGTH`]); [`ObstacleError::CoordinateTooLarge`] (in
+    /// [`SceneError::Obstacle`]) for an obstacle vertex beyond
+    /// [`MAX_LENGTH`].
     pub fn new(
         robot: Robot,
         obstacles: Vec<Polygon>,
@@ -270,6 +284,26 @@ impl CollisionChecker {
             return Err(SceneError::NegativeSafetyDistance {
                 value: safety_distance,
             });
+        }
+        if safety_distance > MAX_LENGTH {
+            return Err(SceneError::TooLarge {
+                key: "safety_distance",
+                index: None,
+                value: safety_distance,
+                limit: MAX_LENGTH,
+            });
+        }
+        for (i, p) in obstacles.iter().enumerate() {
+            if let Some((vertex, value)) = too_far(p.vertices()) {
+                return Err(SceneError::Obstacle {
+                    obstacle: i + 1,
+                    error: ObstacleError::CoordinateTooLarge {
+                        vertex,
+                        value,
+                        limit: MAX_LENGTH,
+                    },
+                });
+            }
         }
         let edges: Vec<Edge> = obstacles
             .iter()

@@ -10,6 +10,7 @@
 use std::path::PathBuf;
 
 use planar_kinematics::RobotError;
+use planar_kinematics::toml_util::{clip, number_text, size_text};
 
 /// Formats a number for a message: rounded to 1e-9, shortest form, no `-0`.
 pub(crate) fn num(value: f64) -> String {
@@ -41,7 +42,7 @@ pub enum ObstacleError {
     #[error("missing field `polygon`")]
     MissingPolygon,
     /// A field that obstacles do not have.
-    #[error("unknown field `{field}` (an obstacle has: polygon)")]
+    #[error("unknown field `{}` (an obstacle has: polygon)", clip(.field))]
     UnknownField {
         /// The field as written.
         field: String,
@@ -59,6 +60,21 @@ pub enum ObstacleError {
         vertex: usize,
         /// What was found instead.
         found: String,
+    },
+    /// A vertex coordinate beyond
+    /// [`MAX_LENGTH`](planar_kinematics::MAX_LENGTH) in absolute value.
+    #[error(
+        "field `polygon`: vertex {vertex} has the coordinate {}, beyond ±{}, the largest a scene file may give",
+        number_text(*.value),
+        number_text(*.limit)
+    )]
+    CoordinateTooLarge {
+        /// Vertex number, from 1.
+        vertex: usize,
+        /// The coordinate.
+        value: f64,
+        /// The limit.
+        limit: f64,
     },
     /// Fewer than three vertices.
     #[error("field `polygon` has {count} vertices; a polygon needs at least 3")]
@@ -135,7 +151,7 @@ pub enum SceneError {
         key: &'static str,
     },
     /// A key that scene files do not have (a typo, say).
-    #[error("unknown key `{key}` in {table} (expected: {expected})")]
+    #[error("unknown key `{}` in {table} (expected: {expected})", clip(.key))]
     UnknownKey {
         /// The key as written.
         key: String,
@@ -163,6 +179,24 @@ pub enum SceneError {
         index: Option<usize>,
         /// The value.
         value: f64,
+    },
+    /// A length or coordinate beyond
+    /// [`MAX_LENGTH`](planar_kinematics::MAX_LENGTH) in absolute value.
+    #[error(
+        "key `{key}`{}: {} is beyond ±{}, the largest length a scene file may give",
+        position(*.index),
+        number_text(*.value),
+        number_text(*.limit)
+    )]
+    TooLarge {
+        /// The key, e.g. `safety_distance` or `goal.position`.
+        key: &'static str,
+        /// For an array, the value's position, from 1.
+        index: Option<usize>,
+        /// The value.
+        value: f64,
+        /// The limit.
+        limit: f64,
     },
     /// `safety_distance` is below zero.
     #[error("key `safety_distance` = {} is negative (it must be >= 0)", num(*.value))]
@@ -199,6 +233,20 @@ pub enum SceneError {
         path: PathBuf,
         /// The I/O error.
         message: String,
+    },
+    /// The robot file is larger than
+    /// [`ROBOT_FILE_LIMIT`](planar_kinematics::ROBOT_FILE_LIMIT) (or never
+    /// ends).
+    #[error(
+        "key `robot`: {}: the file is larger than {}, the limit of robot files",
+        .path.display(),
+        size_text(*.limit)
+    )]
+    RobotTooLarge {
+        /// The robot file, resolved against the scene file's folder.
+        path: PathBuf,
+        /// The limit, bytes.
+        limit: u64,
     },
     /// The robot file is invalid.
     #[error("key `robot`: {}: {source}", .path.display())]
@@ -303,6 +351,19 @@ pub enum SceneLoadError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The scene file is larger than
+    /// [`SCENE_FILE_LIMIT`](crate::SCENE_FILE_LIMIT) (or never ends).
+    #[error(
+        "{}: the file is larger than {}, the limit of scene files",
+        .path.display(),
+        size_text(*.limit)
+    )]
+    TooLarge {
+        /// The scene file.
+        path: PathBuf,
+        /// The limit, bytes.
+        limit: u64,
+    },
     /// The file was read but is not a valid scene.
     #[error("{}: {source}", .path.display())]
     Invalid {
@@ -318,7 +379,7 @@ impl SceneLoadError {
     pub fn scene_error(&self) -> Option<&SceneError> {
         match self {
             SceneLoadError::Invalid { source, .. } => Some(source),
-            SceneLoadError::Io { .. } => None,
+            SceneLoadError::Io { .. } | SceneLoadError::TooLarge { .. } => None,
         }
     }
 }

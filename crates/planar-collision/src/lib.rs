@@ -63,6 +63,13 @@ pub mod zone;
 
 pub use checker::{BroadPhase, Clearance, CollisionChecker, Proximity, Violation};
 pub use error::{ObstacleError, SceneError, SceneLoadError};
+
+/// The largest scene file read, in bytes (8 MiB: room for an obstacle of
+/// 100,000 vertices written at full precision): a larger file, or one that
+/// never ends (`/dev/zero`), is refused after reading this much. Its robot
+/// file has the limit of robot files,
+/// [`ROBOT_FILE_LIMIT`](planar_kinematics::ROBOT_FILE_LIMIT).
+pub const SCENE_FILE_LIMIT: u64 = 8 << 20;
 pub use motion::{Blocking, MotionCheck, MotionOptions};
 pub use scene::{Goal, Scene, check_scene};
 pub use zone::{ArcVertex, Piece, SafetyZone, ZoneLoop};

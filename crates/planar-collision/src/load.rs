@@ -3,13 +3,17 @@
 //! As for robot files, the text is parsed into a TOML table and walked by
 //! hand, so that every problem names its key, obstacle and vertex. Integers
 //! are accepted wherever a number is expected. Angles in the file are
-//! degrees and are converted here (`start.q`, `goal.q`, `goal.pose`).
+//! degrees and are converted here (`start.q`, `goal.q`, `goal.pose`; the
+//! orientation of `goal.pose` is first reduced modulo 360, exactly).
+//! Lengths and coordinates are at most
+//! [`MAX_LENGTH`](planar_kinematics::MAX_LENGTH) in absolute value.
 
 use std::path::Path;
 
 use planar_geometry::{DVec2, Polygon, PolygonError};
+use planar_kinematics::toml_util::clip;
 use planar_kinematics::toml_util::{as_number, type_name};
-use planar_kinematics::{LoadError, Robot};
+use planar_kinematics::{LoadError, MAX_LENGTH, Robot};
 use toml::{Table, Value};
 
 use crate::error::{ObstacleError, SceneError};
@@ -84,6 +88,19 @@ fn sub_table<'a>(
     Ok(table)
 }
 
+/// Coordinates (x, y of `key`) within [`MAX_LENGTH`].
+fn within_bounds(key: &'static str, values: &[f64]) -> Result<(), SceneError> {
+    match values.iter().position(|v| v.abs() > MAX_LENGTH) {
+        None => Ok(()),
+        Some(i) => Err(SceneError::TooLarge {
+            key,
+            index: Some(i + 1),
+            value: values[i],
+            limit: MAX_LENGTH,
+        }),
+    }
+}
+
 fn joint_vector(robot: &Robot, values: &[f64], key: &'static str) -> Result<Vec<f64>, SceneError> {
     robot
         .q_from_file_units(values)
@@ -91,7 +108,7 @@ fn joint_vector(robot: &Robot, values: &[f64], key: &'static str) -> Result<Vec<
             key,
             expected: e.expected,
             found: e.found,
-            what: format!("one per joint of robot `{}`", robot.name()),
+            what: format!("one per joint of robot `{}`", clip(robot.name())),
         })
 }
 
@@ -130,6 +147,10 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
             path: robot_path.clone(),
             message: source.to_string(),
         },
+        LoadError::TooLarge { limit, .. } => SceneError::RobotTooLarge {
+            path: robot_path.clone(),
+            limit,
+        },
         other => SceneError::RobotUnreadable {
             path: robot_path.clone(),
             message: other.to_string(),
@@ -154,6 +175,14 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
             }
             if k < 0.0 {
                 return Err(SceneError::NegativeSafetyDistance { value: k });
+            }
+            if k > MAX_LENGTH {
+                return Err(SceneError::TooLarge {
+                    key: "safety_distance",
+                    index: None,
+                    value: k,
+                    limit: MAX_LENGTH,
+                });
             }
             k
         }
@@ -220,9 +249,12 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
                     what: "x, y, phi_deg".to_string(),
                 });
             };
+            within_bounds("goal.pose", &[x, y])?;
+            // Reduced modulo 360 exactly, in degrees, before the conversion:
+            // a huge angle (1e16) keeps its true residue.
             Goal::Pose {
                 position: DVec2::new(x, y),
-                phi: phi.to_radians(),
+                phi: (phi % 360.0).to_radians(),
             }
         }
         (["position"], t) => {
@@ -235,6 +267,7 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
                     what: "x, y".to_string(),
                 });
             };
+            within_bounds("goal.position", &[x, y])?;
             Goal::Position(DVec2::new(x, y))
         }
         (["q"], t) => {
@@ -284,6 +317,13 @@ fn parse_obstacle(item: &Value) -> Result<Polygon, ObstacleError> {
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some((vertex, value)) = crate::checker::too_far(&vertices) {
+        return Err(ObstacleError::CoordinateTooLarge {
+            vertex,
+            value,
+            limit: MAX_LENGTH,
+        });
+    }
     let count = vertices.len();
     Polygon::new(vertices).map_err(|e| polygon_error(e, count))
 }

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::Robot;
+use planar_kinematics::toml_util::{ReadError, read_to_string_capped};
 
 use crate::checker::{Clearance, CollisionChecker, Violation};
 use crate::error::{SceneError, SceneLoadError};
@@ -56,7 +57,12 @@ impl Scene {
         start: Vec<f64>,
         goal: Goal,
     ) -> Result<Scene, SceneError> {
-        let what = || format!("one per joint of robot `{}`", robot.name());
+        let what = || {
+            format!(
+                "one per joint of robot `{}`",
+                planar_kinematics::toml_util::clip(robot.name())
+            )
+        };
         if start.len() != robot.dof() {
             return Err(SceneError::WrongLength {
                 key: "start.q",
@@ -130,17 +136,28 @@ impl Scene {
         })
     }
 
-    /// Reads, parses and validates a scene file; the robot path in it is
-    /// relative to the scene file's folder.
+    /// Reads, parses and validates a scene file of at most
+    /// [`SCENE_FILE_LIMIT`](crate::SCENE_FILE_LIMIT) bytes; the robot path
+    /// in it is relative to the scene file's folder.
     ///
     /// # Errors
     /// [`SceneLoadError`] naming the file, and inside it the key, obstacle,
     /// vertex, joint or link at fault.
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneLoadError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneLoadError::Io {
-            path: path.to_path_buf(),
-            source,
+        let text = read_to_string_capped(path, crate::SCENE_FILE_LIMIT).map_err(|e| match e {
+            ReadError::TooLarge { limit } => SceneLoadError::TooLarge {
+                path: path.to_path_buf(),
+                limit,
+            },
+            ReadError::Io(source) => SceneLoadError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            other => SceneLoadError::Io {
+                path: path.to_path_buf(),
+                source: std::io::Error::other(other.to_string()),
+            },
         })?;
         let dir = path.parent().unwrap_or_else(|| Path::new(""));
         Scene::from_toml_str(&text, dir).map_err(|source| SceneLoadError::Invalid {

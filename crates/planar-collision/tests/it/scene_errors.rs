@@ -687,3 +687,126 @@ proptest! {
         let _ = load(&text);
     }
 }
+
+#[test]
+fn huge_lengths_are_refused() {
+    let e = err_with(
+        "safety_distance = 2.0",
+        "safety_distance = 1e200",
+        &["safety_distance", "1e200", "1e100"],
+    );
+    assert!(
+        matches!(
+            e,
+            SceneError::TooLarge {
+                key: "safety_distance",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let (obstacle, e) = obstacle_err(
+        "[[60.0, 20.0], [1e300, 20.0], [80.0, 40.0]]",
+        &["obstacle 1", "vertex 2", "1e300"],
+    );
+    assert_eq!(obstacle, 1);
+    assert!(
+        matches!(e, ObstacleError::CoordinateTooLarge { vertex: 2, .. }),
+        "{e}"
+    );
+    let e = err_with(
+        "pose = [81.2017, 88.6496, -30.0]",
+        "position = [81.2, -1e300]",
+        &["goal.position", "value 2", "-1e300"],
+    );
+    assert!(matches!(e, SceneError::TooLarge { .. }), "{e}");
+}
+
+#[test]
+fn goal_orientation_is_reduced_modulo_360_in_degrees() {
+    // 1e16 = 27777777777777 * 360 + 280 exactly.
+    let scene = load(&GOOD.replace("-30.0]", "1e16]")).unwrap();
+    match scene.goal() {
+        Goal::Pose { phi, .. } => assert_eq!(*phi, 280f64.to_radians()),
+        other => panic!("{other:?}"),
+    }
+    let scene = load(&GOOD.replace("-30.0]", "-390.0]")).unwrap();
+    match scene.goal() {
+        Goal::Pose { phi, .. } => assert_eq!(*phi, (-30f64).to_radians()),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn unknown_keys_are_clipped_in_messages() {
+    let long = "k".repeat(10_000);
+    let e = err(&GOOD.replace("safety_distance = 2.0", &format!("{long} = 2.0")));
+    let message = e.to_string();
+    assert!(message.len() < 200, "{} bytes", message.len());
+    assert!(message.contains('…'), "{message}");
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("planar-collision-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn files_beyond_the_limit_are_refused() {
+    let dir = temp_dir("limit");
+    let path = dir.join("big.toml");
+    let robot = scenes_dir().join("../robots/paper-5dof.toml");
+    let mut text = GOOD.replace("../robots/paper-5dof.toml", &robot.display().to_string());
+    text.push('#');
+    let limit = planar_collision::SCENE_FILE_LIMIT as usize;
+    text.push_str(&" ".repeat(limit + 1 - text.len()));
+    std::fs::write(&path, &text).unwrap();
+    let e = Scene::load(&path).unwrap_err();
+    assert!(matches!(e, SceneLoadError::TooLarge { .. }), "{e}");
+    assert!(
+        e.to_string().contains("8 MiB") && e.to_string().contains("big.toml"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_scene_or_robot_files_are_refused_quickly() {
+    let start = std::time::Instant::now();
+    let e = Scene::load("/dev/zero").unwrap_err();
+    assert!(matches!(e, SceneLoadError::TooLarge { .. }), "{e}");
+    // The scene: its robot is /dev/zero (killed at 24 GB before).
+    let e = err(&GOOD.replace("../robots/paper-5dof.toml", "/dev/zero"));
+    assert!(matches!(e, SceneError::RobotTooLarge { .. }), "{e}");
+    assert!(
+        e.to_string().contains("/dev/zero") && e.to_string().contains("1 MiB"),
+        "{e}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+}
+
+#[test]
+fn an_obstacle_of_100_000_vertices_loads() {
+    // A star about (300, 300), far from the arm.
+    let n = 100_000;
+    let points: Vec<String> = (0..n)
+        .map(|k| {
+            let a = core::f64::consts::TAU * k as f64 / n as f64;
+            let r = if k % 2 == 0 { 20.0 } else { 18.0 };
+            format!("[{}, {}]", 300.0 + r * a.cos(), 300.0 + r * a.sin())
+        })
+        .collect();
+    let text = GOOD.replace(SQUARE, &format!("polygon = [{}]", points.join(", ")));
+    assert!(text.len() < planar_collision::SCENE_FILE_LIMIT as usize);
+    let start = std::time::Instant::now();
+    let scene = load(&text).unwrap();
+    assert_eq!(scene.obstacles()[0].len(), n);
+    assert!(
+        start.elapsed().as_secs_f64() < 10.0,
+        "{:?}",
+        start.elapsed()
+    );
+    eprintln!("loaded in {:?}", start.elapsed());
+}
