@@ -12,9 +12,11 @@ use std::path::{Path, PathBuf};
 use planar_collision::{Goal, Scene};
 use planar_kinematics::{JointKind, Robot};
 
-use crate::input::load_robot;
 use crate::output::short;
 use crate::{Failure, Outcome};
+use planar_collision::SCENE_FILE_LIMIT;
+use planar_kinematics::ROBOT_FILE_LIMIT;
+use planar_kinematics::toml_util::{ReadError, read_to_string_capped, size_text};
 
 /// Arguments of `planar check`.
 #[derive(Debug, clap::Args)]
@@ -25,28 +27,59 @@ pub(crate) struct Args {
     pub(crate) out: crate::OutArg,
 }
 
-/// What a TOML file describes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum FileKind {
-    Robot,
-    Scene,
+impl Args {
+    /// The file checked.
+    pub(crate) fn file(&self) -> &Path {
+        &self.file
+    }
 }
 
-/// Tells a scene file from a robot file by its top-level keys (see the
-/// module documentation).
-pub(crate) fn file_kind(path: &Path) -> FileKind {
+/// What a TOML file describes, told from its text (see the module
+/// documentation).
+fn is_scene(text: &str) -> bool {
     const SCENE_KEYS: [&str; 5] = ["robot", "obstacles", "start", "goal", "safety_distance"];
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return FileKind::Robot;
-    };
     let Ok(table) = text.parse::<toml::Table>() else {
-        return FileKind::Robot;
+        return false;
     };
-    if !table.contains_key("joints") && SCENE_KEYS.iter().any(|k| table.contains_key(*k)) {
-        FileKind::Scene
-    } else {
-        FileKind::Robot
+    !table.contains_key("joints") && SCENE_KEYS.iter().any(|k| table.contains_key(*k))
+}
+
+/// A robot file or a scene file, loaded.
+pub(crate) enum Model {
+    Robot(Robot),
+    Scene(Box<Scene>),
+}
+
+/// Reads a robot or scene file once, within the limit of scene files (a
+/// robot file within its own), and loads it as what its keys say it is.
+pub(crate) fn load_robot_or_scene(path: &Path) -> Result<Model, Failure> {
+    let shown = path.display();
+    let text = match read_to_string_capped(path, SCENE_FILE_LIMIT.max(ROBOT_FILE_LIMIT)) {
+        Ok(text) => text,
+        Err(ReadError::TooLarge { limit }) => {
+            return Err(Failure::input(format!(
+                "{shown}: the file is larger than {}, the limit of scene files (of robot files: {})",
+                size_text(limit),
+                size_text(ROBOT_FILE_LIMIT)
+            )));
+        }
+        Err(e) => return Err(Failure::input(format!("{shown}: {e}"))),
+    };
+    if is_scene(&text) {
+        let dir = path.parent().unwrap_or_else(|| Path::new(""));
+        return Scene::from_toml_str(&text, dir)
+            .map(|s| Model::Scene(Box::new(s)))
+            .map_err(|e| Failure::input(format!("{shown}: {e}")));
     }
+    if text.len() as u64 > ROBOT_FILE_LIMIT {
+        return Err(Failure::input(format!(
+            "{shown}: the file is larger than {}, the limit of robot files",
+            size_text(ROBOT_FILE_LIMIT)
+        )));
+    }
+    Robot::from_toml_str(&text)
+        .map(Model::Robot)
+        .map_err(|e| Failure::input(format!("{shown}: {e}")))
 }
 
 /// Loads and validates a scene file.
@@ -55,9 +88,20 @@ pub(crate) fn load_scene(path: &Path) -> Result<Scene, Failure> {
 }
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
-    match file_kind(&args.file) {
-        FileKind::Robot => check_robot(&args.file),
-        FileKind::Scene => check_scene(&args.file),
+    match load_robot_or_scene(&args.file)? {
+        Model::Robot(robot) => check_robot(&robot),
+        Model::Scene(scene) => {
+            refuse_overwriting_robot(args.out.out.as_deref(), &scene)?;
+            check_scene(&args.file, &scene)
+        }
+    }
+}
+
+/// Refuses an output file that is the scene's robot file.
+pub(crate) fn refuse_overwriting_robot(out: Option<&Path>, scene: &Scene) -> Result<(), Failure> {
+    match scene.robot_path() {
+        Some(robot) => crate::output::refuse_overwriting_inputs(out, &[robot]),
+        None => Ok(()),
     }
 }
 
@@ -68,8 +112,7 @@ fn unit_suffix(robot: &Robot) -> String {
         .unwrap_or_default()
 }
 
-fn check_robot(path: &Path) -> Result<Outcome, Failure> {
-    let robot = load_robot(path)?;
+fn check_robot(robot: &Robot) -> Result<Outcome, Failure> {
     let revolute = robot.joints().iter().filter(|j| j.is_revolute()).count();
     let mut text = String::new();
     let _ = writeln!(
@@ -80,7 +123,7 @@ fn check_robot(path: &Path) -> Result<Outcome, Failure> {
         revolute,
         robot.dof() - revolute,
         short(robot.max_reach()),
-        unit_suffix(&robot)
+        unit_suffix(robot)
     );
     for (i, joint) in robot.joints().iter().enumerate() {
         let (what, unit) = match joint.kind() {
@@ -116,8 +159,7 @@ fn plural(n: usize, word: &str) -> String {
     format!("{n} {word}{}", if n == 1 { "" } else { "s" })
 }
 
-fn check_scene(path: &Path) -> Result<Outcome, Failure> {
-    let scene = load_scene(path)?;
+fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
     let robot = scene.robot();
     let checker = scene.checker();
     let unit = unit_suffix(robot);

@@ -37,9 +37,7 @@ pub(crate) const TABLE2_DEG: [f64; 5] = [47.51, 23.56, -46.29, -72.82, -1.97];
 
 /// Writes `text` to `dir/name`, naming the file on failure.
 fn write(dir: &Path, name: &str, text: &str) -> Result<(), Failure> {
-    let path = dir.join(name);
-    std::fs::write(&path, text)
-        .map_err(|e| Failure::io(format!("{}: cannot write: {e}", path.display())))
+    crate::output::write_file(&dir.join(name), text)
 }
 
 /// Progress on standard error.

@@ -1,7 +1,7 @@
 //! `planar fk ROBOT --q Q1,...,Qn`: the end pose and every joint centre.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use planar_geometry::wrap_angle;
 use serde::Serialize;
@@ -24,6 +24,13 @@ pub(crate) struct Args {
     json: bool,
     #[command(flatten)]
     pub(crate) out: crate::OutArg,
+}
+
+impl Args {
+    /// The robot file.
+    pub(crate) fn robot(&self) -> &Path {
+        &self.robot
+    }
 }
 
 #[derive(Serialize)]

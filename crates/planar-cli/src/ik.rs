@@ -9,7 +9,7 @@
 //! precision; degrees for revolute joints.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -18,7 +18,10 @@ use planar_ik_projection::{Outcome, Solver, Target};
 use planar_kinematics::Robot;
 use rayon::prelude::*;
 
+use planar_kinematics::toml_util::{clip, size_text};
+
 use crate::input::{load_robot, parse_q};
+use crate::output::{Sink, Temporary};
 use crate::{Failure, Outcome as CommandOutcome};
 
 /// Targets solved per parallel chunk.
@@ -51,12 +54,123 @@ pub(crate) struct Args {
     pub(crate) out: crate::OutArg,
 }
 
+impl Args {
+    /// The files read: the robot and the targets.
+    pub(crate) fn inputs(&self) -> Vec<&Path> {
+        vec![&self.robot, &self.targets]
+    }
+}
+
+/// The longest line of a target file, in bytes (a row is three numbers; 4
+/// KiB leaves room for any spacing). A longer line (a 20 MB field, or
+/// `/dev/zero`, which never ends a line) is refused naming its line.
+pub(crate) const MAX_LINE: usize = 4 << 10;
+
+/// The most that is spooled from a pipe, in bytes (1 GiB, some 15 million
+/// targets, hours of solving). A regular file is read in place, twice, with
+/// no limit but the line length.
+pub(crate) const SPOOL_LIMIT: u64 = 1 << 30;
+
+/// A line longer than [`MAX_LINE`], found by [`LineLimit`].
+#[derive(Debug)]
+struct LineTooLong {
+    line: u64,
+}
+
+impl std::fmt::Display for LineTooLong {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "line {}: longer than {}, the limit of a target line",
+            self.line,
+            size_text(MAX_LINE as u64)
+        )
+    }
+}
+
+impl std::error::Error for LineTooLong {}
+
+/// A reader that fails (with [`LineTooLong`]) on a line longer than
+/// [`MAX_LINE`] bytes, so that no line is buffered whole beyond it.
+struct LineLimit<R> {
+    inner: R,
+    run: usize,
+    line: u64,
+}
+
+impl<R> LineLimit<R> {
+    fn new(inner: R) -> LineLimit<R> {
+        LineLimit {
+            inner,
+            run: 0,
+            line: 1,
+        }
+    }
+}
+
+impl<R: Read> Read for LineLimit<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if b == b'\n' {
+                self.line += 1;
+                self.run = 0;
+            } else {
+                self.run += 1;
+                if self.run > MAX_LINE {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        LineTooLong { line: self.line },
+                    ));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// The line-length error inside an I/O error, if that is what it is.
+fn line_too_long(e: &std::io::Error) -> Option<&LineTooLong> {
+    e.get_ref()
+        .and_then(|inner| inner.downcast_ref::<LineTooLong>())
+}
+
+/// Why spooling stopped.
+#[derive(Debug)]
+enum SpoolError {
+    Read(std::io::Error),
+    Write(std::io::Error),
+    TooLarge,
+}
+
+/// Copies `source` to `sink` through [`LineLimit`], at most `limit` bytes.
+fn spool(source: impl Read, sink: &mut impl Write, limit: u64) -> Result<(), SpoolError> {
+    let mut source = LineLimit::new(source);
+    let mut buf = vec![0u8; 1 << 16];
+    let mut total = 0u64;
+    loop {
+        let n = match source.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(SpoolError::Read(e)),
+        };
+        total += n as u64;
+        if total > limit {
+            return Err(SpoolError::TooLarge);
+        }
+        sink.write_all(&buf[..n]).map_err(SpoolError::Write)?;
+    }
+    sink.flush().map_err(SpoolError::Write)
+}
+
 /// The target file as a path that can be read twice: the file itself, or,
-/// for a pipe (`--targets /dev/stdin`, `<(...)`), a temporary copy (removed
-/// on drop), so that memory stays bounded either way.
+/// for a pipe (`--targets /dev/stdin`, `<(...)`), a temporary copy of at
+/// most [`SPOOL_LIMIT`] bytes in the temporary directory (removed on drop
+/// and on SIGINT/SIGTERM), so that memory stays bounded either way.
 struct Replayable {
     path: PathBuf,
-    temporary: bool,
+    _spool: Option<Temporary>,
 }
 
 impl Replayable {
@@ -67,7 +181,7 @@ impl Replayable {
         if meta.is_file() {
             return Ok(Replayable {
                 path: path.to_path_buf(),
-                temporary: false,
+                _spool: None,
             });
         }
         if meta.is_dir() {
@@ -75,44 +189,86 @@ impl Replayable {
                 "{shown}: is a directory, not a CSV file"
             )));
         }
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_nanos());
-        let copy =
-            std::env::temp_dir().join(format!("planar-ik-{}-{nanos}.csv", std::process::id()));
-        let mut source = File::open(path)
+        let source = File::open(path)
             .map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
-        let mut sink = File::create(&copy).map_err(|e| {
-            Failure::io(format!("{}: cannot spool the targets: {e}", copy.display()))
+        let name = Temporary::name_in(&std::env::temp_dir(), "planar-ik-targets");
+        let (temporary, file) = Temporary::create(name).map_err(|e| {
+            Failure::io(format!(
+                "{}: cannot spool the targets: {e}",
+                std::env::temp_dir().display()
+            ))
         })?;
-        let spooled = Replayable {
-            path: copy,
-            temporary: true,
-        };
-        std::io::copy(&mut source, &mut sink)
-            .map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
-        Ok(spooled)
-    }
-}
-
-impl Drop for Replayable {
-    fn drop(&mut self) {
-        if self.temporary {
-            let _ = std::fs::remove_file(&self.path);
+        let mut sink = BufWriter::new(file);
+        match spool(source, &mut sink, SPOOL_LIMIT) {
+            Ok(()) => {}
+            Err(SpoolError::Read(e)) => {
+                return Err(Failure::input(match line_too_long(&e) {
+                    Some(t) => format!("{shown}: {t}"),
+                    None => format!("{shown}: cannot read file: {e}"),
+                }));
+            }
+            Err(SpoolError::Write(e)) => {
+                return Err(Failure::io(format!(
+                    "{}: cannot spool the targets: {e}",
+                    temporary.path().display()
+                )));
+            }
+            Err(SpoolError::TooLarge) => {
+                return Err(Failure::input(format!(
+                    "{shown}: more than {} of targets from a pipe, the limit of what is spooled (give a regular file instead)",
+                    size_text(SPOOL_LIMIT)
+                )));
+            }
         }
+        Ok(Replayable {
+            path: temporary.path().to_path_buf(),
+            _spool: Some(temporary),
+        })
     }
 }
 
-/// Opens the target file as a CSV reader.
-fn reader(path: &Path) -> Result<csv::Reader<File>, Failure> {
+/// Opens the target file as a CSV reader, lines limited to [`MAX_LINE`],
+/// without a header row (the first non-blank record is the header).
+fn reader(path: &Path) -> Result<csv::Reader<LineLimit<File>>, Failure> {
     let file = File::open(path)
         .map_err(|e| Failure::input(format!("{}: cannot read file: {e}", path.display())))?;
     // Fields are trimmed in `parse_row`, not by the reader: a trimmed record
     // loses its position, which the error messages need.
     Ok(csv::ReaderBuilder::new()
-        .has_headers(true)
+        .has_headers(false)
         .flexible(true)
-        .from_reader(file))
+        .from_reader(LineLimit::new(file)))
+}
+
+/// Whether a record is a blank line: a line of spaces or tabs (the csv
+/// reader itself skips empty lines), a lone BOM included.
+fn is_blank(record: &csv::StringRecord) -> bool {
+    record.len() == 1 && record[0].trim_start_matches('\u{feff}').trim().is_empty()
+}
+
+/// Reads the next record that is not blank; `false` at the end.
+fn next_record(
+    rdr: &mut csv::Reader<LineLimit<File>>,
+    record: &mut csv::StringRecord,
+) -> Result<bool, csv::Error> {
+    loop {
+        if !rdr.read_record(record)? {
+            return Ok(false);
+        }
+        if !is_blank(record) {
+            return Ok(true);
+        }
+    }
+}
+
+/// The message for a reading error of the csv reader.
+fn read_failure(shown: &Path, e: &csv::Error, line: impl FnOnce() -> u64) -> Failure {
+    if let csv::ErrorKind::Io(io) = e.kind()
+        && let Some(t) = line_too_long(io)
+    {
+        return Failure::input(format!("{}: {t}", shown.display()));
+    }
+    Failure::input(format!("{}: line {}: {e}", shown.display(), line()))
 }
 
 /// The 1-based line of the record that starts reading at byte `offset` of
@@ -120,14 +276,24 @@ fn reader(path: &Path) -> Result<csv::Reader<File>, Failure> {
 /// any blank lines it skipped, and its line count skips blank lines: count
 /// them here (only on an error, so the extra read does not matter).
 fn line_of(path: &Path, offset: u64) -> u64 {
-    use std::io::{BufRead, BufReader, Read};
+    use std::io::{BufRead, BufReader};
     let Ok(file) = File::open(path) else {
         return 0;
     };
     let mut reader = BufReader::new(file);
-    let mut prefix = Vec::new();
-    let _ = (&mut reader).take(offset).read_to_end(&mut prefix);
-    let mut line = 1 + prefix.iter().filter(|&&b| b == b'\n').count() as u64;
+    // Count the newlines before `offset`, a buffer at a time.
+    let mut line = 1u64;
+    let mut left = offset;
+    while left > 0 {
+        let Ok(buf) = reader.fill_buf() else { break };
+        if buf.is_empty() {
+            break;
+        }
+        let take = buf.len().min(usize::try_from(left).unwrap_or(usize::MAX));
+        line += buf[..take].iter().filter(|&&b| b == b'\n').count() as u64;
+        reader.consume(take);
+        left -= take as u64;
+    }
     // Skip the blank lines before the record.
     while let Ok(buf) = reader.fill_buf() {
         let Some(&b) = buf.first() else { break };
@@ -145,37 +311,47 @@ fn line_of(path: &Path, offset: u64) -> u64 {
 fn validate(path: &Path, shown_as: &Path, columns: &[&str]) -> Result<u64, Failure> {
     let shown = shown_as.display();
     let mut rdr = reader(path)?;
-    let header = rdr
-        .headers()
-        .map_err(|e| Failure::input(format!("{shown}: line 1: {e}")))?
-        .clone();
-    let got: Vec<&str> = header
-        .iter()
-        .map(|h| h.trim().trim_start_matches('\u{feff}'))
-        .collect();
+    let mut record = csv::StringRecord::new();
+    let line_at = |record: &csv::StringRecord, fallback: u64| {
+        record
+            .position()
+            .map_or(fallback, |p| line_of(path, p.byte()))
+    };
+    let has_header = next_record(&mut rdr, &mut record).map_err(|e| {
+        read_failure(shown_as, &e, || {
+            e.position().map_or(1, |p| line_of(path, p.byte()))
+        })
+    })?;
+    let got: Vec<&str> = if has_header {
+        record
+            .iter()
+            .map(|h| h.trim().trim_start_matches('\u{feff}'))
+            .collect()
+    } else {
+        Vec::new()
+    };
     if got != columns {
         return Err(Failure::input(format!(
-            "{shown}: line 1: expected the header `{}`, found `{}`",
+            "{shown}: line {}: expected the header `{}`, found `{}`",
+            if has_header { line_at(&record, 1) } else { 1 },
             columns.join(","),
-            got.join(",")
+            clip(&got.join(","))
         )));
     }
     let mut rows = 0u64;
-    let mut record = csv::StringRecord::new();
     loop {
-        match rdr.read_record(&mut record) {
+        match next_record(&mut rdr, &mut record) {
             Ok(false) => break,
             Ok(true) => {}
             Err(e) => {
-                let line = e.position().map_or(rows + 2, |p| line_of(path, p.byte()));
-                return Err(Failure::input(format!("{shown}: line {line}: {e}")));
+                return Err(read_failure(shown_as, &e, || {
+                    e.position().map_or(rows + 2, |p| line_of(path, p.byte()))
+                }));
             }
         }
         parse_row(&record, columns).map_err(|(col, msg)| {
             // Only on error: find the line of the record's first byte.
-            let line = record
-                .position()
-                .map_or(rows + 2, |p| line_of(path, p.byte()));
+            let line = line_at(&record, rows + 2);
             Failure::input(format!("{shown}: line {line}, column {col}: {msg}"))
         })?;
         rows += 1;
@@ -198,7 +374,7 @@ fn parse_row(record: &csv::StringRecord, columns: &[&str]) -> Result<[f64; 3], (
             _ => {
                 return Err((
                     i + 1,
-                    format!("`{name}` = `{field}` is not a finite number"),
+                    format!("`{name}` = `{}` is not a finite number", clip(field)),
                 ));
             }
         }
@@ -257,25 +433,13 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
     let solver = Solver::new(&robot);
 
     // Open the destination only now that the input is known to be valid.
-    let mut sink: Box<dyn Write> = match &args.out.out {
-        Some(path) => Box::new(BufWriter::new(File::create(path).map_err(|e| {
-            Failure::io(format!("{}: cannot write output: {e}", path.display()))
-        })?)),
-        None => Box::new(BufWriter::new(std::io::stdout().lock())),
-    };
-    let io_err = |e: std::io::Error| -> Failure {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            Failure::quiet()
-        } else {
-            Failure::io(format!("cannot write output: {e}"))
-        }
-    };
+    let mut sink = Sink::open(args.out.out.as_deref())?;
     let mut header = String::from("status");
     for i in 1..=robot.dof() {
         header.push_str(&format!(",q{i}"));
     }
     header.push('\n');
-    sink.write_all(header.as_bytes()).map_err(io_err)?;
+    sink.put(header.as_bytes())?;
 
     let progress = if total >= PROGRESS_FROM {
         let bar = ProgressBar::new(total);
@@ -294,22 +458,25 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         if args.position_only {
             Target::Position(position)
         } else {
+            // Reduced modulo 360 exactly, in degrees, before the
+            // conversion: a huge angle (1e16) keeps its true residue.
             Target::Pose {
                 position,
-                phi: v[2].to_radians(),
+                phi: (v[2] % 360.0).to_radians(),
             }
         }
     };
     let mut rdr = reader(&replayable.path)?;
     let mut record = csv::StringRecord::new();
+    // The header, validated above.
+    let _ = next_record(&mut rdr, &mut record);
     let mut chunk: Vec<Target> = Vec::with_capacity(CHUNK);
     let mut previous = seed.clone();
     let mut text = String::new();
     loop {
         chunk.clear();
         while chunk.len() < CHUNK
-            && rdr
-                .read_record(&mut record)
+            && next_record(&mut rdr, &mut record)
                 .map_err(|e| Failure::input(format!("{}: {e}", args.targets.display())))?
         {
             let v = parse_row(&record, columns).map_err(|(_, msg)| Failure::input(msg))?;
@@ -345,11 +512,45 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         for outcome in &outcomes {
             format_row(&robot, outcome, &mut text);
         }
-        sink.write_all(text.as_bytes()).map_err(io_err)?;
+        sink.put(text.as_bytes())?;
         progress.inc(chunk.len() as u64);
     }
-    sink.flush().map_err(io_err)?;
+    sink.finish()?;
     progress.finish_and_clear();
     // Everything is written already.
     Ok(CommandOutcome::written())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spool_stops_at_its_limit() {
+        let rows = "1,2,3\n".repeat(2000);
+        let mut sink = Vec::new();
+        assert!(matches!(
+            spool(rows.as_bytes(), &mut sink, 1024),
+            Err(SpoolError::TooLarge)
+        ));
+        assert!(sink.len() <= 1024);
+        let mut sink = Vec::new();
+        assert!(spool(rows.as_bytes(), &mut sink, 1 << 20).is_ok());
+        assert_eq!(sink, rows.as_bytes());
+    }
+
+    #[test]
+    fn spool_stops_at_a_long_line() {
+        let text = format!("x,y,phi_deg\n1,2,3\n{}\n", "9".repeat(MAX_LINE + 1));
+        let mut sink = Vec::new();
+        match spool(text.as_bytes(), &mut sink, 1 << 20) {
+            Err(SpoolError::Read(e)) => {
+                assert_eq!(line_too_long(&e).map(|t| t.line), Some(3));
+            }
+            other => panic!("{other:?}"),
+        }
+        // A line of exactly the limit passes.
+        let text = format!("{}\n", "9".repeat(MAX_LINE));
+        assert!(spool(text.as_bytes(), &mut Vec::new(), 1 << 20).is_ok());
+    }
 }

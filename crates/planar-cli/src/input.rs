@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use planar_kinematics::Robot;
+use planar_kinematics::toml_util::clip;
 
 use crate::Failure;
 
@@ -23,8 +24,9 @@ pub(crate) fn parse_q(robot: &Robot, text: &str) -> Result<Vec<f64>, Failure> {
             match item.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
                 _ => Err(Failure::input(format!(
-                    "--q: value {} (`{item}`) is not a finite number",
-                    i + 1
+                    "--q: value {} (`{}`) is not a finite number",
+                    i + 1,
+                    clip(item)
                 ))),
             }
         })
@@ -32,7 +34,7 @@ pub(crate) fn parse_q(robot: &Robot, text: &str) -> Result<Vec<f64>, Failure> {
     robot.q_from_file_units(&values).map_err(|e| {
         Failure::input(format!(
             "--q: robot `{}` has {} joints but --q gives {} values",
-            robot.name(),
+            clip(robot.name()),
             e.expected,
             e.found
         ))

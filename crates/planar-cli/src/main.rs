@@ -21,7 +21,7 @@ mod render_workspace;
 mod svg;
 mod workspace;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -129,6 +129,33 @@ impl Outcome {
     }
 }
 
+impl Command {
+    /// Where the command writes its result (`None`: standard output) and
+    /// the files it reads that the command line names.
+    fn destination(&self) -> (Option<&Path>, Vec<&Path>) {
+        match self {
+            Command::Fk(a) => (a.out.out.as_deref(), vec![a.robot()]),
+            Command::Ik(a) => (a.out.out.as_deref(), a.inputs()),
+            Command::Workspace(a) => (a.out.out.as_deref(), a.inputs()),
+            Command::Check(a) => (a.out.out.as_deref(), vec![a.file()]),
+            Command::Render(a) => (a.output(), a.inputs()),
+            Command::Plan(a) => (a.out.out.as_deref(), vec![a.scene()]),
+            Command::Demo(_) => (None, Vec::new()),
+        }
+    }
+}
+
+/// Before anything is read: refuses an output file that is an input, and a
+/// closed standard output the result would go to.
+fn guard_destination(command: &Command) -> Result<(), Failure> {
+    let (out, inputs) = command.destination();
+    output::refuse_overwriting_inputs(out, &inputs)?;
+    if out.is_none() && !matches!(command, Command::Demo(_)) {
+        output::check_stdout()?;
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -154,6 +181,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if let Err(failure) = guard_destination(&cli.command) {
+        eprintln!("error: {}", failure.message);
+        return ExitCode::from(failure.code);
+    }
     let (result, out) = match &cli.command {
         Command::Fk(args) => (fk::run(args), args.out.out.as_deref()),
         Command::Check(args) => (check::run(args), args.out.out.as_deref()),

@@ -38,6 +38,13 @@ pub(crate) struct Args {
     pub(crate) out: crate::OutArg,
 }
 
+impl Args {
+    /// The scene file.
+    pub(crate) fn scene(&self) -> &Path {
+        &self.scene
+    }
+}
+
 fn parse_method(text: &str) -> Result<Method, String> {
     Method::ALL
         .into_iter()
@@ -67,7 +74,10 @@ struct NoPlan {
 /// The `[start] q` (and `[goal] q`) arrays exactly as written, if the file
 /// can be read again (it was just loaded).
 fn file_vectors(path: &Path) -> (Option<Vec<f64>>, Option<Vec<f64>>) {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Ok(text) = planar_kinematics::toml_util::read_to_string_capped(
+        path,
+        planar_collision::SCENE_FILE_LIMIT,
+    ) else {
         return (None, None);
     };
     let text = text.trim_start_matches('\u{feff}');
@@ -95,6 +105,7 @@ fn exact_or(scene: &Scene, file: Option<&Vec<f64>>, internal: &[f64]) -> Vec<f64
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     let scene = load_scene(&args.scene)?;
+    crate::check::refuse_overwriting_robot(args.out.out.as_deref(), &scene)?;
     let options = PlannerOptions {
         seed: args.seed,
         timeout: Duration::from_millis(args.timeout_ms),

@@ -16,8 +16,8 @@ use planar_collision::{CollisionChecker, Goal, SafetyZone, Scene, Violation};
 use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::Robot;
 
-use crate::check::{FileKind, file_kind, load_scene, q_text};
-use crate::input::{load_robot, parse_q};
+use crate::check::{Model, load_robot_or_scene, q_text, refuse_overwriting_robot};
+use crate::input::parse_q;
 use crate::output::short;
 use crate::svg::{self, Bounds, escape, n, polygon_points, pt, zone_path};
 use crate::{Failure, Outcome};
@@ -49,11 +49,22 @@ pub(crate) struct Args {
 }
 
 impl Args {
+    /// The files read: the robot or scene, and the plan.
+    pub(crate) fn inputs(&self) -> Vec<&Path> {
+        let mut files = vec![self.file.as_path()];
+        files.extend(self.plan.as_deref());
+        files
+    }
+
     /// Where the picture goes: a file, or standard output for `-`.
     pub(crate) fn output(&self) -> Option<&Path> {
         (self.svg.as_os_str() != "-").then_some(self.svg.as_path())
     }
 }
+
+/// The most rays of a drawn workspace: the picture holds them all (about
+/// 100 bytes per interval), far past what a viewer can show apart.
+const MAX_WORKSPACE_RAYS: usize = 1_000_000;
 
 const ARM: &str = "#1f5fbf";
 const HIT: &str = "#d62728";
@@ -67,11 +78,11 @@ const REACH: &str = "#9a9a9a";
 const WORKSPACE_ANCHOR: &str = "<circle id=\"reach\"";
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
-    let (robot, scene) = match file_kind(&args.file) {
-        FileKind::Robot => (load_robot(&args.file)?, None),
-        FileKind::Scene => {
-            let scene = load_scene(&args.file)?;
-            (scene.robot().clone(), Some(scene))
+    let (robot, scene) = match load_robot_or_scene(&args.file)? {
+        Model::Robot(robot) => (robot, None),
+        Model::Scene(scene) => {
+            refuse_overwriting_robot(args.output(), &scene)?;
+            (scene.robot().clone(), Some(*scene))
         }
     };
     let (q, q_label) = match (&args.q, &scene) {
@@ -97,6 +108,12 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     if args.workspace {
         if args.workspace_rays == 0 {
             return Err(Failure::input("--workspace-rays: must be at least 1"));
+        }
+        if args.workspace_rays > MAX_WORKSPACE_RAYS {
+            return Err(Failure::input(format!(
+                "--workspace-rays: {} is more than {MAX_WORKSPACE_RAYS}, the limit of a picture",
+                args.workspace_rays
+            )));
         }
         let rays = crate::render_workspace::rays(&robot, args.workspace_rays);
         // Under the obstacles and the arm, over the background and axes.

@@ -52,12 +52,24 @@ pub(crate) fn open(view: [f64; 4], px_width: f64, font: f64, title: &str) -> Str
     s
 }
 
-/// Text escaped for SVG content and attributes.
+/// Text escaped for SVG content and attributes: the markup characters as
+/// entities, and the characters XML 1.0 forbids even as references (the C0
+/// controls but tab, newline and carriage return; U+FFFE, U+FFFF) replaced
+/// by U+FFFD, so that any text (a robot's free-text name) gives valid SVG.
 pub(crate) fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\t' | '\n' | '\r' => out.push(c),
+            c if c < ' ' || c == '\u{fffe}' || c == '\u{ffff}' => out.push('\u{fffd}'),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// A polygon's `points` attribute.
@@ -169,5 +181,15 @@ mod tests {
         assert_eq!(n(-12.3), "-12.3");
         assert_eq!(n(100.0), "100");
         assert_eq!(pt(DVec2::new(1.0, 2.0)), "1,-2");
+    }
+
+    #[test]
+    fn escape_keeps_svg_valid() {
+        assert_eq!(escape("a<b>&\"c\""), "a&lt;b&gt;&amp;&quot;c&quot;");
+        assert_eq!(
+            escape("x\0y\u{1}z\u{1f}\t\n\r"),
+            "x\u{fffd}y\u{fffd}z\u{fffd}\t\n\r"
+        );
+        assert_eq!(escape("\u{ffff}é"), "\u{fffd}é");
     }
 }

@@ -1,17 +1,47 @@
 //! `planar workspace ROBOT (--rays N | --angles FILE) [--orientation-deg PHI]
 //! [--tolerance T]`: the polar workspace of Section 3 as JSON, rays in
-//! parallel, in order.
+//! parallel, in order, streamed.
+//!
+//! Rays are computed in parallel in chunks of [`CHUNK`], in order, and each
+//! chunk's JSON is written as it completes, so memory stays bounded
+//! however many rays. With `--rays N` the object's `area` comes before the
+//! rays, but is known only after the last one: the rays' JSON is held in
+//! memory up to [`IN_MEMORY`] bytes, beyond that in a temporary file beside
+//! the output (removed on exit and on SIGINT/SIGTERM), and the area is
+//! summed as the rays come, in the order and with the terms of
+//! [`planar_workspace::area`], so the output is byte for byte what one
+//! serialisation of the whole report gives. With `--angles` (no area) the
+//! rays go straight to the output.
 
-use std::io::BufRead;
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufRead, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use indicatif::ProgressBar;
-use planar_workspace::{Interval, Options, Workspace, area};
+use planar_kinematics::Robot;
+use planar_kinematics::toml_util::clip;
+use planar_workspace::{Interval, Options, Workspace};
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::input::load_robot;
+use crate::output::{Sink, Temporary};
 use crate::{Failure, Outcome};
+
+/// Rays computed in parallel, then written, at a time.
+const CHUNK: usize = 4096;
+
+/// The most rays one run computes (`--rays`, or lines of `--angles`):
+/// 100 million, some 17 GB of JSON and hours of computing; the angles of
+/// an `--angles` file are held in memory (8 bytes each).
+pub(crate) const MAX_RAYS: usize = 100_000_000;
+
+/// The longest line of an `--angles` file, in bytes.
+pub(crate) const MAX_LINE: usize = 4 << 10;
+
+/// The rays' JSON held in memory before it spills to a temporary file.
+const IN_MEMORY: usize = 64 << 20;
 
 /// Arguments of `planar workspace`.
 #[derive(Debug, clap::Args)]
@@ -35,14 +65,13 @@ pub(crate) struct Args {
     pub(crate) out: crate::OutArg,
 }
 
-#[derive(Serialize)]
-struct Report<'a> {
-    robot: &'a str,
-    orientation_deg: Option<f64>,
-    /// Area of the workspace (length units squared), from the intervals,
-    /// when the rays are the equally spaced `--rays N`.
-    area: Option<f64>,
-    rays: Vec<Ray>,
+impl Args {
+    /// The files read: the robot and the angles file.
+    pub(crate) fn inputs(&self) -> Vec<&Path> {
+        let mut files = vec![self.robot.as_path()];
+        files.extend(self.angles.as_deref());
+        files
+    }
 }
 
 #[derive(Serialize)]
@@ -57,14 +86,34 @@ struct IntervalOut {
     witness: [Vec<f64>; 2],
 }
 
+/// Reads one angle (degrees) per line; blank lines are skipped.
 fn read_angles(path: &Path) -> Result<Vec<f64>, Failure> {
     let shown = path.display();
-    let file = std::fs::File::open(path)
-        .map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
+    let file =
+        File::open(path).map_err(|e| Failure::input(format!("{shown}: cannot read file: {e}")))?;
+    let mut reader = std::io::BufReader::new(file);
     let mut angles = Vec::new();
-    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line.map_err(|e| Failure::input(format!("{shown}: line {}: {e}", i + 1)))?;
-        let text = line.trim().trim_start_matches('\u{feff}');
+    let mut line = Vec::new();
+    for number in 1.. {
+        line.clear();
+        let limit = (MAX_LINE + 2) as u64;
+        (&mut reader)
+            .take(limit)
+            .read_until(b'\n', &mut line)
+            .map_err(|e| Failure::input(format!("{shown}: line {number}: {e}")))?;
+        if line.is_empty() {
+            break;
+        }
+        let body = line.strip_suffix(b"\n").unwrap_or(&line);
+        let body = body.strip_suffix(b"\r").unwrap_or(body);
+        if body.len() > MAX_LINE {
+            return Err(Failure::input(format!(
+                "{shown}: line {number}: longer than {}, the limit of a line of angles",
+                planar_kinematics::toml_util::size_text(MAX_LINE as u64)
+            )));
+        }
+        let text = String::from_utf8_lossy(body);
+        let text = text.trim().trim_start_matches('\u{feff}').trim();
         if text.is_empty() {
             continue;
         }
@@ -72,13 +121,126 @@ fn read_angles(path: &Path) -> Result<Vec<f64>, Failure> {
             Ok(a) if a.is_finite() => angles.push(a),
             _ => {
                 return Err(Failure::input(format!(
-                    "{shown}: line {}: `{text}` is not a finite angle in degrees",
-                    i + 1
+                    "{shown}: line {number}: `{}` is not a finite angle in degrees",
+                    clip(text)
                 )));
             }
         }
+        if angles.len() > MAX_RAYS {
+            return Err(Failure::input(format!(
+                "{shown}: more than {MAX_RAYS} angles, the limit of one run"
+            )));
+        }
     }
     Ok(angles)
+}
+
+/// The rays asked for: `--rays N` or the angles of a file.
+enum Angles {
+    Even(usize),
+    List(Vec<f64>),
+}
+
+impl Angles {
+    fn len(&self) -> usize {
+        match self {
+            Angles::Even(n) => *n,
+            Angles::List(a) => a.len(),
+        }
+    }
+
+    /// Ray `k`'s angle, degrees, as the output echoes it.
+    fn get(&self, k: usize) -> f64 {
+        match self {
+            Angles::Even(n) => 360.0 * k as f64 / *n as f64,
+            Angles::List(a) => a[k],
+        }
+    }
+}
+
+/// The rays' JSON, in memory up to [`IN_MEMORY`] bytes, then in a temporary
+/// file in `dir`.
+struct Spill {
+    memory: Vec<u8>,
+    file: Option<(Temporary, BufWriter<File>)>,
+    dir: PathBuf,
+}
+
+impl Spill {
+    fn write(&mut self, bytes: &[u8]) -> Result<(), Failure> {
+        if self.file.is_none() && self.memory.len() + bytes.len() > IN_MEMORY {
+            let name = Temporary::name_in(&self.dir, "planar-workspace-rays");
+            let (temporary, file) = Temporary::create(name).map_err(|e| {
+                Failure::io(format!(
+                    "{}: cannot hold the rays in a temporary file: {e}",
+                    self.dir.display()
+                ))
+            })?;
+            self.file = Some((temporary, BufWriter::with_capacity(1 << 16, file)));
+            let held = std::mem::take(&mut self.memory);
+            return self.write(&held).and_then(|()| self.write(bytes));
+        }
+        match &mut self.file {
+            None => {
+                self.memory.extend_from_slice(bytes);
+                Ok(())
+            }
+            Some((temporary, writer)) => writer.write_all(bytes).map_err(|e| {
+                Failure::io(format!(
+                    "{}: cannot hold the rays: {e}",
+                    temporary.path().display()
+                ))
+            }),
+        }
+    }
+
+    /// Writes everything held to `sink`.
+    fn drain_into(self, sink: &mut Sink) -> Result<(), Failure> {
+        match self.file {
+            None => sink.put(&self.memory),
+            Some((temporary, mut writer)) => {
+                let shown = temporary.path().display().to_string();
+                let spool_err = |e: std::io::Error| {
+                    Failure::io(format!("{shown}: cannot read the rays back: {e}"))
+                };
+                writer.flush().map_err(spool_err)?;
+                drop(writer);
+                let mut file = File::open(temporary.path()).map_err(spool_err)?;
+                let mut buf = vec![0u8; 1 << 16];
+                loop {
+                    let n = file.read(&mut buf).map_err(spool_err)?;
+                    if n == 0 {
+                        break;
+                    }
+                    sink.put(&buf[..n])?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// One ray's JSON, as serde_json writes it inside the whole report.
+fn ray_json(robot: &Robot, angle_deg: f64, intervals: &[Interval], out: &mut Vec<u8>) {
+    let ray = Ray {
+        angle_deg,
+        intervals: intervals
+            .iter()
+            .map(|i| IntervalOut {
+                r: i.r,
+                witness: [
+                    robot.q_to_file_units(&i.witness[0]),
+                    robot.q_to_file_units(&i.witness[1]),
+                ],
+            })
+            .collect(),
+    };
+    // Writing into a Vec cannot fail, and every number is finite or null.
+    let _ = serde_json::to_writer(out, &ray);
+}
+
+fn json<T: Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_else(|_| "null".to_string())
 }
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
@@ -92,55 +254,95 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     if args.orientation_deg.is_some_and(|p| !p.is_finite()) {
         return Err(Failure::input("--orientation-deg: must be a finite number"));
     }
-    let angles: Vec<f64> = match (args.rays, &args.angles) {
+    let angles = match (args.rays, &args.angles) {
         (Some(0), _) => return Err(Failure::input("--rays: must be at least 1")),
-        (Some(n), _) => (0..n).map(|k| 360.0 * k as f64 / n as f64).collect(),
-        (None, Some(path)) => read_angles(path)?,
+        (Some(n), _) if n > MAX_RAYS => {
+            return Err(Failure::input(format!(
+                "--rays: {n} is more than {MAX_RAYS}, the limit of one run"
+            )));
+        }
+        (Some(n), _) => Angles::Even(n),
+        (None, Some(path)) => Angles::List(read_angles(path)?),
         (None, None) => return Err(Failure::input("give --rays N or --angles FILE")),
     };
     let options = Options {
         tolerance: args.tolerance,
         ..Options::default()
     };
-    let ws = Workspace::new(&robot, args.orientation_deg.map(f64::to_radians), options);
-    let progress = if angles.len() >= 64 {
-        ProgressBar::new(angles.len() as u64)
+    // Degrees reduced modulo 360 exactly before the conversion, so that a
+    // huge angle (1e16) keeps its true residue; the output echoes the
+    // angles as given.
+    let ws = Workspace::new(
+        &robot,
+        args.orientation_deg.map(|p| (p % 360.0).to_radians()),
+        options,
+    );
+    let total = angles.len();
+    let progress = if total >= 64 {
+        ProgressBar::new(total as u64)
     } else {
         ProgressBar::hidden()
     };
-    let rays: Vec<Vec<Interval>> = angles
-        .par_iter()
-        .map(|a| {
-            let intervals = ws.ray(a.to_radians());
-            progress.inc(1);
-            intervals
-        })
-        .collect();
-    progress.finish_and_clear();
-    let report = Report {
-        robot: robot.name(),
-        orientation_deg: args.orientation_deg,
-        area: args.rays.map(|_| area(&rays)),
-        rays: angles
-            .iter()
-            .zip(&rays)
-            .map(|(&angle_deg, intervals)| Ray {
-                angle_deg,
-                intervals: intervals
-                    .iter()
-                    .map(|i| IntervalOut {
-                        r: i.r,
-                        witness: [
-                            robot.q_to_file_units(&i.witness[0]),
-                            robot.q_to_file_units(&i.witness[1]),
-                        ],
-                    })
-                    .collect(),
+
+    let out = args.out.out.as_deref();
+    let mut sink = Sink::open(out)?;
+    let mut prefix = String::new();
+    let _ = write!(
+        prefix,
+        "{{\"robot\":{},\"orientation_deg\":{},\"area\":",
+        json(&robot.name()),
+        json(&args.orientation_deg)
+    );
+    let with_area = matches!(angles, Angles::Even(_));
+    let mut spill = with_area.then(|| Spill {
+        memory: Vec::new(),
+        file: None,
+        dir: match out.and_then(Path::parent) {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            Some(_) => PathBuf::from("."),
+            None => std::env::temp_dir(),
+        },
+    });
+    if !with_area {
+        prefix.push_str("null,\"rays\":[");
+        sink.put(prefix.as_bytes())?;
+    }
+    // planar_workspace::area, term by term in the same order: the same sum.
+    let wedge = std::f64::consts::TAU / total as f64;
+    let mut area: f64 = std::iter::empty::<f64>().sum();
+    let mut text = Vec::new();
+    for start in (0..total).step_by(CHUNK) {
+        let end = (start + CHUNK).min(total);
+        let rays: Vec<Vec<Interval>> = (start..end)
+            .into_par_iter()
+            .map(|k| {
+                let intervals = ws.ray((angles.get(k) % 360.0).to_radians());
+                progress.inc(1);
+                intervals
             })
-            .collect(),
-    };
-    let mut text = serde_json::to_string(&report)
-        .map_err(|e| Failure::io(format!("cannot encode JSON: {e}")))?;
-    text.push('\n');
-    Ok(Outcome::ok(text))
+            .collect();
+        text.clear();
+        for (k, intervals) in (start..end).zip(&rays) {
+            if k > 0 {
+                text.push(b',');
+            }
+            ray_json(&robot, angles.get(k), intervals, &mut text);
+            for i in intervals {
+                area += 0.5 * wedge * (i.r[1] * i.r[1] - i.r[0] * i.r[0]);
+            }
+        }
+        match &mut spill {
+            Some(spill) => spill.write(&text)?,
+            None => sink.put(&text)?,
+        }
+    }
+    progress.finish_and_clear();
+    if let Some(spill) = spill {
+        let _ = write!(prefix, "{},\"rays\":[", json(&Some(area)));
+        sink.put(prefix.as_bytes())?;
+        spill.drain_into(&mut sink)?;
+    }
+    sink.put(b"]}\n")?;
+    sink.finish()?;
+    Ok(Outcome::written())
 }

@@ -2,6 +2,7 @@
 //! one-line errors of `interfaces.md`.
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
+mod bounds;
 mod cli;
 mod ik;
 mod plan;
