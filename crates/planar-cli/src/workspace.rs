@@ -58,9 +58,10 @@ pub(crate) struct Args {
     /// The constant-orientation workspace: end orientation fixed (degrees).
     #[arg(long, value_name = "PHI", allow_hyphen_values = true)]
     orientation_deg: Option<f64>,
-    /// Accuracy of the interval endpoints (length units).
-    #[arg(long, value_name = "T", default_value_t = 1e-6)]
-    tolerance: f64,
+    /// Accuracy of the interval endpoints (length units; default 1e-6, or
+    /// 1e-8 of the robot's reach where that is smaller).
+    #[arg(long, value_name = "T")]
+    tolerance: Option<f64>,
     #[command(flatten)]
     pub(crate) out: crate::OutArg,
 }
@@ -245,10 +246,11 @@ fn json<T: Serialize>(value: &T) -> String {
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     let robot = load_robot(&args.robot)?;
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
+    if let Some(t) = args.tolerance
+        && !(t.is_finite() && t > 0.0)
+    {
         return Err(Failure::input(format!(
-            "--tolerance: {} must be a positive number",
-            args.tolerance
+            "--tolerance: {t} must be a positive number"
         )));
     }
     if args.orientation_deg.is_some_and(|p| !p.is_finite()) {
@@ -266,7 +268,7 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         (None, None) => return Err(Failure::input("give --rays N or --angles FILE")),
     };
     let options = Options {
-        tolerance: Some(args.tolerance),
+        tolerance: args.tolerance,
         ..Options::default()
     };
     // Degrees reduced modulo 360 exactly before the conversion, so that a
