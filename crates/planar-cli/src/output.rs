@@ -70,7 +70,7 @@ fn install_signal_cleanup() {
 }
 
 /// A temporary file's path, registered for removal on a signal while this
-/// lives; the file is removed on drop unless [`Temporary::keep`] took it.
+/// lives; the file is removed on drop unless it was renamed into place.
 pub(crate) struct Temporary {
     path: PathBuf,
     armed: bool,
