@@ -577,6 +577,25 @@ impl CollisionChecker {
         self.check(q).is_ok()
     }
 
+    /// Whether the arm given by its links (base to tip, as [`Links`] makes
+    /// them) is free: [`CollisionChecker::is_free`] without the forward
+    /// kinematics.
+    pub(crate) fn links_free(&self, links: impl Iterator<Item = Segment>) -> bool {
+        let mut clean = self.base_clear;
+        for s in links {
+            if !s.is_finite() {
+                return false;
+            }
+            let mut hit = false;
+            let touched = self.link_violations(&s, clean, |_| hit = true);
+            if hit {
+                return false;
+            }
+            clean &= !touched;
+        }
+        true
+    }
+
     /// The nearest link-obstacle pair and the first violation of `q`.
     ///
     /// # Panics

@@ -34,12 +34,15 @@
 //! # Advancement
 //!
 //! At t, with d_l the distance from link l to its nearest obstacle and
-//! m_l = d_l - k its clearance, the motion is free up to
-//! t + min_l (m_l - tol/2) / B_l: every link keeps a distance of at least
-//! k + tol/2 there. The check starts at t = 0 and advances by that step
-//! until t = 1 (**free**), or until some link's clearance at the current t
-//! is at most `tol` (**blocked** at t: the motion comes within `tol` of the
-//! zone there, or is in it). A blocked answer is therefore never a free
+//! m_l = d_l - k its clearance, link l is free up to
+//! t + (m_l - tol/2) / B_l: it keeps a distance of at least k + tol/2
+//! there. Each link keeps the parameter through which it is proven free,
+//! and the check evaluates, at the smallest of them, only the links whose
+//! proof ends there (a link far from every obstacle, or a slow one near the
+//! base, is evaluated rarely). It starts at t = 0 and advances until every
+//! link is proven through t = 1 (**free**), or until some link's clearance
+//! at the current t is at most `tol` (**blocked** at t: the motion comes
+//! within `tol` of the zone there, or is in it). A blocked answer is therefore never a free
 //! motion called colliding by a wide margin, and a free answer is a proof:
 //! every configuration of the motion keeps a distance of at least
 //! k + tol/2 from every obstacle, which also covers the rounding of the
@@ -179,6 +182,77 @@ impl CollisionChecker {
             .collect()
     }
 
+    /// The configurations of the straight motion from `qa` to `qb` at
+    /// t = k / `samples`, k = 1..=samples, judged one after the other: the
+    /// first k that is not free (or leaves the joint limits), or `None`
+    /// when all are free. A search heuristic, **not a proof**: a motion
+    /// whose samples are free may still pass through an obstacle between
+    /// them, which [`CollisionChecker::check_motion`] decides. The links
+    /// are turned from one sample to the next by a fixed rotation each (the
+    /// cumulative angles are linear in t), so a sample costs no
+    /// trigonometry.
+    ///
+    /// # Panics
+    /// If `qa` or `qb` does not have one value per joint.
+    pub fn first_blocked_sample(&self, qa: &[f64], qb: &[f64], samples: usize) -> Option<usize> {
+        let joints = self.robot().joints();
+        let n = joints.len();
+        assert_eq!(qa.len(), n, "joint vector length");
+        assert_eq!(qb.len(), n, "joint vector length");
+        let samples = samples.max(1);
+        // The last sample within the limits.
+        let mut last = samples;
+        for (joint, (&a, &b)) in joints.iter().zip(qa.iter().zip(qb)) {
+            if !(joint.within_limits(a, 0.0) && a.is_finite() && b.is_finite()) {
+                return Some(1);
+            }
+            if !joint.within_limits(b, 0.0) {
+                let bound = if b > joint.max() {
+                    joint.max()
+                } else {
+                    joint.min()
+                };
+                let exit = ((bound - a) / (b - a)).clamp(0.0, 1.0);
+                last = last.min((exit * samples as f64).floor() as usize);
+            }
+        }
+        let base = self.robot().base();
+        let inv = 1.0 / samples as f64;
+        let mut c = base.angle;
+        let mut dc = 0.0;
+        let mut dir = Vec::with_capacity(n);
+        let mut turn = Vec::with_capacity(n);
+        let mut h = Vec::with_capacity(n);
+        let mut dh = Vec::with_capacity(n);
+        for (joint, (&a, &b)) in joints.iter().zip(qa.iter().zip(qb)) {
+            c += joint.theta(a);
+            dc += joint.theta(b) - joint.theta(a);
+            dir.push(planar_geometry::DVec2::from_angle(c));
+            turn.push(planar_geometry::DVec2::from_angle(dc * inv));
+            h.push(joint.h(a));
+            dh.push((joint.h(b) - joint.h(a)) * inv);
+        }
+        for k in 1..=samples {
+            if k > last {
+                return Some(k);
+            }
+            for j in 0..n {
+                dir[j] = turn[j].rotate(dir[j]);
+                h[j] += dh[j];
+            }
+            let mut p = base.translation;
+            let links = dir.iter().zip(&h).map(|(d, &len)| {
+                let a = p;
+                p += len * *d;
+                planar_geometry::Segment::new(a, p)
+            });
+            if !self.links_free(links) {
+                return Some(k);
+            }
+        }
+        None
+    }
+
     /// Checks the straight joint-space motion from `qa` to `qb`.
     ///
     /// # Panics
@@ -227,7 +301,15 @@ impl CollisionChecker {
             Some(t) if t > 0.0 => t,
             _ => self.touch_tolerance(),
         };
+        // Per link: the parameter through which it is proven free, and the
+        // distance it had where it was last evaluated (and when). A link is
+        // evaluated again only when the motion reaches the end of its
+        // proven stretch: links far from every obstacle, or slow ones near
+        // the base, are evaluated rarely.
+        let mut until = vec![0.0f64; n];
+        let mut seen = vec![(0.0f64, 0.0f64); n];
         let mut q = qa.to_vec();
+        let mut segments = Vec::with_capacity(n);
         let mut t = 0.0f64;
         let mut steps = 0;
         loop {
@@ -235,44 +317,64 @@ impl CollisionChecker {
                 return blocked(t, Blocking::StepLimit, steps);
             }
             steps += 1;
-            if t > 0.0 {
-                for (qi, (&a, &b)) in q.iter_mut().zip(qa.iter().zip(qb)) {
-                    *qi = a + t * (b - a);
-                }
+            for (qi, (&a, &b)) in q.iter_mut().zip(qa.iter().zip(qb)) {
+                *qi = a + t * (b - a);
             }
-            let mut dt = f64::INFINITY;
-            let mut clean = self.base_clear();
-            for (link, s) in self.links_iter(&q).enumerate() {
+            // The links up to the last one due, at t.
+            let last_due = (0..n).rev().find(|&l| until[l] <= t);
+            segments.clear();
+            segments.extend(self.links_iter(&q).take(last_due.map_or(0, |l| l + 1)));
+            for (link, s) in segments.iter().enumerate() {
                 if !s.is_finite() {
                     return blocked(t, Blocking::NonFinite { link }, steps);
                 }
-                let bound = bounds[link];
-                // Obstacles farther than this cannot shorten the step found
-                // so far (nor, at first, the rest of the motion).
-                let cap = k + tol + bound * (t_end - t).min(dt);
-                if let Some((obstacle, distance)) = self.nearest(&s, cap, clean) {
-                    let margin = distance - k;
-                    // NaN-safe: a NaN margin stops the motion.
-                    if margin.is_nan() || margin <= tol {
-                        let cause = Blocking::Obstacle(Proximity {
-                            link,
-                            obstacle,
-                            distance,
-                        });
-                        return blocked(t, cause, steps);
+                if until[link] > t {
+                    continue;
+                }
+                // The link's start is outside every obstacle when the link
+                // before it is at least the touching tolerance away from
+                // all of them at t (known from its last evaluation).
+                let clean = match link {
+                    0 => self.base_clear(),
+                    _ => {
+                        let (at, distance) = seen[link - 1];
+                        distance - bounds[link - 1] * (t - at) > self.touch_tolerance()
                     }
-                    // bound == 0 gives an infinite step: the link stays put.
-                    dt = dt.min((margin - 0.5 * tol) / bound);
-                    clean &= distance > self.touch_tolerance();
+                };
+                let bound = bounds[link];
+                // Obstacles farther than this cannot stop the link before
+                // the end of the motion.
+                let cap = k + tol + bound * (t_end - t);
+                match self.nearest(s, cap, clean) {
+                    Some((obstacle, distance)) => {
+                        let margin = distance - k;
+                        // NaN-safe: a NaN margin stops the motion.
+                        if margin.is_nan() || margin <= tol {
+                            let cause = Blocking::Obstacle(Proximity {
+                                link,
+                                obstacle,
+                                distance,
+                            });
+                            return blocked(t, cause, steps);
+                        }
+                        // bound == 0 gives an infinite stretch: the link
+                        // stays put.
+                        until[link] = t + (margin - 0.5 * tol) / bound;
+                        seen[link] = (t, distance);
+                    }
+                    None => {
+                        until[link] = f64::INFINITY;
+                        seen[link] = (t, cap);
+                    }
                 }
             }
-            if t + dt >= t_end {
+            t = until.iter().copied().fold(f64::INFINITY, f64::min);
+            if t >= t_end {
                 return match limit_joint {
                     Some(joint) => blocked(t_end, Blocking::Limits { joint }, steps),
                     None => MotionCheck::Free { steps },
                 };
             }
-            t += dt;
         }
     }
 }

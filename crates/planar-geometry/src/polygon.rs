@@ -252,6 +252,36 @@ impl Polygon {
         self.edges().any(|e| e.intersects(s)) || self.winding_number(s.a) != 0
     }
 
+    /// The length of the part of the segment inside the polygon (the open
+    /// region: stretches along the boundary do not count). 0 for a segment
+    /// outside or only touching it; NaN coordinates give NaN. A continuous
+    /// measure of how deep a link reaches into an obstacle, where the
+    /// distance is 0 throughout.
+    #[must_use]
+    pub fn length_inside(&self, s: &Segment) -> f64 {
+        if !s.is_finite() {
+            return f64::NAN;
+        }
+        let mut cuts = vec![0.0, 1.0];
+        for e in self.edges() {
+            match s.intersect(&e) {
+                SegmentIntersection::Point { t, .. } => cuts.push(t),
+                SegmentIntersection::Overlap { t0, t1 } => cuts.extend([t0, t1]),
+                SegmentIntersection::None => {}
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        let length = s.length();
+        cuts.windows(2)
+            .filter(|w| w[1] > w[0])
+            .filter(|w| {
+                let mid = s.point_at(0.5 * (w[0] + w[1]));
+                self.contains_point(mid) && self.edges().all(|e| !e.contains_point(mid))
+            })
+            .map(|w| (w[1] - w[0]) * length)
+            .sum()
+    }
+
     /// Distance from the segment to the polygon: `0` when the segment
     /// touches or crosses the boundary or lies wholly inside, otherwise the
     /// smallest segment-to-edge distance. NaN coordinates give NaN.

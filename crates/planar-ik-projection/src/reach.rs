@@ -157,6 +157,17 @@ fn refine_span(joints: &[Joint], mut q: Vec<f64>, maximise: bool) -> f64 {
 }
 
 impl ChainReach {
+    /// The reach of the chain from joint `from` on: the entries of the
+    /// sub-chains that start there or later (they do not depend on the
+    /// joints before).
+    pub(crate) fn starting_at(&self, from: usize) -> ChainReach {
+        ChainReach {
+            estimate: self.estimate[from..].to_vec(),
+            bound: self.bound[from..].to_vec(),
+            direction: self.direction[from..].to_vec(),
+        }
+    }
+
     /// The reach of every sub-chain [i, k) of the chain `joints[..k]`.
     pub(crate) fn new(joints: &[Joint], k: usize) -> ChainReach {
         let joints = &joints[..k];

@@ -243,9 +243,13 @@ pub struct Options {
     /// ended within 1% of the reach: singular answers (targets on the
     /// workspace's boundary) converge only linearly.
     pub boundary_polish: usize,
-    /// Cells the exhaustive search of the joint box may spend where the
-    /// chain has no free choice (n <= 3 in pose mode, n <= 2 in position
-    /// mode): it proves a target out of reach or finds it.
+    /// Cells each branch and bound may spend: the exhaustive search of the
+    /// joint box where the chain has no free choice (n <= 3 in pose mode,
+    /// n <= 2 in position mode), which proves a target out of reach or
+    /// finds it, and the proven bounds of the distances the chain spans
+    /// (each computed once per solver). 0 turns both off: targets are then
+    /// proven out of reach only by the simple bounds, and the rest that is
+    /// not solved is `Failed` (for callers that only need answers).
     pub proof_cells: usize,
 }
 
@@ -418,9 +422,6 @@ pub struct Solver {
     proven: OnceLock<Proven>,
 }
 
-/// Cells the proof of each span bound may spend.
-const SPAN_CELLS: usize = 20_000;
-
 /// Provable (lower, upper) bounds of the distance from the base to the end
 /// (`position`) and, in pose mode, to the centre of joint o (`pose`).
 #[derive(Debug, Clone, Copy)]
@@ -504,6 +505,60 @@ impl Solver {
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
         }
         solver
+    }
+
+    /// A solver for the chain of this robot's joints from `from` on, based
+    /// at the origin (the frame after joint `from - 1`), with `options`.
+    /// The sub-chain reaches are this solver's own, so this costs far less
+    /// than [`Solver::with_options`] on the sub-chain; the reversed-chain
+    /// strategy is left out. `None` when `from` leaves no joint.
+    pub fn for_joints_from(&self, from: usize, options: Options) -> Option<Solver> {
+        let joints = self.robot.joints().get(from..)?.to_vec();
+        if joints.is_empty() {
+            return None;
+        }
+        let robot = Robot::new(self.robot.name(), Transform2::IDENTITY, joints).ok()?;
+        let pose = self.pose.as_ref().and_then(|p| {
+            let o = p.o.checked_sub(from)?;
+            Some(PoseSetup {
+                o,
+                reach: p.reach.starting_at(from),
+                reach_peeled: (o >= 3)
+                    .then(|| p.reach_peeled.as_ref().map(|r| r.starting_at(from)))
+                    .flatten(),
+            })
+        });
+        let sub = robot.joints();
+        let fixed_turn = sub
+            .iter()
+            .filter_map(|j| match j.kind() {
+                JointKind::Prismatic { angle } => Some(angle),
+                JointKind::Revolute { .. } => None,
+            })
+            .sum();
+        let revolute_span = sub
+            .iter()
+            .filter(|j| j.is_revolute())
+            .fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
+        let slots = robot.dof();
+        let mut solver = Solver {
+            options,
+            pose,
+            position: self.position.starting_at(from),
+            fixed_turn,
+            revolute_span,
+            reversed: None,
+            mid: robot.mid_configuration(),
+            default_lambda: vec![options.lambda; slots],
+            no_flags: vec![false; slots],
+            strategies: [[(false, false), (false, true)]; 2],
+            proven: OnceLock::new(),
+            robot,
+        };
+        if !options.paper_only {
+            solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
+        }
+        Some(solver)
     }
 
     /// This solver's robot with other `options`: what the solver derived
@@ -701,7 +756,8 @@ impl Solver {
         if loose_closed && let Some(s) = self.finish(target, &mut q3, Stage::Projection, attempts) {
             return Outcome::Solved(s);
         }
-        if self.free_count(target) == 0 && !closed && !loose_closed {
+        if self.free_count(target) == 0 && !closed && !loose_closed && self.options.proof_cells > 0
+        {
             // The closed form found no branch, even with slack. With no
             // free choice the joint box is small (at most three joints):
             // search it exhaustively, which either finds an answer within
@@ -851,11 +907,11 @@ impl Solver {
             let gap = 1e-6 * self.robot.max_reach();
             let joints = self.robot.joints();
             Proven {
-                position: proof::span_bounds(joints, gap, SPAN_CELLS),
+                position: proof::span_bounds(joints, gap, self.options.proof_cells),
                 pose: self
                     .pose
                     .as_ref()
-                    .map(|p| proof::span_bounds(&joints[..p.o], gap, SPAN_CELLS)),
+                    .map(|p| proof::span_bounds(&joints[..p.o], gap, self.options.proof_cells)),
             }
         })
     }
@@ -890,7 +946,9 @@ impl Solver {
         if let Some(r) = span_check(distance, self.position.bound[0]) {
             return Some(r);
         }
-        if outside(distance, self.position.estimate[0])
+        let proofs = self.options.proof_cells > 0;
+        if proofs
+            && outside(distance, self.position.estimate[0])
             && let Some(r) = span_check(distance, self.proven().position)
         {
             return Some(r);
@@ -922,7 +980,8 @@ impl Solver {
             if let Some(r) = span_check(d, widen(p.reach.bound[0])) {
                 return Some(r);
             }
-            if outside(d, p.reach.estimate[0])
+            if proofs
+                && outside(d, p.reach.estimate[0])
                 && let Some(bounds) = self.proven().pose
                 && let Some(r) = span_check(d, widen(bounds))
             {

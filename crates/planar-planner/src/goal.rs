@@ -178,6 +178,8 @@ pub(crate) fn configurations(
     let mut configs: Vec<Vec<f64>> = Vec::new();
     let mut solved = 0usize;
     let mut first_violation: Option<String> = None;
+    // Solutions that collide, for the clearance ascent.
+    let mut colliding: Vec<Vec<f64>> = Vec::new();
     let mut consider = |q: Vec<f64>, configs: &mut Vec<Vec<f64>>| {
         let (pe, oe) = solver.errors(&target, &q);
         if !(pe <= POSITION_TOLERANCE
@@ -197,7 +199,10 @@ pub(crate) fn configurations(
             }
             match compensator.repair_within(checker, &target, &q, budget) {
                 Some(r) => r,
-                None => return,
+                None => {
+                    colliding.push(q);
+                    return;
+                }
             }
         };
         if configs.iter().all(|c| space.distance(c, &q) > 0.1) {
@@ -223,6 +228,25 @@ pub(crate) fn configurations(
             Outcome::Failed => {}
         }
     }
+    if configs.len() < count && !colliding.is_empty() {
+        // Clearance ascent from the colliding solutions that intrude least.
+        let margin = 0.01 * robot.max_reach();
+        let mut ranked: Vec<(f64, Vec<f64>)> = colliding
+            .into_iter()
+            .map(|q| (intrusion(scene, &q, margin), q))
+            .collect();
+        ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, q) in ranked.into_iter().take(8) {
+            if configs.len() >= count || budget.expired() {
+                break;
+            }
+            if let Some(free) = clearance_ascent(scene, &target, &q, budget)
+                && configs.iter().all(|c| space.distance(c, &free) > 0.1)
+            {
+                configs.push(free);
+            }
+        }
+    }
     if !configs.is_empty() {
         return Ok(GoalConfigs { configs });
     }
@@ -233,4 +257,152 @@ pub(crate) fn configurations(
         },
         None => NoPath::GoalNotSolved,
     })
+}
+
+/// How far a configuration is from being free: for every link and
+/// obstacle, the length of the link inside the obstacle plus how far the
+/// link is within `k + margin` of it. Zero exactly when every link keeps
+/// `k + margin`; continuous, and it keeps falling as a link is pulled out
+/// of an obstacle (where the distance is 0 throughout).
+fn intrusion(scene: &Scene, q: &[f64], margin: f64) -> f64 {
+    let k = scene.safety_distance();
+    let centres = scene.robot().joint_centres(q);
+    let mut total = 0.0;
+    for w in centres.windows(2) {
+        let link = Segment::new(w[0], w[1]);
+        for obstacle in scene.obstacles() {
+            let d = obstacle.distance_to_segment(&link);
+            if d < k + margin {
+                total += (k + margin - d) + obstacle.length_inside(&link);
+            }
+        }
+    }
+    total
+}
+
+/// Clearance ascent with the end held on the goal: from a configuration
+/// meeting `target` that collides, steps along the gradient of
+/// [`intrusion`] projected onto the null space of the task Jacobian (the
+/// joint motions that leave the end where it is, to first order), each
+/// step followed by a few damped-least-squares steps that put the end back
+/// on the target exactly; a step is kept when the intrusion falls. This
+/// generalises the paper's compensation of Eqs. (9)-(10) (turn one joint
+/// away from the zone, re-solve the rest) to every joint at once. A free
+/// configuration meeting the goal, or `None` where the ascent stalls.
+pub(crate) fn clearance_ascent(
+    scene: &Scene,
+    target: &Target,
+    q: &[f64],
+    budget: &Budget,
+) -> Option<Vec<f64>> {
+    let robot = scene.robot();
+    let checker = scene.checker();
+    let n = robot.dof();
+    let margin = 0.01 * robot.max_reach();
+    let restore = planar_ik_projection::DlsOptions {
+        restarts: 0,
+        iterations: 15,
+        ..planar_ik_projection::DlsOptions::default()
+    };
+    let rows = match target {
+        Target::Pose { .. } => 3,
+        Target::Position(_) => 2,
+    };
+    let mut q = q.to_vec();
+    let mut f = intrusion(scene, &q, margin);
+    let mut step = 0.2;
+    for _ in 0..60 {
+        if checker.is_free(&q) {
+            return Some(q);
+        }
+        if budget.expired() || step < 1e-4 {
+            return None;
+        }
+        // The gradient by central differences, then its part in the null
+        // space of J: g - J^T (J J^T)^-1 J g.
+        let h = 1e-6;
+        let mut g = vec![0.0; n];
+        for (j, joint) in robot.joints().iter().enumerate() {
+            if joint.min() == joint.max() {
+                continue;
+            }
+            let mut a = q.clone();
+            let mut b = q.clone();
+            a[j] = (q[j] + h).min(joint.max());
+            b[j] = (q[j] - h).max(joint.min());
+            if a[j] > b[j] {
+                g[j] =
+                    (intrusion(scene, &a, margin) - intrusion(scene, &b, margin)) / (a[j] - b[j]);
+            }
+        }
+        let jac = robot.jacobian(&q);
+        let cols = jac.columns();
+        let mut jjt = [[0.0; 3]; 3];
+        let mut jg = [0.0; 3];
+        for (col, gj) in cols.iter().zip(&g) {
+            for r in 0..rows {
+                jg[r] += col[r] * gj;
+                for c in 0..rows {
+                    jjt[r][c] += col[r] * col[c];
+                }
+            }
+        }
+        let y = solve_small(jjt, jg, rows)?;
+        let mut d: Vec<f64> = g
+            .iter()
+            .zip(cols)
+            .map(|(gj, col)| gj - (0..rows).map(|r| col[r] * y[r]).sum::<f64>())
+            .collect();
+        let norm = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm.is_nan() || norm <= 1e-12 {
+            return None;
+        }
+        d.iter_mut().for_each(|x| *x /= norm);
+        let mut accepted = false;
+        for s in [step, 0.5 * step, 0.25 * step] {
+            let trial: Vec<f64> = q.iter().zip(&d).map(|(x, dx)| x - s * dx).collect();
+            let trial = robot.clamp(&trial);
+            let Some(back) = planar_ik_projection::dls_solve(robot, target, Some(&trial), &restore)
+            else {
+                continue;
+            };
+            let f2 = intrusion(scene, &back, margin);
+            if f2 < f && robot.within_limits(&back, 0.0) {
+                q = back;
+                f = f2;
+                step = (2.0 * s).min(0.5);
+                accepted = true;
+                break;
+            }
+        }
+        if !accepted {
+            step *= 0.25;
+        }
+    }
+    checker.is_free(&q).then_some(q)
+}
+
+/// Solves the symmetric positive definite `rows` x `rows` system `a y = b`
+/// (Gaussian elimination; `None` when singular).
+#[allow(clippy::needless_range_loop)] // elimination reads best with indices
+fn solve_small(mut a: [[f64; 3]; 3], mut b: [f64; 3], rows: usize) -> Option<[f64; 3]> {
+    for i in 0..rows {
+        let p = a[i][i];
+        if p.is_nan() || p.abs() <= 1e-14 {
+            return None;
+        }
+        for r in i + 1..rows {
+            let f = a[r][i] / p;
+            for c in i..rows {
+                a[r][c] -= f * a[i][c];
+            }
+            b[r] -= f * b[i];
+        }
+    }
+    let mut y = [0.0; 3];
+    for i in (0..rows).rev() {
+        let s: f64 = (i + 1..rows).map(|c| a[i][c] * y[c]).sum();
+        y[i] = (b[i] - s) / a[i][i];
+    }
+    Some(y)
 }

@@ -53,7 +53,7 @@ pub mod timing;
 pub use astar::{AStarFailure, AStarOptions};
 pub use paper::{Compensator, PaperFailure, PaperOptions};
 pub use plan::{
-    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, PLANNING_MARGIN, Plan, Planner,
+    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, OptionsError, PLANNING_MARGIN, Plan, Planner,
     PlannerOptions, Stage,
 };
 pub use rrt::RrtOptions;

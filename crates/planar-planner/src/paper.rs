@@ -122,12 +122,19 @@ pub enum PaperFailure {
 #[derive(Debug)]
 pub struct Compensator {
     robot: Robot,
+    /// The solver of the whole chain whose sub-chain reaches the suffix
+    /// solvers share.
+    base: OnceLock<Solver>,
     suffix: Vec<OnceLock<Option<Solver>>>,
 }
 
 impl Clone for Compensator {
     fn clone(&self) -> Compensator {
-        Compensator::new(&self.robot)
+        let clone = Compensator::new(&self.robot);
+        if let Some(base) = self.base.get() {
+            let _ = clone.base.set(base.clone());
+        }
+        clone
     }
 }
 
@@ -142,6 +149,8 @@ pub(crate) fn quick_options() -> Options {
             ..DlsOptions::default()
         },
         boundary_polish: 100,
+        // Only answers count here: no proofs of unreachability.
+        proof_cells: 2000,
         ..Options::default()
     }
 }
@@ -154,20 +163,27 @@ impl Compensator {
     pub fn new(robot: &Robot) -> Compensator {
         Compensator {
             robot: robot.clone(),
+            base: OnceLock::new(),
             suffix: (0..robot.dof()).map(|_| OnceLock::new()).collect(),
         }
+    }
+
+    /// The compensator of `solver`'s robot, its suffix solvers derived from
+    /// `solver` (which saves building each from scratch).
+    pub fn from_solver(solver: &Solver) -> Compensator {
+        let compensator = Compensator::new(solver.robot());
+        let _ = compensator.base.set(solver.clone());
+        compensator
     }
 
     /// The solver of the sub-chain after joint `j` (base frame: identity).
     fn suffix(&self, j: usize) -> Option<&Solver> {
         let cell = self.suffix.get(j)?;
         cell.get_or_init(|| {
-            let joints = self.robot.joints().get(j + 1..)?.to_vec();
-            if joints.is_empty() {
-                return None;
-            }
-            let sub = Robot::new("suffix", Transform2::IDENTITY, joints).ok()?;
-            Some(Solver::with_options(&sub, quick_options()))
+            let base = self
+                .base
+                .get_or_init(|| Solver::with_options(&self.robot, quick_options()));
+            base.for_joints_from(j + 1, quick_options())
         })
         .as_ref()
     }

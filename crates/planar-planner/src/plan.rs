@@ -86,6 +86,76 @@ pub struct PlannerOptions {
     pub retreat: f64,
 }
 
+/// A [`PlannerOptions`] field that cannot be planned with.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OptionsError {
+    /// A length, fraction or angle that must be positive and finite.
+    #[error("{field} = {value} must be a positive finite number")]
+    NotPositive {
+        /// The field, as `rrt.range`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A fraction or radius that must be finite and not negative.
+    #[error("{field} = {value} must be a finite number >= 0")]
+    Negative {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A count below its least useful value.
+    #[error("{field} = {value} must be at least {least}")]
+    TooFew {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: usize,
+        /// The least value.
+        least: usize,
+    },
+}
+
+impl PlannerOptions {
+    /// Checks every field a search depends on.
+    ///
+    /// # Errors
+    /// The first field out of its domain (a NaN or zero step would
+    /// otherwise burn the whole budget).
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        let positive = [
+            ("rrt.range", self.rrt.range),
+            ("rrt.resolution", self.rrt.resolution),
+            ("paper.step", self.paper.step),
+            ("paper.angle_step", self.paper.angle_step),
+            ("astar.resolution", self.astar.resolution),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(OptionsError::NotPositive { field, value });
+            }
+        }
+        for (field, value) in [
+            ("astar.goal_radius", self.astar.goal_radius),
+            ("retreat", self.retreat),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(OptionsError::Negative { field, value });
+            }
+        }
+        if self.rrt.max_nodes < 2 {
+            return Err(OptionsError::TooFew {
+                field: "rrt.max_nodes",
+                value: self.rrt.max_nodes,
+                least: 2,
+            });
+        }
+        Ok(())
+    }
+}
+
 impl Default for PlannerOptions {
     fn default() -> PlannerOptions {
         PlannerOptions {
@@ -239,6 +309,10 @@ pub enum NoPath {
         /// The budget, milliseconds.
         ms: u128,
     },
+    /// The options cannot be planned with (an error of the caller, found
+    /// before any search).
+    #[error("invalid planner options: {0}")]
+    InvalidOptions(#[from] OptionsError),
 }
 
 /// A deadline.
@@ -293,9 +367,11 @@ pub struct Planner<'a> {
 impl<'a> Planner<'a> {
     /// A planner for `scene`.
     pub fn new(scene: &'a Scene, options: PlannerOptions) -> Planner<'a> {
+        let solver = Solver::new(scene.robot());
         Planner {
             scene,
-            solver: Solver::new(scene.robot()),
+            compensator: Compensator::from_solver(&solver),
+            solver,
             margin: CollisionChecker::new(
                 scene.robot().clone(),
                 scene.obstacles().to_vec(),
@@ -303,7 +379,6 @@ impl<'a> Planner<'a> {
             )
             .ok(),
             quick: std::sync::OnceLock::new(),
-            compensator: Compensator::new(scene.robot()),
             space: Space::new(scene.robot()),
             options,
         }
@@ -336,6 +411,7 @@ impl<'a> Planner<'a> {
     /// (answered quickly, before any search), a failed method, or the
     /// budget exhausted.
     pub fn plan(&self) -> Result<Plan, NoPath> {
+        self.options.validate()?;
         let started = Instant::now();
         let budget = Budget::new(self.options.timeout);
         let timeout = NoPath::Timeout {
@@ -418,7 +494,25 @@ impl<'a> Planner<'a> {
             &budget,
         ) {
             Ok(g) => g,
-            Err(e) => return Err(if budget.expired() { timeout } else { e }),
+            Err(_) if budget.expired() => return Err(timeout),
+            Err(e @ (NoPath::NoFreeGoalConfiguration { .. } | NoPath::GoalNotSolved))
+                if matches!(self.options.method, Method::Full | Method::Rrt) =>
+            {
+                // Free goal configurations are rare: look for them from
+                // the start tree's nodes that come near the goal, for the
+                // rest of the budget.
+                return match self.towards_rare_goal(
+                    checker,
+                    &goal,
+                    &start_branch,
+                    &mut rng,
+                    &budget,
+                ) {
+                    Some(path) => self.certified(path, Stage::Rrt, started),
+                    None => Err(e),
+                };
+            }
+            Err(e) => return Err(e),
         };
         let GoalConfigs { mut configs } = goals;
         if !std::ptr::eq(checker, exact) {
@@ -499,6 +593,66 @@ impl<'a> Planner<'a> {
                 nodes: self.options.rrt.max_nodes,
             }),
         }
+    }
+
+    /// RRT from the start towards a task-space goal whose free
+    /// configurations are rare (see [`rrt::plan_to_target`]); shortcut.
+    fn towards_rare_goal(
+        &self,
+        checker: &CollisionChecker,
+        goal: &goal::GoalSpec,
+        start_branch: &[Vec<f64>],
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        budget: &Budget,
+    ) -> Option<Vec<Vec<f64>>> {
+        let target = goal.target(self.scene.robot());
+        let solver = self.quick();
+        let mut find = |q: &[f64]| -> Option<Vec<f64>> {
+            let planar_ik_projection::Outcome::Solved(s) = solver.solve_seeded(&target, q) else {
+                return None;
+            };
+            if checker.is_free(&s.q) {
+                return Some(s.q);
+            }
+            self.compensator
+                .repair_within(checker, &target, &s.q, budget)
+                .filter(|r| checker.is_free(r))
+        };
+        // Damped least squares from the node: the smallest joint motion
+        // that moves the end point there, spread over the whole arm.
+        let local = planar_ik_projection::DlsOptions {
+            restarts: 0,
+            iterations: 30,
+            ..planar_ik_projection::DlsOptions::default()
+        };
+        let robot = self.scene.robot();
+        let mut toward = |q: &[f64], point: planar_geometry::DVec2| -> Option<Vec<f64>> {
+            planar_ik_projection::dls_solve(
+                robot,
+                &planar_ik_projection::Target::Position(point),
+                Some(q),
+                &local,
+            )
+        };
+        let path = rrt::plan_to_target(
+            checker,
+            &self.space,
+            start_branch,
+            target.position(),
+            &mut find,
+            &mut toward,
+            &self.options.rrt,
+            rng,
+            budget,
+        )?;
+        let path = smooth::shortcut(
+            checker,
+            &self.space,
+            path,
+            self.options.shortcut_attempts,
+            rng,
+        );
+        Some(smooth::greedy(checker, &path))
     }
 
     /// The paper's method through one via point of the end point: free

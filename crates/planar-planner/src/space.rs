@@ -59,6 +59,11 @@ impl Space {
         &self.weights
     }
 
+    /// The diagonal of the limits box in the weighted metric.
+    pub fn extent(&self) -> f64 {
+        self.distance(&self.min, &self.max)
+    }
+
     /// Squared weighted distance between two joint vectors.
     #[inline]
     pub fn distance2(&self, a: &[f64], b: &[f64]) -> f64 {

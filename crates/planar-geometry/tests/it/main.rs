@@ -191,3 +191,30 @@ proptest! {
         prop_assert!(angle_in_range(a, lo, lo + TAU));
     }
 }
+
+#[test]
+fn the_length_of_a_segment_inside_a_polygon() {
+    use planar_geometry::{DVec2, Polygon, Segment};
+    // A U: the segment at y = 5 crosses both arms (2 each) and the notch.
+    let u = Polygon::new(vec![
+        DVec2::new(0.0, 0.0),
+        DVec2::new(6.0, 0.0),
+        DVec2::new(6.0, 10.0),
+        DVec2::new(4.0, 10.0),
+        DVec2::new(4.0, 2.0),
+        DVec2::new(2.0, 2.0),
+        DVec2::new(2.0, 10.0),
+        DVec2::new(0.0, 10.0),
+    ])
+    .unwrap();
+    let s = Segment::new(DVec2::new(-1.0, 5.0), DVec2::new(7.0, 5.0));
+    assert!((u.length_inside(&s) - 4.0).abs() < 1e-12);
+    // Along the bottom edge: on the boundary, not inside.
+    let edge = Segment::new(DVec2::new(-1.0, 0.0), DVec2::new(7.0, 0.0));
+    assert_eq!(u.length_inside(&edge), 0.0);
+    // Wholly inside an arm, and outside.
+    let inside = Segment::new(DVec2::new(0.5, 3.0), DVec2::new(1.5, 3.0));
+    assert!((u.length_inside(&inside) - 1.0).abs() < 1e-12);
+    let outside = Segment::new(DVec2::new(3.0, 3.0), DVec2::new(3.0, 9.0));
+    assert_eq!(u.length_inside(&outside), 0.0);
+}

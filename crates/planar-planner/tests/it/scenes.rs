@@ -216,3 +216,50 @@ fn a_long_arm_keeps_to_its_budget() {
         recheck(&scene, &plan);
     }
 }
+
+/// Options a library user passes are validated before any search: a NaN
+/// or zero step is an error at once, not a silent burn of the budget.
+#[test]
+fn invalid_options_are_refused_at_once() {
+    let scene = scene("u-trap");
+    let cases = [
+        PlannerOptions {
+            rrt: planar_planner::RrtOptions {
+                range: f64::NAN,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            rrt: planar_planner::RrtOptions {
+                resolution: 0.0,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            rrt: planar_planner::RrtOptions {
+                max_nodes: 0,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            paper: planar_planner::PaperOptions {
+                step: -1.0,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+    ];
+    for options in cases {
+        let started = std::time::Instant::now();
+        let shown = format!("{options:?}");
+        let result = Planner::new(&scene, options).plan();
+        assert!(
+            matches!(result, Err(NoPath::InvalidOptions(_))),
+            "{shown}: {result:?}"
+        );
+        assert!(started.elapsed() < std::time::Duration::from_secs(1));
+    }
+}
