@@ -1,12 +1,16 @@
 //! Planning times: the paper's method, the full planner and grid A* on the
 //! scenes of `configs/scenes/` where they succeed (one seed per
-//! iteration, cycling). `docs/benchmarks.md` has the success rates and
-//! path lengths over 20 seeds.
+//! iteration, cycling), and beside them openrr's `rrt` crate (dual
+//! RRT-Connect) given the same collision checker and goal configuration.
+//! `docs/benchmarks.md` has the success rates, percentiles and path
+//! lengths over 20 seeds.
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use planar_benches::planner::{options, scene, scene_paths};
+use planar_benches::planner::{
+    ASTAR_MAX_JOINTS, options, peer_goal, peer_plan, scene, scene_paths,
+};
 use planar_planner::{Method, Planner};
 
 fn planner(c: &mut Criterion) {
@@ -19,6 +23,9 @@ fn planner(c: &mut Criterion) {
         let mut group = c.benchmark_group(format!("plan/{name}"));
         group.sample_size(10);
         for method in [Method::Paper, Method::Full, Method::AStar] {
+            if method == Method::AStar && scene.robot().dof() > ASTAR_MAX_JOINTS {
+                continue;
+            }
             // Only what succeeds on seed 0 is timed.
             if Planner::new(&scene, options(method, 0)).plan().is_err() {
                 continue;
@@ -28,6 +35,17 @@ fn planner(c: &mut Criterion) {
                 b.iter(|| {
                     seed = (seed + 1) % 20;
                     black_box(Planner::new(&scene, options(method, seed)).plan().is_ok())
+                });
+            });
+        }
+        if let Some(goal) = peer_goal(&scene)
+            && peer_plan(&scene, &goal, 0).is_some()
+        {
+            let mut seed = 0u64;
+            group.bench_function(BenchmarkId::new("rrt-crate", &name), |b| {
+                b.iter(|| {
+                    seed = (seed + 1) % 20;
+                    black_box(peer_plan(&scene, &goal, seed).is_some())
                 });
             });
         }

@@ -243,14 +243,15 @@ pub struct Options {
     /// ended within 1% of the reach: singular answers (targets on the
     /// workspace's boundary) converge only linearly.
     pub boundary_polish: usize,
-    /// Cells each branch and bound may spend: the exhaustive search of the
-    /// joint box where the chain has no free choice (n <= 3 in pose mode,
-    /// n <= 2 in position mode), which proves a target out of reach or
-    /// finds it, and the proven bounds of the distances the chain spans
-    /// (each computed once per solver). 0 turns both off: targets are then
-    /// proven out of reach only by the simple bounds, and the rest that is
-    /// not solved is `Failed` (for callers that only need answers).
+    /// Cells the exhaustive search of the joint box may spend where the
+    /// chain has no free choice (n <= 3 in pose mode, n <= 2 in position
+    /// mode): it proves a target out of reach or finds it. 0 turns it off.
     pub proof_cells: usize,
+    /// Cells each proof of the distances the chain spans may spend (the
+    /// bounds behind `TooFar` and `TooClose` beyond the simple ones,
+    /// computed once per solver on first need). 0 turns them off, for
+    /// callers that only need answers.
+    pub span_cells: usize,
 }
 
 impl Default for Options {
@@ -267,6 +268,7 @@ impl Default for Options {
             tolerance: Tolerance::OUTPUT,
             boundary_polish: 2_000,
             proof_cells: 20_000,
+            span_cells: 20_000,
         }
     }
 }
@@ -907,11 +909,11 @@ impl Solver {
             let gap = 1e-6 * self.robot.max_reach();
             let joints = self.robot.joints();
             Proven {
-                position: proof::span_bounds(joints, gap, self.options.proof_cells),
+                position: proof::span_bounds(joints, gap, self.options.span_cells),
                 pose: self
                     .pose
                     .as_ref()
-                    .map(|p| proof::span_bounds(&joints[..p.o], gap, self.options.proof_cells)),
+                    .map(|p| proof::span_bounds(&joints[..p.o], gap, self.options.span_cells)),
             }
         })
     }
@@ -946,7 +948,7 @@ impl Solver {
         if let Some(r) = span_check(distance, self.position.bound[0]) {
             return Some(r);
         }
-        let proofs = self.options.proof_cells > 0;
+        let proofs = self.options.span_cells > 0;
         if proofs
             && outside(distance, self.position.estimate[0])
             && let Some(r) = span_check(distance, self.proven().position)

@@ -120,7 +120,8 @@ pub enum JointError {
         /// The limit, [`MAX_LENGTH`](crate::MAX_LENGTH).
         limit: f64,
     },
-    /// `max_velocity` or `max_acceleration` is not strictly positive.
+    /// `max_velocity`, `max_acceleration` or `max_jerk` is not strictly
+    /// positive.
     #[error("field `{field}` = {value} must be > 0")]
     NotPositive {
         /// The field.

@@ -33,8 +33,9 @@ const REVOLUTE: KindSpec = KindSpec {
         "limits_deg",
         "max_velocity",
         "max_acceleration",
+        "max_jerk",
     ],
-    expected: "type, link, limits_deg, max_velocity, max_acceleration",
+    expected: "type, link, limits_deg, max_velocity, max_acceleration, max_jerk",
     other_kind: &[("angle_deg", "link"), ("limits", "limits_deg")],
 };
 
@@ -46,8 +47,9 @@ const PRISMATIC: KindSpec = KindSpec {
         "limits",
         "max_velocity",
         "max_acceleration",
+        "max_jerk",
     ],
-    expected: "type, angle_deg, limits, max_velocity, max_acceleration",
+    expected: "type, angle_deg, limits, max_velocity, max_acceleration, max_jerk",
     other_kind: &[("link", "angle_deg"), ("limits_deg", "limits")],
 };
 
@@ -312,6 +314,9 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
     }
     if let Some(a) = number_field(table, "max_acceleration")? {
         joint = joint.with_max_acceleration(a)?;
+    }
+    if let Some(j) = number_field(table, "max_jerk")? {
+        joint = joint.with_max_jerk(j)?;
     }
     Ok(joint)
 }

@@ -47,6 +47,7 @@ pub struct Joint {
     file_limits: [f64; 2],
     max_velocity: Option<f64>,
     max_acceleration: Option<f64>,
+    max_jerk: Option<f64>,
 }
 
 fn finite(field: &'static str, value: f64) -> Result<f64, JointError> {
@@ -112,6 +113,7 @@ impl Joint {
             file_limits: limits_deg,
             max_velocity: None,
             max_acceleration: None,
+            max_jerk: None,
         })
     }
 
@@ -140,6 +142,7 @@ impl Joint {
             file_limits: limits,
             max_velocity: None,
             max_acceleration: None,
+            max_jerk: None,
         })
     }
 
@@ -160,6 +163,16 @@ impl Joint {
     /// [`JointError`] naming `max_acceleration` unless finite and > 0.
     pub fn with_max_acceleration(mut self, value: f64) -> Result<Joint, JointError> {
         self.max_acceleration = Some(self.rate_from_file("max_acceleration", value)?);
+        Ok(self)
+    }
+
+    /// Sets the jerk limit, given in file units (deg/s^3 for revolute,
+    /// length/s^3 for prismatic joints).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `max_jerk` unless finite and > 0.
+    pub fn with_max_jerk(mut self, value: f64) -> Result<Joint, JointError> {
+        self.max_jerk = Some(self.rate_from_file("max_jerk", value)?);
         Ok(self)
     }
 
@@ -205,6 +218,11 @@ impl Joint {
     /// Acceleration limit in internal units per second squared, if given.
     pub fn max_acceleration(&self) -> Option<f64> {
         self.max_acceleration
+    }
+
+    /// Jerk limit in internal units per second cubed, if given.
+    pub fn max_jerk(&self) -> Option<f64> {
+        self.max_jerk
     }
 
     /// theta_i (radians) of the unit transform for joint value `q`.

@@ -149,8 +149,12 @@ pub(crate) fn quick_options() -> Options {
             ..DlsOptions::default()
         },
         boundary_polish: 100,
-        // Only answers count here: no proofs of unreachability.
-        proof_cells: 2000,
+        // Only answers count here: cheap proofs of unreachability (each
+        // sub-chain solver computes its span bounds once; 20,000 cells
+        // made them 80% of the paper scene's plan, 200 cells 1%, and a
+        // target they still prove out of reach is not searched for).
+        proof_cells: 500,
+        span_cells: 200,
         ..Options::default()
     }
 }

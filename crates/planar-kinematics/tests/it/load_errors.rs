@@ -262,6 +262,37 @@ fn non_positive_rates() {
         ),
         "{e}"
     );
+    for bad in ["0.0", "-3.0", "nan"] {
+        let text = GOOD.replace(
+            "max_acceleration = 10.0",
+            &format!("max_acceleration = 10.0\nmax_jerk = {bad}"),
+        );
+        let (joint, e) = joint_err(&text);
+        assert_eq!(joint, 2, "{bad}");
+        assert!(e.to_string().contains("max_jerk"), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn a_jerk_limit_is_read_in_file_units() {
+    let text = GOOD.replace(
+        "max_acceleration = 10.0",
+        "max_acceleration = 10.0\nmax_jerk = 90.0",
+    );
+    let robot = Robot::from_toml_str(&text).unwrap();
+    let jerk = robot.joints().iter().find_map(|j| j.max_jerk()).unwrap();
+    let expected = if robot
+        .joints()
+        .iter()
+        .find(|j| j.max_jerk().is_some())
+        .unwrap()
+        .is_revolute()
+    {
+        90f64.to_radians()
+    } else {
+        90.0
+    };
+    assert!((jerk - expected).abs() < 1e-12);
 }
 
 #[test]
