@@ -177,7 +177,9 @@ pub(crate) fn configurations(
     let max_attempts = 40 * count + 200;
     let mut configs: Vec<Vec<f64>> = Vec::new();
     let mut solved = 0usize;
-    let mut first_violation: Option<String> = None;
+    // The colliding solution that intrudes least, and its violation.
+    let margin = 0.01 * robot.max_reach();
+    let mut closest: Option<(f64, String)> = None;
     // Solutions that collide, for the clearance ascent.
     let mut colliding: Vec<Vec<f64>> = Vec::new();
     let mut consider = |q: Vec<f64>, configs: &mut Vec<Vec<f64>>| {
@@ -192,10 +194,11 @@ pub(crate) fn configurations(
         let q = if checker.is_free(&q) {
             q
         } else {
-            if first_violation.is_none()
-                && let Err(v) = checker.check(&q)
-            {
-                first_violation = Some(v.to_string());
+            if let Err(v) = checker.check(&q) {
+                let f = intrusion(scene, &q, margin);
+                if closest.as_ref().is_none_or(|(g, _)| f < *g) {
+                    closest = Some((f, v.to_string()));
+                }
             }
             match compensator.repair_within(checker, &target, &q, budget) {
                 Some(r) => r,
@@ -230,7 +233,6 @@ pub(crate) fn configurations(
     }
     if configs.len() < count && !colliding.is_empty() {
         // Clearance ascent from the colliding solutions that intrude least.
-        let margin = 0.01 * robot.max_reach();
         let mut ranked: Vec<(f64, Vec<f64>)> = colliding
             .into_iter()
             .map(|q| (intrusion(scene, &q, margin), q))
@@ -250,10 +252,10 @@ pub(crate) fn configurations(
     if !configs.is_empty() {
         return Ok(GoalConfigs { configs });
     }
-    Err(match first_violation {
-        Some(first) => NoPath::NoFreeGoalConfiguration {
+    Err(match closest {
+        Some((_, closest)) => NoPath::NoFreeGoalConfiguration {
             found: solved,
-            first,
+            closest,
         },
         None => NoPath::GoalNotSolved,
     })

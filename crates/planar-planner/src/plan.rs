@@ -269,13 +269,14 @@ pub enum NoPath {
     GoalInCollision(String),
     /// Configurations meeting the goal were found, but none is free.
     #[error(
-        "every one of the {found} configurations found that meet the goal collides with an obstacle (the first: {first}): move the goal away from the obstacles"
+        "every one of the {found} configurations found that meet the goal collides with an obstacle, after the search for free ones had its share of the budget (the closest miss: {closest}): move the goal away from the obstacles"
     )]
     NoFreeGoalConfiguration {
         /// Goal configurations found.
         found: usize,
-        /// The first one's violation.
-        first: String,
+        /// The violation of the one that came closest to free (the least
+        /// intrusion into the obstacles).
+        closest: String,
     },
     /// The inverse kinematics found no configuration meeting the goal
     /// (without proving it out of reach).
