@@ -3,7 +3,8 @@
 //! JSON (`interfaces.md`).
 //!
 //! Output: `{"status": "ok", "robot": NAME, "waypoints": [{"t": .., "q":
-//! [..]}, ..]}` with q in file units (degrees for revolute joints), or
+//! [..], "qd": [..]}, ..]}` with q in file units (degrees for revolute
+//! joints) and qd in file units per second, or
 //! `{"status": "no_path", "reason": ".."}` with exit 3. The first
 //! waypoint's q is `start.q` exactly as written in the scene file (and the
 //! last one's `goal.q`, for a joint-vector goal). Numbers are printed in
@@ -63,6 +64,8 @@ struct OkPlan<'a> {
 struct WaypointOut {
     t: f64,
     q: Vec<f64>,
+    /// Joint velocities, file units per second.
+    qd: Vec<f64>,
 }
 
 #[derive(Serialize)]
@@ -133,6 +136,11 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
                     WaypointOut {
                         t: w.t,
                         q: q.into_iter().map(no_negative_zero).collect(),
+                        qd: robot
+                            .q_to_file_units(&w.qd)
+                            .into_iter()
+                            .map(no_negative_zero)
+                            .collect(),
                     }
                 })
                 .collect();

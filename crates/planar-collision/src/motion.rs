@@ -158,28 +158,67 @@ impl CollisionChecker {
         let joints = self.robot().joints();
         assert_eq!(qa.len(), joints.len(), "joint vector length");
         assert_eq!(qb.len(), joints.len(), "joint vector length");
+        let speed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
+        let largest: Vec<f64> = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| a.abs().max(b.abs()))
+            .collect();
+        self.link_bounds(&speed, &largest)
+    }
+
+    /// The motion bound B_l of every link for a motion whose joint `i`
+    /// moves at most `speed[i]` per unit of t, with prismatic joint `i`
+    /// never longer than `largest[i]`.
+    fn link_bounds(&self, speed: &[f64], largest: &[f64]) -> Vec<f64> {
+        let joints = self.robot().joints();
         let h_max: Vec<f64> = joints
             .iter()
-            .zip(qa.iter().zip(qb))
-            .map(|(j, (&a, &b))| match j.kind() {
+            .zip(largest)
+            .map(|(j, &m)| match j.kind() {
                 JointKind::Revolute { link } => link,
-                JointKind::Prismatic { .. } => a.abs().max(b.abs()),
+                JointKind::Prismatic { .. } => m,
             })
             .collect();
         (0..joints.len())
             .map(|l| {
                 (0..=l)
                     .map(|i| {
-                        let dq = (qb[i] - qa[i]).abs();
                         if joints[i].is_revolute() {
-                            dq * h_max[i..=l].iter().sum::<f64>()
+                            speed[i] * h_max[i..=l].iter().sum::<f64>()
                         } else {
-                            dq
+                            speed[i]
                         }
                     })
                     .sum()
             })
             .collect()
+    }
+
+    /// Checks a curved joint-space motion q(t), t in [0, 1], by the same
+    /// conservative advancement as [`CollisionChecker::check_motion`]:
+    /// `at(t, q)` writes q(t), `speed[i]` bounds |dq_i/dt| over the whole
+    /// curve and `largest[i]` bounds |q_i| (the length of prismatic joint
+    /// i). With those bounds the motion bound of the module documentation
+    /// holds for the curve, so a `Free` answer is a proof. The joint
+    /// limits are checked at every configuration evaluated; between them
+    /// staying within the limits is the caller's guarantee (a Bezier curve
+    /// whose control points are within them, for instance).
+    ///
+    /// # Panics
+    /// If `speed` or `largest` does not have one value per joint.
+    pub fn check_curve(
+        &self,
+        at: &dyn Fn(f64, &mut [f64]),
+        speed: &[f64],
+        largest: &[f64],
+        options: &MotionOptions,
+    ) -> MotionCheck {
+        let n = self.robot().dof();
+        assert_eq!(speed.len(), n, "one speed per joint");
+        assert_eq!(largest.len(), n, "one length per joint");
+        let bounds = self.link_bounds(speed, largest);
+        self.advance(&mut |t, q| at(t, q), &bounds, 1.0, None, options)
     }
 
     /// The configurations of the straight motion from `qa` to `qb` at
@@ -296,6 +335,35 @@ impl CollisionChecker {
         }
 
         let bounds = self.motion_bounds(qa, qb);
+        self.advance(
+            &mut |t, q| {
+                for (qi, (&a, &b)) in q.iter_mut().zip(qa.iter().zip(qb)) {
+                    *qi = a + t * (b - a);
+                }
+            },
+            &bounds,
+            t_end,
+            limit_joint,
+            options,
+        )
+    }
+
+    /// Conservative advancement of the motion `at` (q(t) written into its
+    /// second argument) over [0, `t_end`], with link motion bounds
+    /// `bounds`; a motion that leaves joint `limit_joint`'s limits at
+    /// `t_end` is blocked there (see the module documentation).
+    fn advance(
+        &self,
+        at: &mut dyn FnMut(f64, &mut [f64]),
+        bounds: &[f64],
+        t_end: f64,
+        limit_joint: Option<usize>,
+        options: &MotionOptions,
+    ) -> MotionCheck {
+        let joints = self.robot().joints();
+        let n = joints.len();
+        let blocked =
+            |t: f64, cause: Blocking, steps: usize| MotionCheck::Blocked { t, cause, steps };
         let k = self.safety_distance();
         let tol = match options.tolerance {
             Some(t) if t > 0.0 => t,
@@ -308,7 +376,7 @@ impl CollisionChecker {
         // the base, are evaluated rarely.
         let mut until = vec![0.0f64; n];
         let mut seen = vec![(0.0f64, 0.0f64); n];
-        let mut q = qa.to_vec();
+        let mut q = vec![0.0; n];
         let mut segments = Vec::with_capacity(n);
         let mut t = 0.0f64;
         let mut steps = 0;
@@ -317,8 +385,14 @@ impl CollisionChecker {
                 return blocked(t, Blocking::StepLimit, steps);
             }
             steps += 1;
-            for (qi, (&a, &b)) in q.iter_mut().zip(qa.iter().zip(qb)) {
-                *qi = a + t * (b - a);
+            at(t, &mut q);
+            for (i, (joint, &qi)) in joints.iter().zip(&q).enumerate() {
+                if !qi.is_finite() {
+                    return blocked(t, Blocking::NonFinite { link: i }, steps);
+                }
+                if !joint.within_limits(qi, 0.0) {
+                    return blocked(t, Blocking::Limits { joint: i }, steps);
+                }
             }
             // The links up to the last one due, at t.
             let last_due = (0..n).rev().find(|&l| until[l] <= t);

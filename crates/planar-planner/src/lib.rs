@@ -49,6 +49,7 @@ pub mod rrt;
 pub mod smooth;
 pub mod space;
 pub mod timing;
+pub mod trajectory;
 
 pub use astar::{AStarFailure, AStarOptions};
 pub use paper::{Compensator, PaperFailure, PaperOptions};

@@ -14,7 +14,8 @@ use crate::paper::{self, Compensator, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
 use crate::space::{Space, simplify};
-use crate::timing::{self, Timing, Waypoint};
+use crate::timing::{Timing, Waypoint};
+use crate::trajectory::{Trajectory, TrajectoryOptions, smooth_trajectory};
 
 /// The planner keeps every link at least k + PLANNING_MARGIN x (the
 /// robot's maximum reach, at least 1) from every obstacle where the start
@@ -68,8 +69,10 @@ pub struct PlannerOptions {
     pub timeout: Duration,
     /// Which planner.
     pub method: Method,
-    /// Time parameterisation.
+    /// Time parameterisation: limits, sampling step.
     pub timing: Timing,
+    /// The smoothing of the path and TOPP-RA's grid.
+    pub trajectory: TrajectoryOptions,
     /// The paper's method.
     pub paper: PaperOptions,
     /// RRT-Connect.
@@ -163,6 +166,7 @@ impl Default for PlannerOptions {
             timeout: Duration::from_millis(DEFAULT_TIMEOUT_MS),
             method: Method::Full,
             timing: Timing::default(),
+            trajectory: TrajectoryOptions::default(),
             paper: PaperOptions::default(),
             rrt: RrtOptions::default(),
             astar: AStarOptions::default(),
@@ -212,9 +216,14 @@ pub struct Plan {
     /// consecutive vertices is certified free by
     /// [`CollisionChecker::check_motion`](planar_collision::CollisionChecker::check_motion).
     pub path: Vec<Vec<f64>>,
-    /// The timed waypoints: the vertices and samples on the segments
-    /// between them (see [`timing`]).
+    /// The timed waypoints: samples of the trajectory at equal steps of
+    /// at most 10 ms, with their velocities; every straight motion between
+    /// two of them is certified free (see [`crate::trajectory`]).
     pub waypoints: Vec<Waypoint>,
+    /// The continuous trajectory the waypoints sample: the path with its
+    /// corners blended, timed by TOPP-RA; position, velocity and
+    /// acceleration at any time.
+    pub trajectory: Trajectory,
     /// Which part of the planner found the path.
     pub stage: Stage,
     /// Wall-clock planning time (not part of the deterministic output).
@@ -725,10 +734,17 @@ impl<'a> Planner<'a> {
     }
 
     fn finish(&self, path: Vec<Vec<f64>>, stage: Stage, started: Instant) -> Plan {
-        let waypoints = timing::parameterise(self.scene.robot(), &path, &self.options.timing);
+        let (trajectory, waypoints) = smooth_trajectory(
+            self.scene.checker(),
+            self.scene.robot(),
+            &path,
+            &self.options.timing,
+            &self.options.trajectory,
+        );
         Plan {
             path,
             waypoints,
+            trajectory,
             stage,
             elapsed: started.elapsed(),
         }

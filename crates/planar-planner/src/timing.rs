@@ -76,13 +76,15 @@ impl Default for Timing {
     }
 }
 
-/// A configuration at a time.
+/// A configuration at a time, with its velocity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Waypoint {
     /// Seconds from the start.
     pub t: f64,
     /// Joint vector, internal units.
     pub q: Vec<f64>,
+    /// Joint velocities at `t`, internal units per second.
+    pub qd: Vec<f64>,
 }
 
 /// The velocity and acceleration limits of every joint in internal units
@@ -146,6 +148,18 @@ impl Profile {
         2.0 * self.t_acc + self.t_coast
     }
 
+    /// s_dot at time t in [0, duration].
+    fn s_dot(&self, t: f64) -> f64 {
+        let total = self.duration();
+        if t <= self.t_acc {
+            self.a * t
+        } else if t <= self.t_acc + self.t_coast {
+            self.v
+        } else {
+            self.a * (total - t).max(0.0)
+        }
+    }
+
     /// s at time t in [0, duration].
     fn s(&self, t: f64) -> f64 {
         let total = self.duration();
@@ -175,9 +189,11 @@ pub fn parameterise(robot: &Robot, path: &[Vec<f64>], timing: &Timing) -> Vec<Wa
     let Some(first) = path.first() else {
         return Vec::new();
     };
+    let zero = vec![0.0; first.len()];
     let mut out = vec![Waypoint {
         t: 0.0,
         q: first.clone(),
+        qd: zero.clone(),
     }];
     let mut t0 = 0.0;
     let mut prev_dt: Option<f64> = None;
@@ -208,17 +224,22 @@ pub fn parameterise(robot: &Robot, path: &[Vec<f64>], timing: &Timing) -> Vec<Wa
             out.push(Waypoint {
                 t: t0,
                 q: qa.clone(),
+                qd: zero.clone(),
             });
         }
         for k in 1..=steps {
             let t = k as f64 * dt;
-            let q = if k == steps {
-                qb.clone()
+            let (q, qd) = if k == steps {
+                (qb.clone(), zero.clone())
             } else {
                 let s = profile.s(t);
-                qa.iter().zip(qb).map(|(a, b)| a + s * (b - a)).collect()
+                let sd = profile.s_dot(t);
+                (
+                    qa.iter().zip(qb).map(|(a, b)| a + s * (b - a)).collect(),
+                    qa.iter().zip(qb).map(|(a, b)| sd * (b - a)).collect(),
+                )
             };
-            out.push(Waypoint { t: t0 + t, q });
+            out.push(Waypoint { t: t0 + t, q, qd });
         }
         t0 += duration;
         prev_dt = Some(dt);

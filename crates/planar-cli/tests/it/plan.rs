@@ -216,7 +216,9 @@ fn plan_writes_to_out() {
     assert_eq!(out.status.code(), Some(0));
     assert!(out.stdout.is_empty());
     let text = std::fs::read_to_string(&file).unwrap();
-    assert!(text.starts_with("{\"status\":\"ok\",\"robot\":\"paper-5dof\",\"waypoints\":[{\"t\":0.0,\"q\":[0.0,0.0,0.0,0.0,0.0]}"));
+    assert!(text.starts_with(
+        "{\"status\":\"ok\",\"robot\":\"paper-5dof\",\"waypoints\":[{\"t\":0.0,\"q\":[0.0,0.0,0.0,0.0,0.0],\"qd\":[0.0,0.0,0.0,0.0,0.0]}"
+    ));
 }
 
 #[test]

@@ -1,0 +1,919 @@
+//! Smooth, time-optimal trajectories along a certified path: corners
+//! replaced by certified blends, then TOPP-RA along the result, then
+//! samples whose straight motions are certified too.
+//!
+//! # The path
+//!
+//! Each interior vertex v of the piecewise-linear path gets a blend: the
+//! quadratic Bezier curve from p0 = v - d u_in to p1 = v + d u_out with
+//! control point v (u_in, u_out the unit directions of the segments, d up
+//! to [`TrajectoryOptions::blend`] of the shorter one). It is tangent to
+//! both segments, so the path is C1 and can be passed without stopping.
+//! Each blend is certified by [`CollisionChecker::check_curve`]: along it
+//! joint i moves at most 2 max(|v_i - p0_i|, |p1_i - v_i|) per unit of the
+//! curve's parameter, and it stays within the joint limits because its
+//! control points do (a Bezier curve lies in their convex hull). A blend
+//! that cannot be certified is halved, up to [`MAX_HALVINGS`] times; then
+//! the vertex stays a corner, where the arm stops. The straight parts lie
+//! on the path's certified segments.
+//!
+//! # The time law: TOPP-RA
+//!
+//! Along the path q(s), a joint's velocity is q'(s) s_dot and its
+//! acceleration q'(s) s_ddot + q''(s) s_dot^2. TOPP-RA (Pham and Pham,
+//! 2018) grids s, takes x = s_dot^2 and u = s_ddot constant per interval
+//! (so x_{k+1} = x_k + 2 ds u_k), computes backwards the set of x from
+//! which the end can still be reached at rest (each an interval: the
+//! projection of a convex polygon in (x, u), clipped half-plane by
+//! half-plane), then forwards takes the largest u that stays in those
+//! sets. On a line q'' = 0; on a blend q'' is constant and q' linear in s,
+//! so within an interval every joint's acceleration is linear in s and its
+//! speed largest at an end: the constraints are imposed at both ends of
+//! every interval, with the speed bound taken from the larger |q'| of the
+//! two, and the continuous trajectory keeps every limit everywhere, not
+//! only at grid points. Limits are the robot file's or the documented
+//! defaults ([`limits`]), scaled by [`Timing::safety`].
+//!
+//! # The samples
+//!
+//! The waypoints sample the trajectory at equal steps of at most
+//! [`Timing::dt`] (per section between stops; at a stop the arm rests for
+//! the longer neighbouring step, as the rest-to-rest law did). Equal steps
+//! make every finite difference a checker computes an average of the
+//! continuous velocity or acceleration, hence within the limits; the first
+//! and last intervals start and end at rest. Each straight motion between
+//! two waypoints that does not lie on one straight part of the path is
+//! certified by [`CollisionChecker::check_motion`]; where one fails, the
+//! blends it crosses are halved and everything is done again.
+//!
+//! # Jerk
+//!
+//! Where the robot file gives `max_jerk`, the finite-difference jerk of the
+//! waypoints is held to it by slowing the whole motion down uniformly
+//! (acceleration, and with it the jerk of the steps, falls with the square
+//! of the slow-down). That meets the limit, but it is not jerk-optimal:
+//! TOPP-RA is time-optimal under velocity and acceleration limits only.
+
+use planar_collision::{CollisionChecker, MotionOptions};
+use planar_kinematics::Robot;
+
+use crate::timing::{MAX_STEPS, Timing, Waypoint, limits};
+
+/// How often a blend (or the blends a failed sample motion crosses) may be
+/// halved before its vertex becomes a stop.
+pub const MAX_HALVINGS: usize = 8;
+
+/// Options of the smooth trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrajectoryOptions {
+    /// The largest blend, as a fraction of the shorter of its two
+    /// segments, in (0, 0.5].
+    pub blend: f64,
+    /// Grid intervals of TOPP-RA per blend.
+    pub blend_intervals: usize,
+    /// Grid intervals of TOPP-RA over the straight parts of a section, in
+    /// all (spread by length, at least one per part).
+    pub line_intervals: usize,
+}
+
+impl Default for TrajectoryOptions {
+    fn default() -> TrajectoryOptions {
+        TrajectoryOptions {
+            blend: 0.45,
+            blend_intervals: 24,
+            line_intervals: 200,
+        }
+    }
+}
+
+/// One piece of the path, over its own parameter u in [0, 1].
+#[derive(Debug, Clone, PartialEq)]
+enum Piece {
+    /// The straight motion from `a` to `b`.
+    Line { a: Vec<f64>, b: Vec<f64> },
+    /// The quadratic Bezier curve from `p0` to `p1` with control point `c`.
+    Blend {
+        p0: Vec<f64>,
+        c: Vec<f64>,
+        p1: Vec<f64>,
+    },
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+impl Piece {
+    /// The length the global parameter s spends on the piece.
+    fn length(&self) -> f64 {
+        match self {
+            Piece::Line { a, b } => distance(a, b),
+            Piece::Blend { p0, c, p1 } => distance(p0, c) + distance(c, p1),
+        }
+    }
+
+    /// q, dq/du and d2q/du2 at u.
+    fn eval(&self, u: f64, q: &mut [f64], d1: &mut [f64], d2: &mut [f64]) {
+        match self {
+            Piece::Line { a, b } => {
+                for i in 0..a.len() {
+                    q[i] = a[i] + u * (b[i] - a[i]);
+                    d1[i] = b[i] - a[i];
+                    d2[i] = 0.0;
+                }
+            }
+            Piece::Blend { p0, c, p1 } => {
+                let w = 1.0 - u;
+                for i in 0..p0.len() {
+                    q[i] = w * w * p0[i] + 2.0 * u * w * c[i] + u * u * p1[i];
+                    d1[i] = 2.0 * w * (c[i] - p0[i]) + 2.0 * u * (p1[i] - c[i]);
+                    d2[i] = 2.0 * (p0[i] - 2.0 * c[i] + p1[i]);
+                }
+            }
+        }
+    }
+}
+
+/// A section of the path between two stops: pieces joined with continuous
+/// tangents, and where each starts in s.
+#[derive(Debug, Clone, PartialEq)]
+struct Section {
+    pieces: Vec<Piece>,
+    /// s at the start of each piece, and the total at the end.
+    starts: Vec<f64>,
+}
+
+impl Section {
+    fn new(pieces: Vec<Piece>) -> Section {
+        let mut starts = vec![0.0];
+        for p in &pieces {
+            let last = starts.last().copied().unwrap_or(0.0);
+            starts.push(last + p.length());
+        }
+        Section { pieces, starts }
+    }
+
+    /// The section's last configuration, exactly.
+    fn end(&self) -> Option<&[f64]> {
+        match self.pieces.last()? {
+            Piece::Line { b, .. } => Some(b),
+            Piece::Blend { p1, .. } => Some(p1),
+        }
+    }
+
+    /// The piece holding s (the last one at the very end) and its u.
+    fn locate(&self, s: f64) -> (usize, f64) {
+        let k = self
+            .starts
+            .partition_point(|&x| x <= s)
+            .saturating_sub(1)
+            .min(self.pieces.len() - 1);
+        let len = self.starts[k + 1] - self.starts[k];
+        let u = if len > 0.0 {
+            ((s - self.starts[k]) / len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (k, u)
+    }
+
+    /// q(s), q'(s), q''(s) of piece `k` at its parameter `u`.
+    fn eval_at(&self, k: usize, u: f64, q: &mut [f64], d1: &mut [f64], d2: &mut [f64]) {
+        self.pieces[k].eval(u, q, d1, d2);
+        let len = self.starts[k + 1] - self.starts[k];
+        if len > 0.0 {
+            d1.iter_mut().for_each(|x| *x /= len);
+            d2.iter_mut().for_each(|x| *x /= len * len);
+        }
+    }
+}
+
+/// The time law of one section: the TOPP-RA grid, x = s_dot^2 at each
+/// point, u = s_ddot per interval, and the time at each point.
+#[derive(Debug, Clone, PartialEq)]
+struct Profile {
+    s: Vec<f64>,
+    x: Vec<f64>,
+    u: Vec<f64>,
+    t: Vec<f64>,
+}
+
+impl Profile {
+    fn duration(&self) -> f64 {
+        self.t.last().copied().unwrap_or(0.0)
+    }
+
+    /// (s, s_dot, s_ddot) at time t in [0, duration].
+    fn at(&self, t: f64) -> (f64, f64, f64) {
+        let n = self.t.len();
+        if n < 2 {
+            return (self.s.first().copied().unwrap_or(0.0), 0.0, 0.0);
+        }
+        let k = self
+            .t
+            .partition_point(|&x| x <= t)
+            .saturating_sub(1)
+            .min(n - 2);
+        let tau = (t - self.t[k]).clamp(0.0, self.t[k + 1] - self.t[k]);
+        let v0 = self.x[k].max(0.0).sqrt();
+        let u = self.u[k];
+        let s = (self.s[k] + v0 * tau + 0.5 * u * tau * tau).clamp(self.s[k], self.s[k + 1]);
+        (s, (v0 + u * tau).max(0.0), u)
+    }
+}
+
+/// A half-plane a x + b u <= c.
+type HalfPlane = (f64, f64, f64);
+
+/// The x-extent of the convex polygon {(x, u) in the box} cut by
+/// `planes`, or `None` when empty.
+fn x_extent(x_max: f64, u_max: f64, planes: &[HalfPlane]) -> Option<(f64, f64)> {
+    let mut poly: Vec<(f64, f64)> =
+        vec![(0.0, -u_max), (x_max, -u_max), (x_max, u_max), (0.0, u_max)];
+    let mut next = Vec::with_capacity(16);
+    for &(a, b, c) in planes {
+        next.clear();
+        let n = poly.len();
+        // A point this close to the line counts as on it: the polygon can
+        // be a segment (x + 2 ds u = 0 at the end, at rest).
+        let eps = 1e-12 * (c.abs() + a.abs() * x_max + b.abs() * u_max);
+        for i in 0..n {
+            let p = poly[i];
+            let q = poly[(i + 1) % n];
+            let fp = a * p.0 + b * p.1 - c;
+            let fq = a * q.0 + b * q.1 - c;
+            if fp <= eps {
+                next.push(p);
+            }
+            if (fp < -eps && fq > eps) || (fp > eps && fq < -eps) {
+                let r = fp / (fp - fq);
+                next.push((p.0 + r * (q.0 - p.0), p.1 + r * (q.1 - p.1)));
+            }
+        }
+        std::mem::swap(&mut poly, &mut next);
+        if poly.is_empty() {
+            return None;
+        }
+    }
+    let lo = poly.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let hi = poly.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    Some((lo.max(0.0), hi.max(0.0)))
+}
+
+/// TOPP-RA along `section` under velocity limits `vmax` and acceleration
+/// limits `amax` (internal units, safety included), from rest to rest.
+fn topp(section: &Section, vmax: &[f64], amax: &[f64], options: &TrajectoryOptions) -> Profile {
+    let n = vmax.len();
+    // The grid: piece boundaries, and equal steps within each piece.
+    let total_line: f64 = section
+        .pieces
+        .iter()
+        .filter(|p| matches!(p, Piece::Line { .. }))
+        .map(Piece::length)
+        .sum();
+    let mut grid: Vec<(usize, f64)> = Vec::new();
+    for (k, piece) in section.pieces.iter().enumerate() {
+        let m = match piece {
+            Piece::Blend { .. } => options.blend_intervals.max(2),
+            Piece::Line { .. } => {
+                let share = if total_line > 0.0 {
+                    piece.length() / total_line
+                } else {
+                    0.0
+                };
+                ((share * options.line_intervals as f64).ceil() as usize).max(1)
+            }
+        };
+        for j in 0..m {
+            grid.push((k, j as f64 / m as f64));
+        }
+    }
+    grid.push((section.pieces.len() - 1, 1.0));
+    let points = grid.len();
+    let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let s: Vec<f64> = grid
+        .iter()
+        .map(|&(k, u)| section.starts[k] + u * (section.starts[k + 1] - section.starts[k]))
+        .collect();
+    // Per interval: the derivatives at both ends, evaluated on the
+    // interval's own piece.
+    let mut ends: Vec<[(Vec<f64>, Vec<f64>); 2]> = Vec::with_capacity(points - 1);
+    for i in 0..points - 1 {
+        let k = grid[i].0;
+        let u1 = if grid[i + 1].0 == k {
+            grid[i + 1].1
+        } else {
+            1.0
+        };
+        let mut pair: [(Vec<f64>, Vec<f64>); 2] = Default::default();
+        for (slot, u) in pair.iter_mut().zip([grid[i].1, u1]) {
+            section.eval_at(k, u, &mut q, &mut d1, &mut d2);
+            *slot = (d1.clone(), d2.clone());
+        }
+        ends.push(pair);
+    }
+    // The speed bound of each interval, from the larger |q'| of its ends.
+    let x_cap: Vec<f64> = ends
+        .iter()
+        .map(|pair| {
+            (0..n)
+                .map(|i| {
+                    let d = pair[0].0[i].abs().max(pair[1].0[i].abs());
+                    if d > 0.0 {
+                        (vmax[i] / d).powi(2)
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    // The constraints of interval i on (x_i, u_i).
+    let planes_of = |i: usize, ds: f64| -> Vec<HalfPlane> {
+        let mut out = Vec::with_capacity(4 * n + 2);
+        for (j, &a_max) in amax.iter().enumerate() {
+            let (a0, b0) = (ends[i][0].0[j], ends[i][0].1[j]);
+            let (a1, b1) = (ends[i][1].0[j], ends[i][1].1[j]);
+            // At the start: a0 u + b0 x; at the end: a1 u + b1 (x + 2 ds u).
+            for (cx, cu) in [(b0, a0), (b1, a1 + 2.0 * ds * b1)] {
+                out.push((cx, cu, a_max));
+                out.push((-cx, -cu, a_max));
+            }
+        }
+        // The end of the interval within the speed bound, and not negative.
+        out.push((1.0, 2.0 * ds, x_cap[i]));
+        out.push((-1.0, -2.0 * ds, 0.0));
+        out
+    };
+    let x_big = |i: usize| if x_cap[i].is_finite() { x_cap[i] } else { 1e12 };
+    // A box around each interval's feasible polygon, as tight as the
+    // constraints make it (a loose one costs precision in the clipping):
+    // any joint that moves bounds u through its acceleration limit.
+    let u_big = |i: usize, ds: f64| {
+        let x = x_big(i);
+        let by_joint = (0..n)
+            .filter(|&j| ends[i][0].0[j].abs() > 1e-12)
+            .map(|j| (amax[j] + ends[i][0].1[j].abs() * x) / ends[i][0].0[j].abs())
+            .fold(f64::INFINITY, f64::min);
+        let by_speed = if ds > 0.0 {
+            x / (2.0 * ds)
+        } else {
+            f64::INFINITY
+        };
+        let u = by_joint.min(by_speed);
+        if u.is_finite() {
+            1.01 * u + 1e-300
+        } else {
+            1e12
+        }
+    };
+    // Backward: the controllable sets.
+    let mut reach: Vec<(f64, f64)> = vec![(0.0, 0.0); points];
+    for i in (0..points - 1).rev() {
+        let ds = s[i + 1] - s[i];
+        let mut planes = planes_of(i, ds);
+        let (lo, hi) = reach[i + 1];
+        planes.push((1.0, 2.0 * ds, hi));
+        planes.push((-1.0, -2.0 * ds, -lo));
+        reach[i] = x_extent(x_big(i), u_big(i, ds), &planes).unwrap_or((0.0, 0.0));
+    }
+    // Forward: the largest u that stays controllable.
+    let mut x = vec![0.0; points];
+    let mut u = vec![0.0; points - 1];
+    for i in 0..points - 1 {
+        let ds = s[i + 1] - s[i];
+        let xi = x[i];
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut bound = |cu: f64, rhs: f64| {
+            // cu u <= rhs
+            if cu > 0.0 {
+                hi = hi.min(rhs / cu);
+            } else if cu < 0.0 {
+                lo = lo.max(rhs / cu);
+            }
+        };
+        for (a, b, c) in planes_of(i, ds) {
+            bound(b, c - a * xi);
+        }
+        let (rlo, rhi) = reach[i + 1];
+        bound(2.0 * ds, rhi - xi);
+        bound(-2.0 * ds, xi - rlo);
+        let pick = if hi >= lo { hi } else { 0.5 * (lo + hi) };
+        let pick = if pick.is_finite() { pick } else { 0.0 };
+        u[i] = pick;
+        x[i + 1] = (xi + 2.0 * ds * pick)
+            .clamp(rlo.min(rhi), rhi.max(rlo))
+            .max(0.0);
+        if ds > 0.0 {
+            u[i] = (x[i + 1] - xi) / (2.0 * ds);
+        }
+    }
+    x[points - 1] = 0.0;
+    if points >= 2 {
+        let ds = s[points - 1] - s[points - 2];
+        if ds > 0.0 {
+            u[points - 2] = (x[points - 1] - x[points - 2]) / (2.0 * ds);
+        }
+    }
+    let mut t = vec![0.0; points];
+    for i in 0..points - 1 {
+        let ds = s[i + 1] - s[i];
+        let v = x[i].sqrt() + x[i + 1].sqrt();
+        t[i + 1] = t[i] + if v > 0.0 { 2.0 * ds / v } else { 0.0 };
+    }
+    Profile { s, x, u, t }
+}
+
+/// A continuous, time-optimal trajectory along a smoothed path: position,
+/// velocity and acceleration at any time (internal units, seconds).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    sections: Vec<(Section, Profile)>,
+    /// Uniform slow-down applied for a jerk limit (1: none).
+    scale: f64,
+    dof: usize,
+    /// The sampling step of each section and the rest at each stop
+    /// between sections (the longer neighbouring step), seconds.
+    steps: Vec<(usize, f64)>,
+    dwells: Vec<f64>,
+}
+
+/// A configuration of a trajectory with its derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryState {
+    /// Joint values, internal units.
+    pub q: Vec<f64>,
+    /// Joint velocities, internal units per second.
+    pub qd: Vec<f64>,
+    /// Joint accelerations, internal units per second squared.
+    pub qdd: Vec<f64>,
+}
+
+impl Trajectory {
+    /// The motion's duration, seconds.
+    pub fn duration(&self) -> f64 {
+        let sections: f64 = self.sections.iter().map(|(_, p)| p.duration()).sum();
+        self.scale * sections + self.dwells.iter().sum::<f64>()
+    }
+
+    /// How many times the arm stops between the start and the end.
+    pub fn stops(&self) -> usize {
+        self.sections.len().saturating_sub(1)
+    }
+
+    /// The state at time `t` (clamped to [0, duration]).
+    pub fn at(&self, t: f64) -> TrajectoryState {
+        let mut rest = t.max(0.0);
+        let n = self.dof;
+        let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for (i, (section, profile)) in self.sections.iter().enumerate() {
+            let length = self.scale * profile.duration();
+            let last = i + 1 == self.sections.len();
+            if rest <= length || last {
+                let (s, sd, sdd) = profile.at((rest / self.scale).min(profile.duration()));
+                let (k, u) = section.locate(s);
+                section.eval_at(k, u, &mut q, &mut d1, &mut d2);
+                let (sd, sdd) = (sd / self.scale, sdd / (self.scale * self.scale));
+                let qd = d1.iter().map(|d| d * sd).collect();
+                let qdd = d1
+                    .iter()
+                    .zip(&d2)
+                    .map(|(a, b)| a * sdd + b * sd * sd)
+                    .collect();
+                return TrajectoryState { q, qd, qdd };
+            }
+            rest -= length;
+            let dwell = self.dwells.get(i).copied().unwrap_or(0.0);
+            if rest <= dwell {
+                let (k, u) = (section.pieces.len() - 1, 1.0);
+                section.eval_at(k, u, &mut q, &mut d1, &mut d2);
+                return TrajectoryState {
+                    q,
+                    qd: vec![0.0; n],
+                    qdd: vec![0.0; n],
+                };
+            }
+            rest -= dwell;
+        }
+        TrajectoryState {
+            q,
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+        }
+    }
+}
+
+/// The blended path of `vertices` with blend sizes `d` (one per interior
+/// vertex, 0 for a corner), as sections between the corners, each with the
+/// interior vertex (0-based) of each of its blends.
+fn sections_of(vertices: &[Vec<f64>], d: &[f64]) -> Vec<(Section, Vec<Option<usize>>)> {
+    let mut sections = Vec::new();
+    let mut pieces: Vec<Piece> = Vec::new();
+    let mut owners: Vec<Option<usize>> = Vec::new();
+    let mut from = vertices[0].clone();
+    for k in 1..vertices.len() {
+        let v = &vertices[k];
+        if k + 1 == vertices.len() {
+            if distance(&from, v) > 0.0 {
+                pieces.push(Piece::Line {
+                    a: from.clone(),
+                    b: v.clone(),
+                });
+                owners.push(None);
+            }
+            break;
+        }
+        let prev = &vertices[k - 1];
+        let next = &vertices[k + 1];
+        let dk = d[k - 1];
+        if dk <= 0.0 {
+            if distance(&from, v) > 0.0 {
+                pieces.push(Piece::Line {
+                    a: from.clone(),
+                    b: v.clone(),
+                });
+                owners.push(None);
+            }
+            if !pieces.is_empty() {
+                sections.push((
+                    Section::new(std::mem::take(&mut pieces)),
+                    std::mem::take(&mut owners),
+                ));
+            }
+            from = v.clone();
+            continue;
+        }
+        let (li, lo) = (distance(prev, v), distance(v, next));
+        let p0: Vec<f64> = v
+            .iter()
+            .zip(prev)
+            .map(|(a, b)| a + (b - a) * dk / li)
+            .collect();
+        let p1: Vec<f64> = v
+            .iter()
+            .zip(next)
+            .map(|(a, b)| a + (b - a) * dk / lo)
+            .collect();
+        if distance(&from, &p0) > 0.0 {
+            pieces.push(Piece::Line {
+                a: from.clone(),
+                b: p0.clone(),
+            });
+            owners.push(None);
+        }
+        pieces.push(Piece::Blend {
+            p0,
+            c: v.clone(),
+            p1: p1.clone(),
+        });
+        owners.push(Some(k - 1));
+        from = p1;
+    }
+    if !pieces.is_empty() {
+        sections.push((Section::new(pieces), owners));
+    }
+    sections
+}
+
+/// Whether the blend at an interior vertex is certified free.
+fn blend_free(checker: &CollisionChecker, p0: &[f64], c: &[f64], p1: &[f64]) -> bool {
+    let speed: Vec<f64> = (0..c.len())
+        .map(|i| 2.0 * (c[i] - p0[i]).abs().max((p1[i] - c[i]).abs()))
+        .collect();
+    let largest: Vec<f64> = (0..c.len())
+        .map(|i| p0[i].abs().max(c[i].abs()).max(p1[i].abs()))
+        .collect();
+    let piece = Piece::Blend {
+        p0: p0.to_vec(),
+        c: c.to_vec(),
+        p1: p1.to_vec(),
+    };
+    let n = c.len();
+    let at = |u: f64, q: &mut [f64]| {
+        let (mut d1, mut d2) = (vec![0.0; n], vec![0.0; n]);
+        piece.eval(u, q, &mut d1, &mut d2);
+    };
+    checker
+        .check_curve(&at, &speed, &largest, &MotionOptions::default())
+        .is_free()
+}
+
+/// The blend point of vertex k (interior, 1-based index into vertices)
+/// with size `dk`: (p0, p1).
+fn blend_ends(vertices: &[Vec<f64>], k: usize, dk: f64) -> (Vec<f64>, Vec<f64>) {
+    let (prev, v, next) = (&vertices[k - 1], &vertices[k], &vertices[k + 1]);
+    let (li, lo) = (distance(prev, v), distance(v, next));
+    let p0 = v
+        .iter()
+        .zip(prev)
+        .map(|(a, b)| a + (b - a) * dk / li)
+        .collect();
+    let p1 = v
+        .iter()
+        .zip(next)
+        .map(|(a, b)| a + (b - a) * dk / lo)
+        .collect();
+    (p0, p1)
+}
+
+impl Trajectory {
+    fn new(sections: Vec<(Section, Profile)>, dof: usize) -> Trajectory {
+        Trajectory {
+            sections,
+            scale: 1.0,
+            dof,
+            steps: Vec::new(),
+            dwells: Vec::new(),
+        }
+    }
+
+    /// Fixes the sampling: equal steps of at most `dt_max` per section, and
+    /// at each stop a rest as long as the longer neighbouring step.
+    fn set_sampling(&mut self, dt_max: f64) {
+        self.steps = self
+            .sections
+            .iter()
+            .map(|(_, p)| {
+                let duration = self.scale * p.duration();
+                // At most MAX_STEPS samples per section: a very slow joint
+                // gets longer (still equal) steps.
+                let count = ((duration / dt_max).ceil() as usize).clamp(1, MAX_STEPS);
+                (count, duration / count as f64)
+            })
+            .collect();
+        self.dwells = self.steps.windows(2).map(|w| w[0].1.max(w[1].1)).collect();
+    }
+}
+
+/// The samples of `trajectory` (see [`Trajectory::set_sampling`]), each with
+/// the section and piece it lies on.
+fn sample(trajectory: &Trajectory) -> Vec<(Waypoint, usize, usize)> {
+    let mut out = Vec::new();
+    let mut t0 = 0.0;
+    let n = trajectory.dof;
+    let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for (si, ((section, profile), &(count, dt))) in trajectory
+        .sections
+        .iter()
+        .zip(&trajectory.steps)
+        .enumerate()
+    {
+        if si > 0 {
+            t0 += trajectory.dwells[si - 1];
+        }
+        for k in 0..=count {
+            let t = k as f64 * dt;
+            let (s, sd, _) = profile.at((t / trajectory.scale).min(profile.duration()));
+            let (piece, u) = section.locate(s);
+            section.eval_at(piece, u, &mut q, &mut d1, &mut d2);
+            if k == count
+                && let Some(end) = section.end()
+            {
+                // The section's end exactly (the goal, or a stop).
+                q.copy_from_slice(end);
+            }
+            let qd = if k == 0 || k == count {
+                vec![0.0; n]
+            } else {
+                d1.iter().map(|d| d * sd / trajectory.scale).collect()
+            };
+            out.push((
+                Waypoint {
+                    t: t0 + t,
+                    q: q.clone(),
+                    qd,
+                },
+                si,
+                piece,
+            ));
+        }
+        t0 += count as f64 * dt;
+    }
+    out
+}
+
+/// Builds the smooth, time-optimal trajectory along `path` (vertices,
+/// internal units, every straight motion certified by `checker`) and its
+/// waypoints (see the module documentation).
+pub fn smooth_trajectory(
+    checker: &CollisionChecker,
+    robot: &Robot,
+    path: &[Vec<f64>],
+    timing: &Timing,
+    options: &TrajectoryOptions,
+) -> (Trajectory, Vec<Waypoint>) {
+    let n = robot.dof();
+    let (vmax, amax) = limits(robot);
+    let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
+        timing.safety
+    } else {
+        0.98
+    };
+    let vmax: Vec<f64> = vmax.iter().map(|v| safety * v).collect();
+    let amax: Vec<f64> = amax.iter().map(|a| safety * a).collect();
+    let dt_max = if timing.dt > 0.0 { timing.dt } else { 0.01 };
+    // Consecutive duplicates removed.
+    let mut vertices: Vec<Vec<f64>> = Vec::with_capacity(path.len());
+    for q in path {
+        if vertices.last().is_none_or(|p| p != q) {
+            vertices.push(q.clone());
+        }
+    }
+    if vertices.len() < 2 {
+        let q = vertices.first().cloned().unwrap_or_else(|| vec![0.0; n]);
+        let trajectory = Trajectory::new(Vec::new(), n);
+        let only = Waypoint {
+            t: 0.0,
+            q,
+            qd: vec![0.0; n],
+        };
+        return (trajectory, vec![only]);
+    }
+    let interior = vertices.len() - 2;
+    let blend = options.blend.clamp(1e-6, 0.5);
+    // Blend sizes: the largest certified, halved where needed.
+    let mut d: Vec<f64> = (1..=interior)
+        .map(|k| {
+            let li = distance(&vertices[k - 1], &vertices[k]);
+            let lo = distance(&vertices[k], &vertices[k + 1]);
+            blend * li.min(lo)
+        })
+        .collect();
+    for k in 1..=interior {
+        let mut halvings = 0;
+        loop {
+            let (p0, p1) = blend_ends(&vertices, k, d[k - 1]);
+            if blend_free(checker, &p0, &vertices[k], &p1) {
+                break;
+            }
+            halvings += 1;
+            if halvings > MAX_HALVINGS {
+                d[k - 1] = 0.0;
+                break;
+            }
+            d[k - 1] *= 0.5;
+        }
+    }
+    let mut halved = vec![0usize; interior];
+    loop {
+        let (sections, owners): (Vec<Section>, Vec<Vec<Option<usize>>>) =
+            sections_of(&vertices, &d).into_iter().unzip();
+        let profiles: Vec<(Section, Profile)> = sections
+            .into_iter()
+            .map(|s| {
+                let p = topp(&s, &vmax, &amax, options);
+                (s, p)
+            })
+            .collect();
+        let mut trajectory = Trajectory::new(profiles, n);
+        jerk_scale(robot, &mut trajectory, dt_max, safety);
+        trajectory.set_sampling(dt_max);
+        let samples = sample(&trajectory);
+        // Certify the motions between samples that are not on one straight
+        // part; halve the blends a failing one touches.
+        let mut failed: Vec<usize> = Vec::new();
+        let mut unexplained = false;
+        for w in samples.windows(2) {
+            let (a, sa, pa) = &w[0];
+            let (b, sb, pb) = &w[1];
+            let on_one_line = sa == sb
+                && pa == pb
+                && matches!(trajectory.sections[*sa].0.pieces[*pa], Piece::Line { .. });
+            if on_one_line || a.q == b.q {
+                continue;
+            }
+            if !checker.check_motion(&a.q, &b.q).is_free() {
+                let before = failed.len();
+                for (s, p) in [(*sa, *pa), (*sb, *pb)] {
+                    if let Some(Some(k)) = owners.get(s).and_then(|o| o.get(p)) {
+                        failed.push(*k);
+                    }
+                }
+                unexplained |= failed.len() == before;
+            }
+        }
+        if unexplained {
+            // Not expected (a failing motion touches a blend); to be safe,
+            // every vertex becomes a corner and each motion lies on a
+            // segment.
+            d.iter_mut().for_each(|x| *x = 0.0);
+            continue;
+        }
+        failed.sort_unstable();
+        failed.dedup();
+        if failed.is_empty() {
+            let timed = samples.into_iter().map(|(s, ..)| s).collect();
+            return (trajectory, timed);
+        }
+        for k in failed {
+            halved[k] += 1;
+            d[k] = if halved[k] > MAX_HALVINGS {
+                0.0
+            } else {
+                0.5 * d[k]
+            };
+        }
+    }
+}
+
+/// Slows `trajectory` down uniformly until the finite-difference jerk of
+/// its samples meets every joint's `max_jerk` (scaled by `safety`).
+fn jerk_scale(robot: &Robot, trajectory: &mut Trajectory, dt_max: f64, safety: f64) {
+    let jerk: Vec<Option<f64>> = robot.joints().iter().map(|j| j.max_jerk()).collect();
+    if jerk.iter().all(Option::is_none) {
+        return;
+    }
+    for _ in 0..8 {
+        trajectory.set_sampling(dt_max);
+        let samples = sample(trajectory);
+        let mut worst: f64 = 0.0;
+        for w in samples.windows(4) {
+            let dt = w[1].0.t - w[0].0.t;
+            if dt <= 0.0
+                || (w[2].0.t - w[1].0.t - dt).abs() > 1e-12
+                || (w[3].0.t - w[2].0.t - dt).abs() > 1e-12
+            {
+                continue;
+            }
+            for (i, limit) in jerk.iter().enumerate() {
+                let Some(limit) = limit else { continue };
+                let q: Vec<f64> = w.iter().map(|s| s.0.q[i]).collect();
+                let j = (q[3] - 3.0 * q[2] + 3.0 * q[1] - q[0]) / (dt * dt * dt);
+                worst = worst.max(j.abs() / (safety * limit));
+            }
+        }
+        if worst <= 1.0 {
+            return;
+        }
+        // Jerk of the steps falls with the square of the slow-down (the
+        // acceleration jumps shrink, the steps stay near dt_max).
+        trajectory.scale *= worst.sqrt() * 1.01;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_kinematics::paper_robot;
+
+    /// Finite-difference velocities and accelerations of the waypoints,
+    /// relative to the limits: (worst velocity ratio, worst acceleration
+    /// ratio).
+    pub(crate) fn worst(robot: &Robot, w: &[Waypoint]) -> (f64, f64) {
+        let (vmax, amax) = limits(robot);
+        let n = robot.dof();
+        let mut v: Vec<(f64, Vec<f64>)> = Vec::new();
+        let mut worst_v: f64 = 0.0;
+        for p in w.windows(2) {
+            let dt = p[1].t - p[0].t;
+            if dt <= 0.0 {
+                continue;
+            }
+            let vel: Vec<f64> = (0..n).map(|i| (p[1].q[i] - p[0].q[i]) / dt).collect();
+            for i in 0..n {
+                worst_v = worst_v.max(vel[i].abs() / vmax[i]);
+            }
+            v.push((dt, vel));
+        }
+        let mut worst_a: f64 = 0.0;
+        for p in v.windows(2) {
+            for (i, &a_max) in amax.iter().enumerate() {
+                let dv = (p[1].1[i] - p[0].1[i]).abs();
+                for dt in [p[0].0, p[1].0, 0.5 * (p[0].0 + p[1].0)] {
+                    worst_a = worst_a.max(dv / dt / a_max);
+                }
+            }
+        }
+        (worst_v, worst_a)
+    }
+
+    #[test]
+    fn a_corner_is_blended_and_the_limits_hold() {
+        let robot = paper_robot();
+        let checker = CollisionChecker::new(robot.clone(), vec![], 0.0).unwrap();
+        let path = vec![
+            vec![0.0; 5],
+            vec![0.8, 0.3, -0.2, 0.1, 0.0],
+            vec![0.2, 0.9, 0.4, -0.3, 0.2],
+        ];
+        let (trajectory, waypoints) = smooth_trajectory(
+            &checker,
+            &robot,
+            &path,
+            &Timing::default(),
+            &TrajectoryOptions::default(),
+        );
+        assert_eq!(trajectory.stops(), 0);
+        assert_eq!(waypoints[0].q, path[0]);
+        assert_eq!(waypoints.last().unwrap().q, path[2]);
+        let (v, a) = worst(&robot, &waypoints);
+        eprintln!("duration {} v {v} a {a}", trajectory.duration());
+        assert!(v <= 1.0 && a <= 1.0, "{v} {a}");
+        let rest = crate::timing::parameterise(&robot, &path, &Timing::default());
+        assert!(trajectory.duration() < rest.last().unwrap().t);
+    }
+}
