@@ -3,7 +3,9 @@
 //! iteration, cycling), and beside them openrr's `rrt` crate (dual
 //! RRT-Connect) given the same collision checker and goal configuration.
 //! `docs/benchmarks.md` has the success rates, percentiles and path
-//! lengths over 20 seeds.
+//! lengths over 20 seeds. `timing/*` times what smoothing and timing add to
+//! a plan: the rest-to-rest law of before beside the certified blends and
+//! TOPP-RA, along the same path (the plan's, seed 1).
 
 use std::hint::black_box;
 
@@ -11,7 +13,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use planar_benches::planner::{
     ASTAR_MAX_JOINTS, options, peer_goal, peer_plan, scene, scene_paths,
 };
-use planar_planner::{Method, Planner};
+use planar_planner::{Method, Planner, Timing, TrajectoryOptions, timing, trajectory};
 
 fn planner(c: &mut Criterion) {
     for path in scene_paths() {
@@ -53,5 +55,36 @@ fn planner(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, planner);
+fn smoothing(c: &mut Criterion) {
+    for path in scene_paths() {
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let scene = scene(&path);
+        let Ok(plan) = Planner::new(&scene, options(Method::Full, 1)).plan() else {
+            continue;
+        };
+        let mut group = c.benchmark_group(format!("timing/{name}"));
+        group.sample_size(20);
+        let robot = scene.robot();
+        group.bench_function(BenchmarkId::new("rest-to-rest", &name), |b| {
+            b.iter(|| black_box(timing::parameterise(robot, &plan.path, &Timing::default())));
+        });
+        group.bench_function(BenchmarkId::new("smooth+topp-ra", &name), |b| {
+            b.iter(|| {
+                black_box(trajectory::smooth_trajectory(
+                    scene.checker(),
+                    robot,
+                    &plan.path,
+                    &Timing::default(),
+                    &TrajectoryOptions::default(),
+                ))
+            });
+        });
+        group.finish();
+    }
+}
+
+criterion_group!(benches, planner, smoothing);
 criterion_main!(benches);

@@ -60,3 +60,4 @@ pub use plan::{
 pub use rrt::RrtOptions;
 pub use space::Space;
 pub use timing::{Timing, Waypoint};
+pub use trajectory::{PathPiece, Trajectory, TrajectoryOptions, TrajectoryState};

@@ -82,7 +82,10 @@ pub struct PlannerOptions {
     /// How many distinct collision-free goal configurations the sampling
     /// planners aim at (for pose and position goals).
     pub goal_configurations: usize,
-    /// Random shortcut attempts after a sampling planner.
+    /// Random shortcut attempts after a sampling planner, for an arm of up
+    /// to 5 joints; a longer arm gets fewer in proportion (every attempt
+    /// checks all its links), and a quarter of them in a row without a
+    /// shortcut ends the search.
     pub shortcut_attempts: usize,
     /// How far each goal configuration's branch pulls the end point back
     /// along the last link, as a fraction of the maximum reach (0: none).
@@ -171,7 +174,7 @@ impl Default for PlannerOptions {
             rrt: RrtOptions::default(),
             astar: AStarOptions::default(),
             goal_configurations: 4,
-            shortcut_attempts: 60,
+            shortcut_attempts: 1500,
             retreat: 0.5,
         }
     }
@@ -371,6 +374,8 @@ pub struct Planner<'a> {
     quick: std::sync::OnceLock<Solver>,
     compensator: Compensator,
     space: Space,
+    /// What shortcutting lowers: the path's time at the velocity limits.
+    cost: smooth::TimeCost,
     options: PlannerOptions,
 }
 
@@ -390,8 +395,64 @@ impl<'a> Planner<'a> {
             .ok(),
             quick: std::sync::OnceLock::new(),
             space: Space::new(scene.robot()),
+            cost: smooth::TimeCost::new(&crate::timing::limits(scene.robot()).0),
             options,
         }
+    }
+
+    /// [`PlannerOptions::shortcut_attempts`] for this arm.
+    fn shortcut_attempts(&self) -> usize {
+        let dof = self.scene.robot().dof().max(10);
+        self.options.shortcut_attempts.saturating_mul(10) / dof
+    }
+
+    /// The end moved along the goal's self-motion where that is faster,
+    /// shortcuts, the end again, then the greedy pass.
+    fn shorten(
+        &self,
+        checker: &CollisionChecker,
+        goal: &goal::GoalSpec,
+        path: Vec<Vec<f64>>,
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+    ) -> Vec<Vec<f64>> {
+        let spacing = self.sample_spacing();
+        let retarget = |path: Vec<Vec<f64>>| {
+            let goal::GoalSpec::Target { target, .. } = goal else {
+                return path;
+            };
+            // The goal configuration nearest to a vertex: damped least
+            // squares from it (the smallest joint motion), checked like
+            // every goal configuration.
+            let nearest = |q: &[f64]| {
+                let g = planar_ik_projection::dls_solve(
+                    self.scene.robot(),
+                    target,
+                    Some(q),
+                    &planar_ik_projection::DlsOptions {
+                        restarts: 0,
+                        iterations: 30,
+                        ..planar_ik_projection::DlsOptions::default()
+                    },
+                )?;
+                (goal.met_by(&self.solver, &g) && self.scene.checker().is_free(&g)).then_some(g)
+            };
+            smooth::retarget_end(checker, &self.cost, path, spacing, nearest)
+        };
+        let path = retarget(path);
+        let path = smooth::shortcut(
+            checker,
+            &self.cost,
+            path,
+            self.shortcut_attempts(),
+            spacing,
+            rng,
+        );
+        smooth::greedy(checker, &retarget(path), spacing)
+    }
+
+    /// The spacing of the sampled motion checks, workspace units.
+    fn sample_spacing(&self) -> f64 {
+        (self.options.rrt.resolution * self.scene.robot().max_reach()).max(f64::MIN_POSITIVE)
     }
 
     fn quick(&self) -> &Solver {
@@ -466,7 +527,7 @@ impl<'a> Planner<'a> {
             match attempt.map(|()| prefix) {
                 Ok(path) => {
                     let path = if self.options.method == Method::Full {
-                        smooth::greedy(checker, &path)
+                        smooth::greedy(checker, &path, self.sample_spacing())
                     } else {
                         path
                     };
@@ -477,7 +538,7 @@ impl<'a> Planner<'a> {
                         && let Some(path) = self.paper_via(&goal, &mut rng, &budget)
                     {
                         return self.certified(
-                            smooth::greedy(checker, &path),
+                            smooth::greedy(checker, &path, self.sample_spacing()),
                             Stage::PaperVia,
                             started,
                         );
@@ -588,14 +649,7 @@ impl<'a> Planner<'a> {
             &budget,
         ) {
             Some(path) => {
-                let path = smooth::shortcut(
-                    checker,
-                    &self.space,
-                    path,
-                    self.options.shortcut_attempts,
-                    &mut rng,
-                );
-                let path = smooth::greedy(checker, &path);
+                let path = self.shorten(checker, &goal, path, &mut rng);
                 self.certified(path, Stage::Rrt, started)
             }
             None if budget.expired() => Err(timeout),
@@ -655,14 +709,7 @@ impl<'a> Planner<'a> {
             rng,
             budget,
         )?;
-        let path = smooth::shortcut(
-            checker,
-            &self.space,
-            path,
-            self.options.shortcut_attempts,
-            rng,
-        );
-        Some(smooth::greedy(checker, &path))
+        Some(self.shorten(checker, goal, path, rng))
     }
 
     /// The paper's method through one via point of the end point: free

@@ -182,7 +182,12 @@ enum Extend {
 /// from `a` to `b` up to `s`, at the spacing of `resolution` (length
 /// units: how far a point of the arm moves between two of them), are
 /// free.
-fn free_prefix(checker: &CollisionChecker, a: &[f64], b: &[f64], resolution: f64) -> f64 {
+pub(crate) fn free_prefix(
+    checker: &CollisionChecker,
+    a: &[f64],
+    b: &[f64],
+    resolution: f64,
+) -> f64 {
     let sweep = checker.motion_bounds(a, b).last().copied().unwrap_or(0.0);
     let count = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
     match checker.first_blocked_sample(a, b, count) {

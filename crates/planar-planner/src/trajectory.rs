@@ -507,6 +507,76 @@ impl Trajectory {
     }
 }
 
+/// One piece of a trajectory's geometric path in the power basis of the
+/// path parameter s: q(s) = c0 + c1 (s - start) + c2 (s - start)^2 on
+/// [start, end] (internal units; s is the parameter the time law follows,
+/// the joint-space length along straight pieces).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathPiece {
+    /// s where the piece starts.
+    pub start: f64,
+    /// s where it ends.
+    pub end: f64,
+    /// c0, c1 and c2, one value per joint each.
+    pub coefficients: [Vec<f64>; 3],
+}
+
+impl Trajectory {
+    /// The smoothed geometric path the time law follows, one list of pieces
+    /// per section between stops (a single section unless a corner could
+    /// not be blended), s starting at 0 in each: what another time law
+    /// (TOPP-RA's reference implementation, say) can be given to time the
+    /// same path.
+    pub fn path_sections(&self) -> Vec<Vec<PathPiece>> {
+        self.sections
+            .iter()
+            .map(|(section, _)| {
+                section
+                    .pieces
+                    .iter()
+                    .zip(section.starts.windows(2))
+                    .map(|(piece, s)| {
+                        let len = s[1] - s[0];
+                        let inv = if len > 0.0 { 1.0 / len } else { 0.0 };
+                        let coefficients = match piece {
+                            Piece::Line { a, b } => [
+                                a.clone(),
+                                a.iter().zip(b).map(|(x, y)| (y - x) * inv).collect(),
+                                vec![0.0; a.len()],
+                            ],
+                            Piece::Blend { p0, c, p1 } => [
+                                p0.clone(),
+                                p0.iter().zip(c).map(|(x, y)| 2.0 * (y - x) * inv).collect(),
+                                p0.iter()
+                                    .zip(c)
+                                    .zip(p1)
+                                    .map(|((x, y), z)| (x - 2.0 * y + z) * inv * inv)
+                                    .collect(),
+                            ],
+                        };
+                        PathPiece {
+                            start: s[0],
+                            end: s[1],
+                            coefficients,
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// How long the arm rests at each stop between sections, seconds.
+    pub fn dwells(&self) -> &[f64] {
+        &self.dwells
+    }
+
+    /// The uniform slow-down applied for a jerk limit (1: none): the
+    /// sections take this many times their time-optimal durations.
+    pub fn slow_down(&self) -> f64 {
+        self.scale
+    }
+}
+
 /// The blended path of `vertices` with blend sizes `d` (one per interior
 /// vertex, 0 for a corner), as sections between the corners, each with the
 /// interior vertex (0-based) of each of its blends.

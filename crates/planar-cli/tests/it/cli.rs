@@ -162,6 +162,38 @@ fn check_bad_robot_files() {
             ),
             &["joint 2", "`max_velocity`"],
         ),
+        (
+            "negative-acceleration",
+            GOOD.replace(
+                "limits = [20.0, 45.0]",
+                "limits = [20.0, 45.0]\nmax_acceleration = -3.0",
+            ),
+            &["joint 2", "`max_acceleration`"],
+        ),
+        (
+            "nan-velocity",
+            GOOD.replace(
+                "limits_deg = [-70.0, 70.0]",
+                "limits_deg = [-70.0, 70.0]\nmax_velocity = nan",
+            ),
+            &["joint 1", "`max_velocity`"],
+        ),
+        (
+            "zero-jerk",
+            GOOD.replace(
+                "limits = [20.0, 45.0]",
+                "limits = [20.0, 45.0]\nmax_jerk = 0.0",
+            ),
+            &["joint 2", "`max_jerk`"],
+        ),
+        (
+            "nan-jerk",
+            GOOD.replace(
+                "limits_deg = [-70.0, 70.0]",
+                "limits_deg = [-70.0, 70.0]\nmax_jerk = nan",
+            ),
+            &["joint 1", "`max_jerk`"],
+        ),
     ];
     for (name, text, needles) in cases {
         let path = temp_robot(name, text);

@@ -1,5 +1,6 @@
 //! The certified motion check never calls a colliding motion free: against
-//! very dense sampling on random motions, and on a thin obstacle that a
+//! very dense sampling on random straight motions and random quadratic
+//! Bezier curves (the planner's blends), and on a thin obstacle that a
 //! coarse sampler misses; the motion bound holds; limits are respected.
 
 use planar_collision::{Blocking, CollisionChecker, MotionCheck, MotionOptions};
@@ -54,6 +55,53 @@ proptest! {
                 }
                 if let Blocking::Obstacle(p) = cause {
                     prop_assert!(p.distance <= checker.safety_distance() + 2.0 * checker.touch_tolerance());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn never_calls_a_colliding_curve_free(
+        checker in scene_strategy(),
+        fa in proptest::collection::vec(0.0f64..=1.0, 6),
+        fc in proptest::collection::vec(0.0f64..=1.0, 6),
+        fb in proptest::collection::vec(0.0f64..=1.0, 6),
+        shrink in 0.02f64..1.0,
+    ) {
+        // A quadratic Bezier curve whose control points are within the
+        // limits (so is the curve), with the bounds the planner's blends use.
+        let robot = checker.robot();
+        let p0 = q_from_fractions(robot, &fa);
+        let c = lerp(&p0, &q_from_fractions(robot, &fc), shrink);
+        let p1 = lerp(&p0, &q_from_fractions(robot, &fb), shrink);
+        let bezier = |t: f64| -> Vec<f64> {
+            (0..p0.len())
+                .map(|i| {
+                    let w = 1.0 - t;
+                    w * w * p0[i] + 2.0 * t * w * c[i] + t * t * p1[i]
+                })
+                .collect()
+        };
+        let speed: Vec<f64> = (0..p0.len())
+            .map(|i| 2.0 * (c[i] - p0[i]).abs().max((p1[i] - c[i]).abs()))
+            .collect();
+        let largest: Vec<f64> = (0..p0.len())
+            .map(|i| p0[i].abs().max(c[i].abs()).max(p1[i].abs()))
+            .collect();
+        let at = |t: f64, q: &mut [f64]| q.copy_from_slice(&bezier(t));
+        let verdict = checker.check_curve(&at, &speed, &largest, &MotionOptions::default());
+        let samples = 2000;
+        let sampled = (0..=samples)
+            .map(|k| k as f64 / samples as f64)
+            .find(|&t| reference_free(&checker, &bezier(t), 1e-9) == Some(false));
+        match verdict {
+            MotionCheck::Free { .. } => {
+                prop_assert!(sampled.is_none(), "free, but collides at t = {:?}", sampled);
+            }
+            MotionCheck::Blocked { t, .. } => {
+                prop_assert!((0.0..=1.0).contains(&t));
+                if let Some(ts) = sampled {
+                    prop_assert!(ts >= t - 1e-9, "collides at {} before the reported {}", ts, t);
                 }
             }
         }
