@@ -19,6 +19,12 @@
 //!   scene at its start and with its planned motion, and the demo's
 //!   pictures of the paper's figures (`docs/figures/demo/`).
 //!
+//! - `package [--allow-dirty]`: packages and verifies every library crate
+//!   (`cargo package` over them: each builds from its own packaged
+//!   sources), then runs the doc tests of each package as unpacked, its
+//!   planar dependencies patched to their unpacked packages, so that what
+//!   a user downloads is what is tested.
+//!
 //! No dependencies: cargo is invoked through `$CARGO` from the workspace
 //! root.
 
@@ -34,6 +40,7 @@ fn main() -> ExitCode {
         Some("bench") => bench(&rest),
         Some("deps") => deps(),
         Some("figures") => figures(),
+        Some("package") => package(&rest),
         _ => {
             eprintln!(
                 "usage: cargo xtask <task>\n\n\
@@ -41,6 +48,8 @@ fn main() -> ExitCode {
                  snapshots      regenerate and accept all insta snapshots from configs/\n  \
                  deps           check that no crate depends upward (docs/architecture.md)\n  \
                  figures        regenerate docs/figures/ from configs/ (and the demo)\n  \
+                 package [--allow-dirty]\n                \
+                 package and verify the library crates, run their doc tests\n  \
                  bench [--report-only] [ARGS]\n                \
                  run the criterion benchmarks (ARGS go to criterion) and\n                \
                  regenerate docs/benchmarks.md"
@@ -128,6 +137,52 @@ fn snapshots() -> Result<(), String> {
         }
     }
     eprintln!("xtask: snapshots regenerated; review them with `git diff`");
+    Ok(())
+}
+
+/// The workspace's version (`[workspace.package] version`).
+fn workspace_version(root: &Path) -> Result<String, String> {
+    let manifest = root.join("Cargo.toml");
+    let text =
+        std::fs::read_to_string(&manifest).map_err(|e| format!("{}: {e}", manifest.display()))?;
+    text.lines()
+        .filter_map(|l| l.trim().strip_prefix("version = \""))
+        .find_map(|rest| rest.strip_suffix('"'))
+        .map(str::to_string)
+        .ok_or_else(|| format!("{}: no workspace version", manifest.display()))
+}
+
+fn package(rest: &[String]) -> Result<(), String> {
+    let root = root();
+    let libraries: Vec<&str> = xtask::ALLOWED.iter().map(|(name, _)| *name).collect();
+    let mut command = cargo();
+    command.args(["package"]);
+    for name in &libraries {
+        command.args(["--package", name]);
+    }
+    command.args(rest);
+    run(command)?;
+    let version = workspace_version(&root)?;
+    let unpacked = |name: &str| {
+        root.join("target/package")
+            .join(format!("{name}-{version}"))
+    };
+    for name in &libraries {
+        let mut command = cargo();
+        command
+            .args(["test", "--doc", "--manifest-path"])
+            .arg(unpacked(name).join("Cargo.toml"))
+            .arg("--target-dir")
+            .arg(root.join("target/package-doctest"));
+        for dependency in &libraries {
+            command.arg("--config").arg(format!(
+                "patch.crates-io.{dependency}.path={:?}",
+                unpacked(dependency).display().to_string()
+            ));
+        }
+        run(command)?;
+    }
+    eprintln!("xtask: every library crate packages, verifies and passes its doc tests");
     Ok(())
 }
 

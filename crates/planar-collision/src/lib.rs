@@ -25,21 +25,22 @@
 //!
 //! # Example
 //! ```
-//! use planar_collision::{MotionCheck, Scene};
+//! use planar_collision::{Goal, MotionCheck, Scene};
+//! use planar_geometry::{DVec2, Polygon};
 //!
-//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes");
-//! let scene = Scene::from_toml_str(
-//!     r#"
-//!     robot = "../robots/paper-5dof.toml"
-//!     safety_distance = 2.0
-//!     [[obstacles]]
-//!     polygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]
-//!     [start]
-//!     q = [0.0, 0.0, 0.0, 0.0, 0.0]
-//!     [goal]
-//!     q = [60.0, 0.0, 0.0, 0.0, 0.0]
-//!     "#,
-//!     dir.as_ref(),
+//! // The paper's robot, a square block above its stretched arm, k = 2.
+//! let block = Polygon::new(vec![
+//!     DVec2::new(60.0, 20.0),
+//!     DVec2::new(80.0, 20.0),
+//!     DVec2::new(80.0, 40.0),
+//!     DVec2::new(60.0, 40.0),
+//! ])?;
+//! let scene = Scene::new(
+//!     planar_kinematics::paper_robot(),
+//!     vec![block],
+//!     2.0,
+//!     vec![0.0; 5],
+//!     Goal::Q(vec![60f64.to_radians(), 0.0, 0.0, 0.0, 0.0]),
 //! )?;
 //! let checker = scene.checker();
 //! // The start is 20 below the block: clearance 18 beyond k = 2.
@@ -50,7 +51,7 @@
 //!     MotionCheck::Blocked { t, .. } => assert!(t > 0.1 && t < 0.5),
 //!     MotionCheck::Free { .. } => unreachable!("the block is in the way"),
 //! }
-//! # Ok::<(), planar_collision::SceneError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod checker;
@@ -73,3 +74,8 @@ pub const SCENE_FILE_LIMIT: u64 = 8 << 20;
 pub use motion::{Blocking, MotionCheck, MotionOptions};
 pub use scene::{Goal, Scene, check_scene};
 pub use zone::{ArcVertex, Piece, SafetyZone, ZoneLoop};
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -252,11 +252,28 @@ fn finite(key: &'static str, values: &[f64]) -> Result<(), SceneError> {
 ///
 /// # Example
 /// ```
-/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes/paper.toml");
-/// let (scene, clearance) = planar_collision::check_scene(path)?;
+/// // A scene file beside its robot file, in a directory of its own.
+/// let dir = std::env::temp_dir().join(format!("planar-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir)?;
+/// std::fs::write(dir.join("robot.toml"), planar_kinematics::PAPER_5DOF_TOML)?;
+/// std::fs::write(
+///     dir.join("scene.toml"),
+///     r#"
+///     robot = "robot.toml"
+///     safety_distance = 2.0
+///     [[obstacles]]
+///     polygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]
+///     [start]
+///     q = [0.0, 0.0, 0.0, 0.0, 0.0]
+///     [goal]
+///     position = [81.2, 88.6]
+///     "#,
+/// )?;
+/// let (scene, clearance) = planar_collision::check_scene(dir.join("scene.toml"))?;
 /// assert_eq!(scene.robot().name(), "paper-5dof");
-/// assert!(clearance.is_free() && clearance.margin() > 0.0);
-/// # Ok::<(), planar_collision::SceneLoadError>(())
+/// assert_eq!(clearance.margin(), 18.0);
+/// # std::fs::remove_dir_all(&dir)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn check_scene(path: impl AsRef<Path>) -> Result<(Scene, Clearance), SceneLoadError> {
     let scene = Scene::load(path)?;

@@ -53,3 +53,8 @@ pub use circle::{Circle, CircleIntersection};
 pub use polygon::{Polygon, PolygonError};
 pub use segment::{Segment, SegmentIntersection};
 pub use transform::Transform2;
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

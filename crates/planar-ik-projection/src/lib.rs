@@ -48,3 +48,8 @@ mod tail;
 
 pub use dls::{DlsOptions, dls_solve};
 pub use solver::{Options, Outcome, Solution, Solver, Stage, Target, Tolerance, Unreachable};
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -53,8 +53,10 @@ pub use robot::{
 };
 
 /// The paper's 5-DOF robot (Table 1), as embedded in the binary: links 50,
-/// 40, 30, 10, 5 cm; limits ±70, ±90, ±60, ±100, ±90 degrees.
-pub const PAPER_5DOF_TOML: &str = include_str!("../../../configs/robots/paper-5dof.toml");
+/// 40, 30, 10, 5 cm; limits ±70, ±90, ±60, ±100, ±90 degrees. The crate
+/// keeps its own copy (`data/paper-5dof.toml`, so that it packages on its
+/// own sources); a test keeps it equal to `configs/robots/paper-5dof.toml`.
+pub const PAPER_5DOF_TOML: &str = include_str!("../data/paper-5dof.toml");
 
 /// The paper's 5-DOF robot of Table 1.
 pub fn paper_robot() -> Robot {
@@ -63,3 +65,8 @@ pub fn paper_robot() -> Robot {
         Err(e) => unreachable!("the embedded paper robot is valid: {e}"),
     }
 }
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -26,11 +26,20 @@
 //!
 //! # Example
 //! ```
-//! use planar_collision::Scene;
+//! use planar_collision::{Goal, Scene};
+//! use planar_geometry::{DVec2, Polygon};
 //! use planar_planner::{Planner, PlannerOptions};
 //!
-//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/scenes");
-//! let scene = Scene::load(format!("{dir}/paper.toml"))?;
+//! // The paper's scene (configs/scenes/paper.toml): its robot, one square
+//! // obstacle, k = 2, from the stretched arm to the pose of Eq. (5).
+//! let square = [[40.0, 60.0], [60.0, 60.0], [60.0, 80.0], [40.0, 80.0]];
+//! let obstacle = Polygon::new(square.iter().map(|&[x, y]| DVec2::new(x, y)).collect())?;
+//! let goal = Goal::Pose {
+//!     position: DVec2::new(81.2017, 88.6496),
+//!     phi: (-30f64).to_radians(),
+//! };
+//! let robot = planar_kinematics::paper_robot();
+//! let scene = Scene::new(robot, vec![obstacle], 2.0, vec![0.0; 5], goal)?;
 //! let plan = Planner::new(&scene, PlannerOptions::default()).plan()?;
 //! let first = &plan.waypoints[0];
 //! assert_eq!((first.t, first.q.as_slice()), (0.0, scene.start()));
@@ -61,3 +70,8 @@ pub use rrt::RrtOptions;
 pub use space::Space;
 pub use timing::{Timing, Waypoint};
 pub use trajectory::{PathPiece, Trajectory, TrajectoryOptions, TrajectoryState};
+
+/// The README's example, compiled and run as a doc test.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -67,3 +67,15 @@ fn fk_of_config_robots() {
         insta::assert_yaml_snapshot!(report);
     });
 }
+
+/// The robot the crate embeds (`data/`, so that it packages on its own
+/// sources) is the one of `configs/`, byte for byte.
+#[test]
+fn embedded_paper_robot_is_the_configs_file() {
+    let configs = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../configs/robots/paper-5dof.toml"
+    );
+    let text = std::fs::read_to_string(configs).unwrap();
+    assert_eq!(planar_kinematics::PAPER_5DOF_TOML, text);
+}
