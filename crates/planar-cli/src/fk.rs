@@ -45,7 +45,8 @@ struct Report<'a> {
 struct EndPose {
     x: f64,
     y: f64,
-    /// The end orientation c_n of interfaces.md, degrees, not wrapped.
+    /// The end orientation c_n of `docs/formats.md` (Conventions), degrees,
+    /// not wrapped.
     phi_deg: f64,
     /// The same, wrapped into (-180, 180].
     phi_wrapped_deg: f64,

@@ -2,7 +2,7 @@
 //!
 //! Every subcommand reads the files it is given, writes its result to
 //! standard output (or `--out FILE`) and diagnostics to standard error. Exit
-//! codes follow `interfaces.md`: 0 on success, 2 on invalid input (one line
+//! codes follow `docs/formats.md`: 0 on success, 2 on invalid input (one line
 //! on stderr naming the file and the field at fault, no partial output), 3
 //! when the input is valid but the job has no answer.
 
@@ -82,7 +82,7 @@ impl Failure {
     }
 
     /// An output that cannot be written (an unwritable `--out` path, a full
-    /// disk): exit 2 like other bad input, since `interfaces.md` knows only
+    /// disk): exit 2 like other bad input, since `docs/formats.md` knows only
     /// 0, 2 and 3.
     pub(crate) fn io(message: impl std::fmt::Display) -> Failure {
         Failure {

@@ -1,6 +1,6 @@
 //! `planar plan SCENE [--seed N] [--timeout-ms T] [--method M]`: an
 //! obstacle-avoiding, timed motion from the scene's start to its goal, as
-//! JSON (`interfaces.md`).
+//! JSON (`docs/formats.md`, `planar plan`).
 //!
 //! Output: `{"status": "ok", "robot": NAME, "waypoints": [{"t": .., "q":
 //! [..], "qd": [..]}, ..]}` with q in file units (degrees for revolute

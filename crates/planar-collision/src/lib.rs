@@ -3,7 +3,7 @@
 //! made exact).
 //!
 //! * [`Scene`]: a robot file, obstacle polygons, the safety distance k, a
-//!   start and a goal, loaded from the scene file of `interfaces.md` with
+//!   start and a goal, loaded from the scene file of `docs/formats.md` with
 //!   typed errors ([`SceneError`]) that name the key, obstacle, vertex, edge,
 //!   joint or link at fault; [`check_scene`] loads one and measures its
 //!   start.

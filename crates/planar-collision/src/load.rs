@@ -1,4 +1,4 @@
-//! Loading scenes from the TOML scene file of `interfaces.md`.
+//! Loading scenes from the TOML scene file of `docs/formats.md`.
 //!
 //! As for robot files, the text is parsed into a TOML table and walked by
 //! hand, so that every problem names its key, obstacle and vertex. Integers

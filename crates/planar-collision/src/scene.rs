@@ -1,5 +1,5 @@
 //! Scenes: a robot, obstacles, a safety distance, a start and a goal, as in
-//! the scene file of `interfaces.md`, validated on construction.
+//! the scene file of `docs/formats.md`, validated on construction.
 
 use std::path::{Path, PathBuf};
 

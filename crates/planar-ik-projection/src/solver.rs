@@ -68,7 +68,7 @@ pub struct Tolerance {
 }
 
 impl Tolerance {
-    /// The output tolerance of `interfaces.md` (docs/formats.md): 1e-6
+    /// The output tolerance of `docs/formats.md` (`planar ik`): 1e-6
     /// length units and 1e-6 degrees.
     pub const OUTPUT: Tolerance = Tolerance {
         position: 1e-6,

@@ -1,4 +1,4 @@
-//! Loading robots from the TOML robot file of `interfaces.md`.
+//! Loading robots from the TOML robot file of `docs/formats.md`.
 //!
 //! The file is parsed into a TOML table and then walked by hand, so that
 //! every problem is reported with the key, the joint and the field at fault

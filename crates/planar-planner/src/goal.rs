@@ -14,7 +14,7 @@ use crate::plan::{Budget, NoPath};
 use crate::space::Space;
 
 /// The position error a goal configuration may have: well inside the 1e-6
-/// of `interfaces.md`, leaving room for the degrees printed.
+/// of `docs/formats.md` (`planar plan`), leaving room for the degrees printed.
 pub(crate) const POSITION_TOLERANCE: f64 = 1e-7;
 /// The orientation error a goal configuration may have, radians (1e-7
 /// degrees).

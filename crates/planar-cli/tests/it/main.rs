@@ -1,5 +1,5 @@
 //! End-to-end tests of the `planar` binary: outputs, exit codes, and the
-//! one-line errors of `interfaces.md`.
+//! one-line errors of `docs/formats.md`.
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
 mod bounds;

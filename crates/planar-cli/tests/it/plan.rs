@@ -1,4 +1,4 @@
-//! `planar plan SCENE`: the JSON of `interfaces.md`, exit codes 0, 2 and 3,
+//! `planar plan SCENE`: the JSON of `docs/formats.md`, exit codes 0, 2 and 3,
 //! determinism, and an independent re-check of the plan read back from the
 //! output (FK, limits, dense collision sampling, finite differences).
 
