@@ -21,7 +21,7 @@ fn planner(c: &mut Criterion) {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let scene = scene(&path);
+        let scene = std::sync::Arc::new(scene(&path));
         let mut group = c.benchmark_group(format!("plan/{name}"));
         group.sample_size(10);
         for method in [Method::Paper, Method::Full, Method::AStar] {
@@ -29,14 +29,21 @@ fn planner(c: &mut Criterion) {
                 continue;
             }
             // Only what succeeds on seed 0 is timed.
-            if Planner::new(&scene, options(method, 0)).plan().is_err() {
+            if Planner::new(std::sync::Arc::clone(&scene), options(method, 0))
+                .plan()
+                .is_err()
+            {
                 continue;
             }
             let mut seed = 0u64;
             group.bench_function(BenchmarkId::new(method.name(), &name), |b| {
                 b.iter(|| {
                     seed = (seed + 1) % 20;
-                    black_box(Planner::new(&scene, options(method, seed)).plan().is_ok())
+                    black_box(
+                        Planner::new(std::sync::Arc::clone(&scene), options(method, seed))
+                            .plan()
+                            .is_ok(),
+                    )
                 });
             });
         }
@@ -62,7 +69,7 @@ fn smoothing(c: &mut Criterion) {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let scene = scene(&path);
-        let Ok(plan) = Planner::new(&scene, options(Method::Full, 1)).plan() else {
+        let Ok(plan) = Planner::new(scene.clone(), options(Method::Full, 1)).plan() else {
             continue;
         };
         let mut group = c.benchmark_group(format!("timing/{name}"));

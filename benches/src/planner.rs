@@ -104,7 +104,7 @@ fn certified(scene: &Scene, path: &[Vec<f64>]) -> bool {
 pub fn peer_goal(scene: &Scene) -> Option<Vec<f64>> {
     match scene.goal() {
         planar_collision::Goal::Q(q) => Some(q.clone()),
-        _ => Planner::new(scene, options(Method::Full, 0))
+        _ => Planner::new(scene.clone(), options(Method::Full, 0))
             .plan()
             .ok()
             .and_then(|p| p.path.last().cloned()),
@@ -185,9 +185,12 @@ pub fn measure_peer(scene: &Scene) -> Row {
 pub fn measure(scene: &Scene, method: Method) -> Row {
     let (mut times, mut joint, mut end, mut duration) = (vec![], vec![], vec![], vec![]);
     let mut failure = None;
+    // Shared, so that building each planner (its IK solvers) is timed, not
+    // a copy of the scene.
+    let shared = std::sync::Arc::new(scene.clone());
     for seed in 0..SEEDS {
         let started = std::time::Instant::now();
-        let result = Planner::new(scene, options(method, seed)).plan();
+        let result = Planner::new(std::sync::Arc::clone(&shared), options(method, seed)).plan();
         let elapsed = started.elapsed();
         match result {
             Ok(plan) => {

@@ -25,7 +25,7 @@ fn main() {
         let safety = Timing::default().safety;
         for seed in 0..seeds {
             eprintln!("trajectory-export: {name} seed {seed}");
-            let Ok(plan) = Planner::new(&scene, options(Method::Full, seed)).plan() else {
+            let Ok(plan) = Planner::new(scene.clone(), options(Method::Full, seed)).plan() else {
                 continue;
             };
             if plan.path.len() < 2 {

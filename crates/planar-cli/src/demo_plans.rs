@@ -67,13 +67,12 @@ fn plan(scene: &Scene, method: Method) -> Result<Plan, NoPath> {
         timeout: Duration::from_secs(5),
         ..PlannerOptions::default()
     };
-    Planner::new(scene, options).plan()
+    Planner::new(scene.clone(), options).plan()
 }
 
+/// Writes one figure atomically, like every file the CLI writes.
 fn write(dir: &Path, name: &str, svg: &str) -> Result<(), Failure> {
-    let path = dir.join(name);
-    std::fs::write(&path, svg)
-        .map_err(|e| Failure::io(format!("{}: cannot write: {e}", path.display())))
+    crate::output::write_file(&dir.join(name), svg)
 }
 
 fn describe(result: &Result<Plan, NoPath>) -> String {
@@ -86,7 +85,7 @@ fn describe(result: &Result<Plan, NoPath>) -> String {
             plan.elapsed.as_secs_f64() * 1e3,
             plan.waypoints.last().map_or(0.0, |w| w.t)
         ),
-        Err(why) => format!("no path: {why}"),
+        Err(why) => format!("no path: {}", crate::plan::with_hint(why)),
     }
 }
 

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use planar_collision::{Goal, Scene};
-use planar_planner::{DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, Planner, PlannerOptions};
+use planar_planner::{DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, Planner, PlannerOptions};
 use serde::Serialize;
 
 use crate::check::load_scene;
@@ -115,7 +115,7 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         method: args.method,
         ..PlannerOptions::default()
     };
-    let planner = Planner::new(&scene, options);
+    let planner = Planner::new(scene.clone(), options);
     let text = match planner.plan() {
         Ok(plan) => {
             let robot = scene.robot();
@@ -155,7 +155,7 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         }
         Err(reason) => serde_json::to_string(&NoPlan {
             status: "no_path",
-            reason: reason.to_string(),
+            reason: with_hint(&reason),
         })
         .map_err(|e| Failure::io(format!("cannot format the answer: {e}")))?,
     };
@@ -167,4 +167,15 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
 
 fn no_negative_zero(v: f64) -> f64 {
     if v == 0.0 { 0.0 } else { v }
+}
+
+/// The reason of a `no_path` answer: the library's message, with what the
+/// command line offers to try next where the search, not the scene, gave
+/// out (the library knows nothing of flags).
+pub(crate) fn with_hint(reason: &NoPath) -> String {
+    match reason {
+        NoPath::Timeout { .. } => format!("{reason}; try a larger --timeout-ms or another --seed"),
+        NoPath::SearchExhausted { .. } => format!("{reason}; try another --seed"),
+        _ => reason.to_string(),
+    }
 }

@@ -106,6 +106,8 @@ impl std::fmt::Display for Violation {
     }
 }
 
+impl std::error::Error for Violation {}
+
 /// How close a configuration comes to the obstacles; see
 /// [`CollisionChecker::clearance`].
 #[derive(Debug, Clone, PartialEq)]

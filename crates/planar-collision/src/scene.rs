@@ -57,38 +57,7 @@ impl Scene {
         start: Vec<f64>,
         goal: Goal,
     ) -> Result<Scene, SceneError> {
-        let what = || {
-            format!(
-                "one per joint of robot `{}`",
-                planar_kinematics::toml_util::clip(robot.name())
-            )
-        };
-        if start.len() != robot.dof() {
-            return Err(SceneError::WrongLength {
-                key: "start.q",
-                expected: robot.dof(),
-                found: start.len(),
-                what: what(),
-            });
-        }
-        finite("start.q", &start)?;
-        match &goal {
-            Goal::Q(q) => {
-                if q.len() != robot.dof() {
-                    return Err(SceneError::WrongLength {
-                        key: "goal.q",
-                        expected: robot.dof(),
-                        found: q.len(),
-                        what: what(),
-                    });
-                }
-                finite("goal.q", q)?;
-            }
-            Goal::Pose { position, phi } => {
-                finite("goal.pose", &[position.x, position.y, *phi])?;
-            }
-            Goal::Position(position) => finite("goal.position", &[position.x, position.y])?,
-        }
+        check_task(&robot, &start, &goal)?;
         let checker = CollisionChecker::new(robot, obstacles, safety_distance)?;
         if let Some((obstacle, distance)) = checker.base_violation() {
             let base = checker.robot().base().translation;
@@ -99,6 +68,31 @@ impl Scene {
                 safety_distance,
             });
         }
+        Scene::validated(None, checker, start, goal)
+    }
+
+    /// The same robot and obstacles with another start and goal (internal
+    /// units), validated like [`Scene::new`] but reusing this scene's
+    /// checker (its broad phase and safety zones are not rebuilt): what a
+    /// planner that is kept between tasks plans in.
+    ///
+    /// # Errors
+    /// [`SceneError`] for a start or goal of the wrong length or with
+    /// non-finite values, a start outside the limits or in collision.
+    pub fn with_task(&self, start: Vec<f64>, goal: Goal) -> Result<Scene, SceneError> {
+        check_task(self.robot(), &start, &goal)?;
+        Scene::validated(self.robot_path.clone(), self.checker.clone(), start, goal)
+    }
+
+    /// The start's limits and freedom, on a checker whose base is known to
+    /// be outside every zone.
+    fn validated(
+        robot_path: Option<PathBuf>,
+        checker: CollisionChecker,
+        start: Vec<f64>,
+        goal: Goal,
+    ) -> Result<Scene, SceneError> {
+        let safety_distance = checker.safety_distance();
         if let Err(v) = checker.robot().check_limits(&start, 0.0) {
             let joint = &checker.robot().joints()[v.index];
             let [min, max] = joint.file_limits();
@@ -129,7 +123,7 @@ impl Scene {
             }
         }
         Ok(Scene {
-            robot_path: None,
+            robot_path,
             checker,
             start,
             goal,
@@ -279,4 +273,42 @@ pub fn check_scene(path: impl AsRef<Path>) -> Result<(Scene, Clearance), SceneLo
     let scene = Scene::load(path)?;
     let clearance = scene.start_clearance();
     Ok((scene, clearance))
+}
+
+/// The form of a start and goal for `robot`: one finite value per joint,
+/// a finite goal.
+fn check_task(robot: &Robot, start: &[f64], goal: &Goal) -> Result<(), SceneError> {
+    let what = || {
+        format!(
+            "one per joint of robot `{}`",
+            planar_kinematics::toml_util::clip(robot.name())
+        )
+    };
+    if start.len() != robot.dof() {
+        return Err(SceneError::WrongLength {
+            key: "start.q",
+            expected: robot.dof(),
+            found: start.len(),
+            what: what(),
+        });
+    }
+    finite("start.q", start)?;
+    match goal {
+        Goal::Q(q) => {
+            if q.len() != robot.dof() {
+                return Err(SceneError::WrongLength {
+                    key: "goal.q",
+                    expected: robot.dof(),
+                    found: q.len(),
+                    what: what(),
+                });
+            }
+            finite("goal.q", q)?;
+        }
+        Goal::Pose { position, phi } => {
+            finite("goal.pose", &[position.x, position.y, *phi])?;
+        }
+        Goal::Position(position) => finite("goal.position", &[position.x, position.y])?,
+    }
+    Ok(())
 }

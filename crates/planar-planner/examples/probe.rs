@@ -31,7 +31,7 @@ fn main() {
                     ..PlannerOptions::default()
                 };
                 let t = std::time::Instant::now();
-                let result = Planner::new(&scene, options).plan();
+                let result = Planner::new(scene.clone(), options).plan();
                 let ms = t.elapsed().as_secs_f64() * 1e3;
                 match result {
                     Ok(p) => println!(

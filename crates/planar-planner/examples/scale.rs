@@ -37,7 +37,7 @@ fn main() {
                 ..PlannerOptions::default()
             };
             let started = std::time::Instant::now();
-            let result = Planner::new(&scene, options).plan();
+            let result = Planner::new(scene.clone(), options).plan();
             let t = started.elapsed().as_secs_f64();
             times.push(t);
             match result {

@@ -3,7 +3,7 @@
 //! the limits, in collision), and several collision-free goal
 //! configurations for the sampling planners.
 
-use planar_collision::{Goal, Scene};
+use planar_collision::{Goal, Scene, Violation};
 use planar_geometry::{DVec2, Segment};
 use planar_ik_projection::{Outcome, Solver, Target};
 use planar_kinematics::Robot;
@@ -83,7 +83,7 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
                 });
             }
             if let Err(v) = checker.check(q) {
-                return Err(NoPath::GoalInCollision(v.to_string()));
+                return Err(NoPath::GoalInCollision(v));
             }
             return Ok(GoalSpec::Q(q.clone()));
         }
@@ -127,7 +127,7 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
         }
     }
     match solver.solve_seeded(&target, scene.start()) {
-        Outcome::Unreachable(why) => Err(NoPath::GoalUnreachable(why.to_string())),
+        Outcome::Unreachable(why) => Err(NoPath::GoalUnreachable(why)),
         Outcome::Solved(s) => Ok(GoalSpec::Target {
             target,
             first: Some(s.q),
@@ -179,7 +179,7 @@ pub(crate) fn configurations(
     let mut solved = 0usize;
     // The colliding solution that intrudes least, and its violation.
     let margin = 0.01 * robot.max_reach();
-    let mut closest: Option<(f64, String)> = None;
+    let mut closest: Option<(f64, Violation)> = None;
     // Solutions that collide, for the clearance ascent.
     let mut colliding: Vec<Vec<f64>> = Vec::new();
     let mut consider = |q: Vec<f64>, configs: &mut Vec<Vec<f64>>| {
@@ -197,7 +197,7 @@ pub(crate) fn configurations(
             if let Err(v) = checker.check(&q) {
                 let f = intrusion(scene, &q, margin);
                 if closest.as_ref().is_none_or(|(g, _)| f < *g) {
-                    closest = Some((f, v.to_string()));
+                    closest = Some((f, v));
                 }
             }
             match compensator.repair_within(checker, &target, &q, budget) {
@@ -227,7 +227,7 @@ pub(crate) fn configurations(
         };
         match solver.solve_seeded(&target, &seed) {
             Outcome::Solved(s) => consider(s.q, &mut configs),
-            Outcome::Unreachable(why) => return Err(NoPath::GoalUnreachable(why.to_string())),
+            Outcome::Unreachable(why) => return Err(NoPath::GoalUnreachable(why)),
             Outcome::Failed => {}
         }
     }

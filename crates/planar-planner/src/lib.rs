@@ -40,7 +40,7 @@
 //! };
 //! let robot = planar_kinematics::paper_robot();
 //! let scene = Scene::new(robot, vec![obstacle], 2.0, vec![0.0; 5], goal)?;
-//! let plan = Planner::new(&scene, PlannerOptions::default()).plan()?;
+//! let plan = Planner::new(scene.clone(), PlannerOptions::default()).plan()?;
 //! let first = &plan.waypoints[0];
 //! assert_eq!((first.t, first.q.as_slice()), (0.0, scene.start()));
 //! let last = plan.waypoints.last().unwrap();

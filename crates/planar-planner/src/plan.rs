@@ -2,15 +2,17 @@
 //! shortcutting, a certified re-check of every motion and the time
 //! parameterisation; plans and the reasons there is none.
 
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use planar_collision::{CollisionChecker, MotionCheck, Scene};
+use planar_collision::{CollisionChecker, Goal, MotionCheck, Scene, SceneError, Violation};
 use planar_ik_projection::Solver;
+use planar_ik_projection::Unreachable;
 use planar_kinematics::seeded_rng;
 
-use crate::astar::{self, AStarOptions};
+use crate::astar::{self, AStarFailure, AStarOptions};
 use crate::goal::{self, GoalConfigs};
-use crate::paper::{self, Compensator, PaperOptions};
+use crate::paper::{self, Compensator, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
 use crate::space::{Space, simplify};
@@ -261,7 +263,7 @@ pub enum NoPath {
     },
     /// The inverse kinematics proved the goal out of reach.
     #[error("the goal is out of the robot's reach ({0}): move the goal closer")]
-    GoalUnreachable(String),
+    GoalUnreachable(#[source] Unreachable),
     /// A joint-vector goal outside the joint limits.
     #[error(
         "the goal q{joint} = {value} is outside its limits [{min}, {max}]: give a goal within the limits"
@@ -278,7 +280,7 @@ pub enum NoPath {
     },
     /// A joint-vector goal that is in collision.
     #[error("the goal configuration is not collision-free: {0}; give a free goal")]
-    GoalInCollision(String),
+    GoalInCollision(#[source] Violation),
     /// Configurations meeting the goal were found, but none is free.
     #[error(
         "every one of the {found} configurations found that meet the goal collides with an obstacle, after the search for free ones had its share of the budget (the closest miss: {closest}): move the goal away from the obstacles"
@@ -288,7 +290,8 @@ pub enum NoPath {
         found: usize,
         /// The violation of the one that came closest to free (the least
         /// intrusion into the obstacles).
-        closest: String,
+        #[source]
+        closest: Violation,
     },
     /// The inverse kinematics found no configuration meeting the goal
     /// (without proving it out of reach).
@@ -298,13 +301,13 @@ pub enum NoPath {
     GoalNotSolved,
     /// The paper's method (alone) failed.
     #[error("the paper's method found no path: {0}")]
-    PaperFailed(String),
+    PaperFailed(#[source] PaperFailure),
     /// A* exhausted its budget or the grid.
     #[error("A* on the joint-space grid found no path: {0}")]
-    AStarFailed(String),
+    AStarFailed(#[source] AStarFailure),
     /// RRT-Connect grew its node limit without connecting.
     #[error(
-        "RRT-Connect grew {nodes} nodes without connecting the start to the goal: the goal may be unreachable without collision; try another --seed"
+        "RRT-Connect grew {nodes} nodes without connecting the start to the goal: the goal may be unreachable without collision"
     )]
     SearchExhausted {
         /// The node limit.
@@ -315,9 +318,7 @@ pub enum NoPath {
     #[error("internal error: {0}; please report it with the scene")]
     Internal(String),
     /// The budget ran out.
-    #[error(
-        "no path found within {ms} ms: the goal may be unreachable without collision; try a larger --timeout-ms or another --seed"
-    )]
+    #[error("no path found within {ms} ms: the goal may be unreachable without collision")]
     Timeout {
         /// The budget, milliseconds.
         ms: u128,
@@ -326,6 +327,10 @@ pub enum NoPath {
     /// before any search).
     #[error("invalid planner options: {0}")]
     InvalidOptions(#[from] OptionsError),
+    /// A start or goal given to [`Planner::plan_between`] that does not fit
+    /// the scene.
+    #[error("invalid start or goal: {0}")]
+    InvalidTask(#[from] SceneError),
 }
 
 /// A deadline.
@@ -360,11 +365,14 @@ impl Budget {
     }
 }
 
-/// Plans motions in one scene. Build once (it prepares the IK solver),
-/// plan many times.
+/// Plans motions in one scene. Build once (it prepares the IK solvers and
+/// the checker with the planning margin), plan many times: the scene's own
+/// task with [`Planner::plan`], any other start and goal in the same scene
+/// with [`Planner::plan_between`]. Owns its scene (shared through an
+/// [`Arc`]), and is `Send + Sync`: one planner can serve several threads.
 #[derive(Debug, Clone)]
-pub struct Planner<'a> {
-    scene: &'a Scene,
+pub struct Planner {
+    scene: Arc<Scene>,
     solver: Solver,
     /// The scene's checker with k widened by [`PLANNING_MARGIN`] x the
     /// reach (at least 1).
@@ -379,12 +387,12 @@ pub struct Planner<'a> {
     options: PlannerOptions,
 }
 
-impl<'a> Planner<'a> {
-    /// A planner for `scene`.
-    pub fn new(scene: &'a Scene, options: PlannerOptions) -> Planner<'a> {
+impl Planner {
+    /// A planner for `scene` (a [`Scene`], or an [`Arc`] of one to share it).
+    pub fn new(scene: impl Into<Arc<Scene>>, options: PlannerOptions) -> Planner {
+        let scene: Arc<Scene> = scene.into();
         let solver = Solver::new(scene.robot());
         Planner {
-            scene,
             compensator: Compensator::from_solver(&solver),
             solver,
             margin: CollisionChecker::new(
@@ -396,6 +404,7 @@ impl<'a> Planner<'a> {
             quick: std::sync::OnceLock::new(),
             space: Space::new(scene.robot()),
             cost: smooth::TimeCost::new(&crate::timing::limits(scene.robot()).0),
+            scene,
             options,
         }
     }
@@ -462,7 +471,12 @@ impl<'a> Planner<'a> {
 
     /// The scene.
     pub fn scene(&self) -> &Scene {
-        self.scene
+        &self.scene
+    }
+
+    /// The shared scene.
+    pub fn shared_scene(&self) -> &Arc<Scene> {
+        &self.scene
     }
 
     /// The options.
@@ -482,13 +496,31 @@ impl<'a> Planner<'a> {
     /// (answered quickly, before any search), a failed method, or the
     /// budget exhausted.
     pub fn plan(&self) -> Result<Plan, NoPath> {
+        self.plan_in(&self.scene)
+    }
+
+    /// Plans from `start` to `goal` (internal units: radians for revolute
+    /// joints) in the planner's scene, reusing what the planner built: the
+    /// IK solvers, the checker and its broad phase.
+    ///
+    /// # Errors
+    /// [`NoPath::InvalidTask`] for a start or goal of the wrong length or
+    /// with non-finite values, a start outside the limits or in collision;
+    /// otherwise as [`Planner::plan`].
+    pub fn plan_between(&self, start: &[f64], goal: Goal) -> Result<Plan, NoPath> {
+        let task = self.scene.with_task(start.to_vec(), goal)?;
+        self.plan_in(&task)
+    }
+
+    /// Plans `scene`'s task; `scene` has this planner's robot, obstacles
+    /// and safety distance.
+    fn plan_in(&self, scene: &Scene) -> Result<Plan, NoPath> {
         self.options.validate()?;
         let started = Instant::now();
         let budget = Budget::new(self.options.timeout);
         let timeout = NoPath::Timeout {
             ms: self.options.timeout.as_millis(),
         };
-        let scene = self.scene;
         let exact = scene.checker();
         let start = scene.start().to_vec();
         // Plan against the safety distance widened by a hair, where the
@@ -535,7 +567,7 @@ impl<'a> Planner<'a> {
                 }
                 Err(failure) => {
                     if self.options.method == Method::Full
-                        && let Some(path) = self.paper_via(&goal, &mut rng, &budget)
+                        && let Some(path) = self.paper_via(scene, &goal, &mut rng, &budget)
                     {
                         return self.certified(
                             smooth::greedy(checker, &path, self.sample_spacing()),
@@ -547,7 +579,7 @@ impl<'a> Planner<'a> {
                         return Err(if budget.expired() {
                             timeout
                         } else {
-                            NoPath::PaperFailed(failure.to_string())
+                            NoPath::PaperFailed(failure)
                         });
                     }
                 }
@@ -605,7 +637,7 @@ impl<'a> Planner<'a> {
             ) {
                 Ok(path) => self.certified(path, Stage::AStar, started),
                 Err(_) if budget.expired() => Err(timeout),
-                Err(e) => Err(NoPath::AStarFailed(e.to_string())),
+                Err(e) => Err(NoPath::AStarFailed(e)),
             };
         }
 
@@ -718,12 +750,12 @@ impl<'a> Planner<'a> {
     /// the budget.
     fn paper_via(
         &self,
+        scene: &Scene,
         goal: &goal::GoalSpec,
         rng: &mut rand::rngs::Xoshiro256PlusPlus,
         budget: &Budget,
     ) -> Option<Vec<Vec<f64>>> {
         use rand::RngExt;
-        let scene = self.scene;
         let robot = scene.robot();
         let base = robot.base().translation;
         let reach = robot.max_reach();

@@ -178,7 +178,13 @@ fn timeout_is_no_path_with_the_budget_in_the_reason() {
     // The trap takes the full planner about 0.1 s: 1 ms is not enough.
     let out = planar(&["plan", "configs/scenes/u-trap.toml", "--timeout-ms", "1"]);
     assert_eq!(out.status.code(), Some(3));
-    assert!(json(&out)["reason"].as_str().unwrap().contains("1 ms"));
+    let reason = json(&out)["reason"].as_str().unwrap().to_string();
+    assert!(reason.contains("1 ms"), "{reason}");
+    // The command line, not the library, says what to try next.
+    assert!(
+        reason.ends_with("; try a larger --timeout-ms or another --seed"),
+        "{reason}"
+    );
 }
 
 #[test]

@@ -97,7 +97,7 @@ proptest! {
             ..PlannerOptions::default()
         };
         let started = std::time::Instant::now();
-        match Planner::new(&scene, options).plan() {
+        match Planner::new(scene.clone(), options).plan() {
             Ok(plan) => {
                 eprintln!("random {seed}: {:?}", plan.stage);
                 recheck(&scene, &plan);

@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use planar_collision::Scene;
+use planar_collision::{Goal, Scene};
+use planar_geometry::DVec2;
 use planar_planner::{Method, NoPath, Planner, PlannerOptions, Stage};
 
 use crate::recheck::recheck;
@@ -26,7 +27,7 @@ fn every_solvable_scene_is_planned_and_rechecked() {
     for name in ["paper", "u-trap", "narrow-passage", "cluttered"] {
         let scene = scene(name);
         for seed in 0..3 {
-            let plan = Planner::new(&scene, options(Method::Full, seed))
+            let plan = Planner::new(scene.clone(), options(Method::Full, seed))
                 .plan()
                 .unwrap_or_else(|e| panic!("{name} seed {seed}: {e}"));
             eprintln!(
@@ -45,7 +46,7 @@ fn every_solvable_scene_is_planned_and_rechecked() {
 #[test]
 fn paper_method_solves_the_convex_scene() {
     let scene = scene("paper");
-    let plan = Planner::new(&scene, options(Method::Paper, 1))
+    let plan = Planner::new(scene.clone(), options(Method::Paper, 1))
         .plan()
         .unwrap();
     assert_eq!(plan.stage, Stage::Paper);
@@ -55,12 +56,12 @@ fn paper_method_solves_the_convex_scene() {
 #[test]
 fn paper_method_fails_in_the_concave_trap_where_the_full_planner_succeeds() {
     let scene = scene("u-trap");
-    let err = Planner::new(&scene, options(Method::Paper, 1))
+    let err = Planner::new(scene.clone(), options(Method::Paper, 1))
         .plan()
         .unwrap_err();
     assert!(matches!(err, NoPath::PaperFailed(_)), "{err}");
     eprintln!("u-trap, paper's method: {err}");
-    let plan = Planner::new(&scene, options(Method::Full, 1))
+    let plan = Planner::new(scene.clone(), options(Method::Full, 1))
         .plan()
         .unwrap();
     assert_ne!(plan.stage, Stage::Paper);
@@ -71,7 +72,7 @@ fn paper_method_fails_in_the_concave_trap_where_the_full_planner_succeeds() {
 fn goal_in_zone_is_no_path_quickly() {
     let scene = scene("goal-in-zone");
     let started = std::time::Instant::now();
-    let err = Planner::new(&scene, options(Method::Full, 1))
+    let err = Planner::new(scene.clone(), options(Method::Full, 1))
         .plan()
         .unwrap_err();
     assert!(
@@ -85,10 +86,10 @@ fn goal_in_zone_is_no_path_quickly() {
 fn same_seed_same_plan() {
     for name in ["u-trap", "narrow-passage"] {
         let scene = scene(name);
-        let a = Planner::new(&scene, options(Method::Full, 7))
+        let a = Planner::new(scene.clone(), options(Method::Full, 7))
             .plan()
             .unwrap();
-        let b = Planner::new(&scene, options(Method::Full, 7))
+        let b = Planner::new(scene.clone(), options(Method::Full, 7))
             .plan()
             .unwrap();
         assert_eq!(a.waypoints, b.waypoints);
@@ -98,7 +99,7 @@ fn same_seed_same_plan() {
 #[test]
 fn astar_on_the_paper_scene() {
     let scene = scene("paper");
-    let plan = Planner::new(&scene, options(Method::AStar, 1))
+    let plan = Planner::new(scene.clone(), options(Method::AStar, 1))
         .plan()
         .unwrap();
     eprintln!(
@@ -129,7 +130,7 @@ fn a_very_slow_joint_gives_a_bounded_number_of_waypoints() {
     .unwrap();
     let goal = planar_collision::Goal::Q(vec![0.5, 0.5]);
     let scene = Scene::new(robot, vec![], 0.0, vec![0.0, 0.0], goal).unwrap();
-    let plan = Planner::new(&scene, options(Method::Full, 1))
+    let plan = Planner::new(scene.clone(), options(Method::Full, 1))
         .plan()
         .unwrap();
     assert!(plan.waypoints.len() <= 2 * planar_planner::timing::MAX_STEPS + 2);
@@ -141,7 +142,7 @@ fn start_at_the_goal_is_one_waypoint() {
     let robot = planar_kinematics::paper_robot();
     let goal = planar_collision::Goal::Q(vec![0.0; 5]);
     let scene = Scene::new(robot, vec![], 0.0, vec![0.0; 5], goal).unwrap();
-    let plan = Planner::new(&scene, options(Method::Full, 1))
+    let plan = Planner::new(scene.clone(), options(Method::Full, 1))
         .plan()
         .unwrap();
     assert_eq!(plan.waypoints.len(), 1);
@@ -152,7 +153,7 @@ fn start_at_the_goal_is_one_waypoint() {
 fn plans_keep_the_planning_margin() {
     for name in ["u-trap", "narrow-passage", "paper"] {
         let scene = scene(name);
-        let plan = Planner::new(&scene, options(Method::Full, 2))
+        let plan = Planner::new(scene.clone(), options(Method::Full, 2))
             .plan()
             .unwrap();
         let margin = planar_planner::PLANNING_MARGIN * scene.robot().max_reach();
@@ -209,7 +210,7 @@ fn a_long_arm_keeps_to_its_budget() {
         timeout: std::time::Duration::from_millis(300),
         ..PlannerOptions::default()
     };
-    let result = Planner::new(&scene, options).plan();
+    let result = Planner::new(scene.clone(), options).plan();
     let elapsed = started.elapsed();
     assert!(elapsed.as_secs_f64() < 5.0, "{elapsed:?}: {result:?}");
     if let Ok(plan) = result {
@@ -255,11 +256,65 @@ fn invalid_options_are_refused_at_once() {
     for options in cases {
         let started = std::time::Instant::now();
         let shown = format!("{options:?}");
-        let result = Planner::new(&scene, options).plan();
+        let result = Planner::new(scene.clone(), options).plan();
         assert!(
             matches!(result, Err(NoPath::InvalidOptions(_))),
             "{shown}: {result:?}"
         );
         assert!(started.elapsed() < std::time::Duration::from_secs(1));
     }
+}
+
+/// A planner is kept: built once for u-trap, it plans the scene's task,
+/// then back from where that plan ended to the start, and two other tasks
+/// from two threads at once; every plan is rechecked in its own task.
+#[test]
+fn a_kept_planner_plans_between_any_start_and_goal() {
+    fn send_and_sync<T: Send + Sync>() {}
+    send_and_sync::<Planner>();
+    let scene = std::sync::Arc::new(scene("u-trap"));
+    let planner = Planner::new(std::sync::Arc::clone(&scene), options(Method::Full, 1));
+    let there = planner.plan().unwrap();
+    recheck(&scene, &there);
+    let end = there.path.last().unwrap().clone();
+    let home = Goal::Q(scene.start().to_vec());
+    let back = planner.plan_between(&end, home.clone()).unwrap();
+    recheck(&scene.with_task(end.clone(), home).unwrap(), &back);
+    assert_eq!(back.path.last().unwrap().as_slice(), scene.start());
+    let tasks = [
+        Goal::Position(DVec2::new(95.0, 55.0)),
+        Goal::Pose {
+            position: DVec2::new(60.0, 100.0),
+            phi: 90f64.to_radians(),
+        },
+    ];
+    std::thread::scope(|s| {
+        for goal in tasks {
+            let (planner, scene, end) = (&planner, &scene, &end);
+            s.spawn(move || {
+                let plan = planner.plan_between(end, goal.clone()).unwrap();
+                recheck(&scene.with_task(end.clone(), goal).unwrap(), &plan);
+            });
+        }
+    });
+}
+
+#[test]
+fn a_task_that_does_not_fit_the_scene_is_invalid() {
+    let scene = scene("paper");
+    let planner = Planner::new(scene.clone(), options(Method::Full, 1));
+    let goal = Goal::Q(vec![0.0; 5]);
+    for start in [
+        vec![0.0; 4],
+        vec![f64::NAN; 5],
+        vec![3.0, 0.0, 0.0, 0.0, 0.0],
+    ] {
+        let err = planner.plan_between(&start, goal.clone()).unwrap_err();
+        assert!(matches!(err, NoPath::InvalidTask(_)), "{err}");
+        assert!(std::error::Error::source(&err).is_some());
+    }
+    let err = planner
+        .plan_between(&[0.0; 5], Goal::Q(vec![0.0; 6]))
+        .unwrap_err();
+    assert!(matches!(err, NoPath::InvalidTask(_)), "{err}");
 }

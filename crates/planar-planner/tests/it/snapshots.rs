@@ -36,7 +36,7 @@ fn plans_of_config_scenes() {
             timeout: Duration::from_millis(30_000),
             ..PlannerOptions::default()
         };
-        let report = match Planner::new(&scene, options).plan() {
+        let report = match Planner::new(scene.clone(), options).plan() {
             Ok(plan) => {
                 recheck(&scene, &plan);
                 let last = plan.waypoints.last().unwrap();
