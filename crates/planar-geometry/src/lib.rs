@@ -39,6 +39,11 @@
 //! # Ok::<(), planar_geometry::PolygonError>(())
 //! ```
 
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+// A library never prints: results and errors go to the caller (its unit
+// tests may, and see the dev-dependencies).
+#![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
+
 pub mod angle;
 pub mod circle;
 pub mod polygon;

@@ -38,6 +38,11 @@
 //! assert!(end.translation.distance(DVec2::new(81.2017, 88.6496)) < 1e-9);
 //! ```
 
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+// A library never prints: results and errors go to the caller (its unit
+// tests may, and see the dev-dependencies).
+#![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
+
 mod angles;
 pub mod ccd;
 pub mod dls;

@@ -50,6 +50,11 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+// A library never prints: results and errors go to the caller (its unit
+// tests may, and see the dev-dependencies).
+#![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
+
 pub mod astar;
 mod goal;
 pub mod paper;

@@ -34,6 +34,11 @@
 //! assert!((last.r[1] - 135.0).abs() < 1e-6);
 //! ```
 
+#![cfg_attr(not(test), warn(unused_crate_dependencies))]
+// A library never prints: results and errors go to the caller (its unit
+// tests may, and see the dev-dependencies).
+#![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
+
 mod boundary;
 mod oriented;
 mod paper;
