@@ -76,17 +76,22 @@ fn smoothing(c: &mut Criterion) {
         group.sample_size(20);
         let robot = scene.robot();
         group.bench_function(BenchmarkId::new("rest-to-rest", &name), |b| {
-            b.iter(|| black_box(timing::parameterise(robot, &plan.path, &Timing::default())));
+            b.iter(|| {
+                black_box(timing::parameterise(robot, &plan.path, &Timing::default()).is_ok())
+            });
         });
         group.bench_function(BenchmarkId::new("smooth+topp-ra", &name), |b| {
             b.iter(|| {
-                black_box(trajectory::smooth_trajectory(
-                    scene.checker(),
-                    robot,
-                    &plan.path,
-                    &Timing::default(),
-                    &TrajectoryOptions::default(),
-                ))
+                black_box(
+                    trajectory::smooth_trajectory(
+                        scene.checker(),
+                        robot,
+                        &plan.path,
+                        &Timing::default(),
+                        &TrajectoryOptions::default(),
+                    )
+                    .is_ok(),
+                )
             });
         });
         group.finish();

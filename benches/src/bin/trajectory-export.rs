@@ -31,7 +31,10 @@ fn main() {
             if plan.path.len() < 2 {
                 continue;
             }
-            let rest = timing::parameterise(scene.robot(), &plan.path, &Timing::default());
+            let Ok(rest) = timing::parameterise(scene.robot(), &plan.path, &Timing::default())
+            else {
+                continue;
+            };
             let sections: Vec<_> = plan
                 .trajectory
                 .path_sections()

@@ -73,7 +73,7 @@ pub use plan::{
 };
 pub use rrt::RrtOptions;
 pub use space::Space;
-pub use timing::{Timing, Waypoint};
+pub use timing::{PathError, Timing, Waypoint};
 pub use trajectory::{PathPiece, Trajectory, TrajectoryOptions, TrajectoryState};
 
 /// The README's example, compiled and run as a doc test.

@@ -533,7 +533,7 @@ impl Planner {
         let mut rng = seeded_rng(self.options.seed);
         let goal = goal::analyse(scene, &self.solver)?;
         if goal.met_by(&self.solver, &start) {
-            return Ok(self.finish(vec![start], Stage::AtGoal, started));
+            return self.finish(vec![start], Stage::AtGoal, started);
         }
 
         // 1. The paper's method. Where it fails, the part it planned seeds
@@ -809,23 +809,25 @@ impl Planner {
                 )));
             }
         }
-        Ok(self.finish(path, stage, started))
+        self.finish(path, stage, started)
     }
 
-    fn finish(&self, path: Vec<Vec<f64>>, stage: Stage, started: Instant) -> Plan {
+    fn finish(&self, path: Vec<Vec<f64>>, stage: Stage, started: Instant) -> Result<Plan, NoPath> {
         let (trajectory, waypoints) = smooth_trajectory(
             self.scene.checker(),
             self.scene.robot(),
             &path,
             &self.options.timing,
             &self.options.trajectory,
-        );
-        Plan {
+        )
+        // The planner's own vertices: one finite value per joint.
+        .map_err(|e| NoPath::Internal(format!("the planned path cannot be timed: {e}")))?;
+        Ok(Plan {
             path,
             waypoints,
             trajectory,
             stage,
             elapsed: started.elapsed(),
-        }
+        })
     }
 }

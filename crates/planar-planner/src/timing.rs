@@ -175,10 +175,69 @@ impl Profile {
     }
 }
 
+/// A joint-space path that cannot be timed for a robot.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PathError {
+    /// A vertex without one value per joint.
+    #[error("path vertex {vertex} has {found} values; the robot has {expected} joints")]
+    WrongLength {
+        /// 0-based vertex.
+        vertex: usize,
+        /// The robot's joints.
+        expected: usize,
+        /// The vertex's values.
+        found: usize,
+    },
+    /// A NaN or infinite joint value.
+    #[error("path vertex {vertex}, joint {joint}: {value} is not a finite number")]
+    NotFinite {
+        /// 0-based vertex.
+        vertex: usize,
+        /// 1-based joint.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// Checks that every vertex of `path` has one finite value per joint of
+/// `robot`.
+///
+/// # Errors
+/// The first vertex at fault.
+pub fn check_path(robot: &Robot, path: &[Vec<f64>]) -> Result<(), PathError> {
+    for (vertex, q) in path.iter().enumerate() {
+        if q.len() != robot.dof() {
+            return Err(PathError::WrongLength {
+                vertex,
+                expected: robot.dof(),
+                found: q.len(),
+            });
+        }
+        if let Some((i, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(PathError::NotFinite {
+                vertex,
+                joint: i + 1,
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Times the path (internal units, consecutive vertices distinct) and
 /// samples it; see the [module documentation](self). A path of one vertex
 /// gives one waypoint at t = 0.
-pub fn parameterise(robot: &Robot, path: &[Vec<f64>], timing: &Timing) -> Vec<Waypoint> {
+///
+/// # Errors
+/// [`PathError`] for a vertex without one finite value per joint.
+pub fn parameterise(
+    robot: &Robot,
+    path: &[Vec<f64>],
+    timing: &Timing,
+) -> Result<Vec<Waypoint>, PathError> {
+    check_path(robot, path)?;
     let (vmax, amax) = limits(robot);
     let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
         timing.safety
@@ -187,7 +246,7 @@ pub fn parameterise(robot: &Robot, path: &[Vec<f64>], timing: &Timing) -> Vec<Wa
     };
     let dt_max = if timing.dt > 0.0 { timing.dt } else { 0.01 };
     let Some(first) = path.first() else {
-        return Vec::new();
+        return Ok(Vec::new());
     };
     let zero = vec![0.0; first.len()];
     let mut out = vec![Waypoint {
@@ -244,5 +303,5 @@ pub fn parameterise(robot: &Robot, path: &[Vec<f64>], timing: &Timing) -> Vec<Wa
         t0 += duration;
         prev_dt = Some(dt);
     }
-    out
+    Ok(out)
 }

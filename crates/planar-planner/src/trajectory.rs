@@ -57,7 +57,7 @@
 use planar_collision::{CollisionChecker, MotionOptions};
 use planar_kinematics::Robot;
 
-use crate::timing::{MAX_STEPS, Timing, Waypoint, limits};
+use crate::timing::{MAX_STEPS, PathError, Timing, Waypoint, check_path, limits};
 
 /// How often a blend (or the blends a failed sample motion crosses) may be
 /// halved before its vertex becomes a stop.
@@ -769,13 +769,17 @@ fn sample(trajectory: &Trajectory) -> Vec<(Waypoint, usize, usize)> {
 /// Builds the smooth, time-optimal trajectory along `path` (vertices,
 /// internal units, every straight motion certified by `checker`) and its
 /// waypoints (see the module documentation).
+///
+/// # Errors
+/// [`PathError`] for a vertex without one finite value per joint.
 pub fn smooth_trajectory(
     checker: &CollisionChecker,
     robot: &Robot,
     path: &[Vec<f64>],
     timing: &Timing,
     options: &TrajectoryOptions,
-) -> (Trajectory, Vec<Waypoint>) {
+) -> Result<(Trajectory, Vec<Waypoint>), PathError> {
+    check_path(robot, path)?;
     let n = robot.dof();
     let (vmax, amax) = limits(robot);
     let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
@@ -801,7 +805,7 @@ pub fn smooth_trajectory(
             q,
             qd: vec![0.0; n],
         };
-        return (trajectory, vec![only]);
+        return Ok((trajectory, vec![only]));
     }
     let interior = vertices.len() - 2;
     let blend = options.blend.clamp(1e-6, 0.5);
@@ -877,7 +881,7 @@ pub fn smooth_trajectory(
         failed.dedup();
         if failed.is_empty() {
             let timed = samples.into_iter().map(|(s, ..)| s).collect();
-            return (trajectory, timed);
+            return Ok((trajectory, timed));
         }
         for k in failed {
             halved[k] += 1;
@@ -976,14 +980,23 @@ mod tests {
             &path,
             &Timing::default(),
             &TrajectoryOptions::default(),
-        );
+        )
+        .unwrap();
         assert_eq!(trajectory.stops(), 0);
         assert_eq!(waypoints[0].q, path[0]);
+        // A vertex of the wrong length, or not finite, is an error.
+        for bad in [vec![0.0; 4], vec![0.0, f64::NAN, 0.0, 0.0, 0.0]] {
+            let path = vec![vec![0.0; 5], bad];
+            let t = Timing::default();
+            assert!(crate::timing::parameterise(&robot, &path, &t).is_err());
+            let o = TrajectoryOptions::default();
+            assert!(smooth_trajectory(&checker, &robot, &path, &t, &o).is_err());
+        }
         assert_eq!(waypoints.last().unwrap().q, path[2]);
         let (v, a) = worst(&robot, &waypoints);
         eprintln!("duration {} v {v} a {a}", trajectory.duration());
         assert!(v <= 1.0 && a <= 1.0, "{v} {a}");
-        let rest = crate::timing::parameterise(&robot, &path, &Timing::default());
+        let rest = crate::timing::parameterise(&robot, &path, &Timing::default()).unwrap();
         assert!(trajectory.duration() < rest.last().unwrap().t);
     }
 }

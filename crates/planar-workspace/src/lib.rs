@@ -46,7 +46,10 @@ mod polar;
 
 pub use boundary::{BoundaryCurves, Candidate};
 pub use paper::{paper_max, paper_min};
-pub use polar::{Interval, Method, Options, Workspace, area, monte_carlo_radii};
+pub use polar::{
+    Interval, MAX_COARSE, MAX_SAMPLES, Method, Options, Workspace, WorkspaceOptionsError, area,
+    monte_carlo_radii,
+};
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

@@ -55,6 +55,99 @@ pub enum Method {
     Paper,
 }
 
+/// The most coarse radii per ray [`Options::coarse`] may ask for.
+pub const MAX_COARSE: usize = 1 << 20;
+/// The most Monte Carlo samples [`Options::samples`] may ask for.
+pub const MAX_SAMPLES: usize = 1 << 24;
+
+/// An [`Options`] field out of its domain.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WorkspaceOptionsError {
+    /// A tolerance or band that must be a positive (band: non-negative)
+    /// finite number.
+    #[error("{field} = {value} must be a finite number > 0 (band: >= 0)")]
+    NotPositive {
+        /// `tolerance` or `band`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A count outside [least, most].
+    #[error("{field} = {value} must be between {least} and {most}")]
+    Count {
+        /// `coarse` or `samples`.
+        field: &'static str,
+        /// Its value.
+        value: usize,
+        /// The least value.
+        least: usize,
+        /// The most.
+        most: usize,
+    },
+    /// A fixed end orientation that is not a finite number.
+    #[error("the orientation {0} rad is not a finite number")]
+    Orientation(f64),
+}
+
+impl Options {
+    /// Checks every field: a finite positive tolerance, a finite band of
+    /// at least 0, 2..=[`MAX_COARSE`] coarse radii and at most
+    /// [`MAX_SAMPLES`] samples.
+    ///
+    /// # Errors
+    /// The first field out of its domain.
+    pub fn validate(&self) -> Result<(), WorkspaceOptionsError> {
+        if let Some(t) = self.tolerance
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(WorkspaceOptionsError::NotPositive {
+                field: "tolerance",
+                value: t,
+            });
+        }
+        if !(self.band.is_finite() && self.band >= 0.0) {
+            return Err(WorkspaceOptionsError::NotPositive {
+                field: "band",
+                value: self.band,
+            });
+        }
+        for (field, value, least, most) in [
+            ("coarse", self.coarse, 2, MAX_COARSE),
+            ("samples", self.samples, 0, MAX_SAMPLES),
+        ] {
+            if !(least..=most).contains(&value) {
+                return Err(WorkspaceOptionsError::Count {
+                    field,
+                    value,
+                    least,
+                    most,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The options with every count clamped into its domain and a bad
+    /// tolerance or band replaced by the default: what
+    /// [`Workspace::new`] computes with, so that no value can make it
+    /// allocate without bound.
+    fn bounded(self) -> Options {
+        let default = Options::default();
+        Options {
+            tolerance: self.tolerance.filter(|t| t.is_finite() && *t > 0.0),
+            coarse: self.coarse.clamp(2, MAX_COARSE),
+            samples: self.samples.min(MAX_SAMPLES),
+            band: if self.band.is_finite() && self.band >= 0.0 {
+                self.band
+            } else {
+                default.band
+            },
+            method: self.method,
+        }
+    }
+}
+
 impl Default for Options {
     fn default() -> Options {
         Options {
@@ -141,9 +234,34 @@ fn orientation_samples(
 }
 
 impl Workspace {
-    /// The workspace of `robot`; `orientation` (radians) fixes the end
+    /// The workspace of `robot`, its options validated first
+    /// ([`Options::validate`]); `orientation` (radians) fixes the end
     /// orientation (the constant-orientation workspace).
+    ///
+    /// # Errors
+    /// [`WorkspaceOptionsError`] for an option out of its domain or a non-finite
+    /// orientation.
+    pub fn try_new(
+        robot: &Robot,
+        orientation: Option<f64>,
+        options: Options,
+    ) -> Result<Workspace, WorkspaceOptionsError> {
+        options.validate()?;
+        if let Some(phi) = orientation.filter(|phi| !phi.is_finite()) {
+            return Err(WorkspaceOptionsError::Orientation(phi));
+        }
+        Ok(Workspace::new(robot, orientation, options))
+    }
+
+    /// The workspace of `robot`; `orientation` (radians) fixes the end
+    /// orientation (the constant-orientation workspace). Options out of
+    /// their domain are brought into it (counts clamped to
+    /// 2..=[`MAX_COARSE`] and [`MAX_SAMPLES`], a bad tolerance or band
+    /// replaced by the default), and a non-finite orientation is taken as
+    /// 0: [`Workspace::try_new`] reports them instead.
     pub fn new(robot: &Robot, orientation: Option<f64>, options: Options) -> Workspace {
+        let options = options.bounded();
+        let orientation = orientation.map(|phi| if phi.is_finite() { phi } else { 0.0 });
         // Membership tests near a boundary are often out of reach: a smaller
         // search budget than for single targets keeps them cheap.
         // The IK's tolerance is the output tolerance, capped relative to the

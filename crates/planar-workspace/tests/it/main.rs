@@ -6,6 +6,7 @@
 mod closed_form;
 mod oriented;
 mod snapshots;
+mod validation;
 
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::Robot;
