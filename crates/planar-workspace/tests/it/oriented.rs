@@ -263,3 +263,43 @@ fn boundary_targets_of_mixed_rprpr_are_solved() {
     assert_eq!(solved, total);
     assert!(total >= 250, "{total}");
 }
+
+/// Forty joints, revolute and prismatic mixed, at a fixed orientation: the
+/// enumeration stays within its budget (it used to take 2^(n-d-1) limit
+/// vectors: 24 joints took 3 GB, 40 were killed for memory), the result
+/// says which method answered, and every witness meets its radius and the
+/// orientation by FK.
+#[test]
+fn forty_joints_at_a_fixed_orientation_stay_bounded() {
+    let mut rng = seeded_rng(40);
+    let joints: Vec<Joint> = (0..40)
+        .map(|i| {
+            if i % 5 == 4 {
+                joint_p(
+                    rng.random_range(-30.0..30.0),
+                    0.0,
+                    rng.random_range(0.1..0.5),
+                )
+            } else {
+                let lo = rng.random_range(-120.0..-10.0);
+                joint_r(
+                    rng.random_range(0.2..1.0),
+                    lo,
+                    rng.random_range(10.0..120.0),
+                )
+            }
+        })
+        .collect();
+    let robot = Robot::new("forty", Transform2::IDENTITY, joints).unwrap();
+    let phi = 0.7;
+    let ws = Workspace::new(&robot, Some(phi), Options::default());
+    eprintln!("forty joints: exact = {}", ws.is_exact());
+    let mut reached = 0;
+    for k in 0..8 {
+        let alpha = k as f64 * std::f64::consts::TAU / 8.0;
+        let intervals = ws.ray(alpha);
+        check_witnesses(&robot, alpha, &intervals, Some(phi));
+        reached += intervals.len();
+    }
+    assert!(reached > 0, "a forty-joint arm reaches some ray");
+}
