@@ -366,32 +366,6 @@ impl Compensator {
     }
 }
 
-/// The configuration for one point of the end point's path: the IK seeded
-/// by `seed`, repaired by the improved IK where it interferes.
-fn solve_point(
-    checker: &CollisionChecker,
-    solver: &Solver,
-    compensator: &Compensator,
-    target: &Target,
-    seed: &[f64],
-    s: f64,
-    budget: &Budget,
-) -> Result<Vec<f64>, PaperFailure> {
-    let q = match solver.solve_seeded(target, seed) {
-        Outcome::Solved(sol) => sol.q,
-        _ => return Err(PaperFailure::NoSolution { s }),
-    };
-    match checker.check(&q) {
-        Ok(()) => Ok(q),
-        Err(v) => compensator
-            .repair_within(checker, target, &q, budget)
-            .ok_or_else(|| PaperFailure::Interference {
-                s,
-                what: v.to_string(),
-            }),
-    }
-}
-
 /// The end point's straight path, as targets by fraction s in [0, 1].
 struct Line {
     from: DVec2,
@@ -417,246 +391,203 @@ impl Line {
     }
 }
 
-/// The paper's method: the path's vertices from `start` to a
-/// configuration meeting the goal, every consecutive motion certified
-/// free, the end point moving along straight legs through the `vias`
-/// (position targets; none for the paper's own straight path) to the goal.
-///
-/// # Errors
-/// [`PaperFailure`] where the method stops.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn plan_through(
-    checker: &CollisionChecker,
-    solver: &Solver,
-    compensator: &Compensator,
-    start: &[f64],
-    vias: &[DVec2],
-    goal: &GoalSpec,
-    options: &PaperOptions,
-    budget: &Budget,
-) -> Result<Vec<Vec<f64>>, PaperFailure> {
-    let mut path = vec![start.to_vec()];
-    plan_into(
-        checker,
-        solver,
-        compensator,
-        &mut path,
-        vias,
-        goal,
-        options,
-        budget,
-    )?;
-    Ok(path)
+/// What every step of the paper's method works with: the checker, the IK
+/// and the improved IK, the method's options and the budget.
+pub(crate) struct PaperContext<'a> {
+    /// The collision checker (the planning margin included).
+    pub(crate) checker: &'a CollisionChecker,
+    /// The IK, seeded by the previous configuration.
+    pub(crate) solver: &'a Solver,
+    /// The improved IK of Eqs. (9)-(10).
+    pub(crate) compensator: &'a Compensator,
+    /// Steps and depths.
+    pub(crate) options: &'a PaperOptions,
+    /// The deadline.
+    pub(crate) budget: &'a Budget,
 }
 
-/// [`plan_through`] extending `path` (which holds the start): on failure
-/// `path` keeps the part planned, every motion of it certified.
-///
-/// # Errors
-/// [`PaperFailure`] where the method stops.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn plan_into(
-    checker: &CollisionChecker,
-    solver: &Solver,
-    compensator: &Compensator,
-    path: &mut Vec<Vec<f64>>,
-    vias: &[DVec2],
-    goal: &GoalSpec,
-    options: &PaperOptions,
-    budget: &Budget,
-) -> Result<(), PaperFailure> {
-    let start = path.first().cloned().unwrap_or_default();
-    let robot = checker.robot();
-    let target = goal.target(robot);
-    let legs = vias
-        .iter()
-        .map(|&p| Target::Position(p))
-        .chain(std::iter::once(target));
-    for leg in legs {
-        let Some(from) = path.last() else {
-            return Err(PaperFailure::NoSolution { s: 0.0 });
+impl PaperContext<'_> {
+    /// The paper's method: the path's vertices from `start` to a
+    /// configuration meeting the goal, every consecutive motion certified
+    /// free, the end point moving along straight legs through the `vias`
+    /// (position targets; none for the paper's own straight path) to the
+    /// goal.
+    ///
+    /// # Errors
+    /// [`PaperFailure`] where the method stops.
+    pub(crate) fn plan_through(
+        &self,
+        start: &[f64],
+        vias: &[DVec2],
+        goal: &GoalSpec,
+    ) -> Result<Vec<Vec<f64>>, PaperFailure> {
+        let mut path = vec![start.to_vec()];
+        self.plan_into(&mut path, vias, goal)?;
+        Ok(path)
+    }
+
+    /// [`PaperContext::plan_through`] extending `path` (which holds the
+    /// start): on failure `path` keeps the part planned, every motion of it
+    /// certified.
+    ///
+    /// # Errors
+    /// [`PaperFailure`] where the method stops.
+    pub(crate) fn plan_into(
+        &self,
+        path: &mut Vec<Vec<f64>>,
+        vias: &[DVec2],
+        goal: &GoalSpec,
+    ) -> Result<(), PaperFailure> {
+        let start = path.first().cloned().unwrap_or_default();
+        let robot = self.checker.robot();
+        let target = goal.target(robot);
+        let legs = vias
+            .iter()
+            .map(|&p| Target::Position(p))
+            .chain(std::iter::once(target));
+        for leg in legs {
+            let Some(from) = path.last() else {
+                return Err(PaperFailure::NoSolution { s: 0.0 });
+            };
+            let begin = robot.fk(from);
+            let to = leg.position();
+            let heading = match leg {
+                Target::Pose { phi, .. } => Some((begin.angle, wrap_angle(phi - begin.angle))),
+                Target::Position(_) => None,
+            };
+            let line = Line {
+                from: begin.translation,
+                to,
+                heading,
+                goal: leg,
+            };
+            let step = (self.options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
+            let by_distance = (begin.translation.distance(to) / step).ceil();
+            let by_angle = heading.map_or(0.0, |(_, d)| {
+                (d.abs() / self.options.angle_step.max(1e-3)).ceil()
+            });
+            let steps = by_distance.max(by_angle).clamp(1.0, 10_000.0) as usize;
+            let mut s0 = 0.0;
+            for i in 1..=steps {
+                let s1 = i as f64 / steps as f64;
+                self.advance(&line, path, s0, s1, self.options.max_depth)?;
+                s0 = s1;
+            }
+        }
+        if let GoalSpec::Q(q) = goal {
+            let last = path.last().cloned().unwrap_or_else(|| start.clone());
+            if !self.checker.check_motion(&last, q).is_free() {
+                return Err(PaperFailure::Blocked { s0: 1.0, s1: 1.0 });
+            }
+            path.push(q.clone());
+        }
+        Ok(())
+    }
+
+    /// The arm pulled back along its own axis from `from`: the end point
+    /// moves straight back against the last link's direction by
+    /// `distance`, by the paper's method (position targets, the IK seeded
+    /// by the previous configuration, the improved IK where it interferes).
+    /// Returns the configurations reached, `from` first, as far as the
+    /// method got; every consecutive motion is certified free. The sampling
+    /// planner grows its goal tree from these branches: a goal deep in a
+    /// notch or behind a slot is left the way the arm came in.
+    pub(crate) fn retreat(&self, from: &[f64], distance: f64) -> Vec<Vec<f64>> {
+        let robot = self.checker.robot();
+        let centres = robot.joint_centres(from);
+        let n = centres.len();
+        let mut path = vec![from.to_vec()];
+        if n < 2 {
+            return path;
+        }
+        let axis = centres[n - 1] - centres[n - 2];
+        let Some(dir) = axis.try_normalize() else {
+            return path;
         };
-        let begin = robot.fk(from);
-        let to = leg.position();
-        let heading = match leg {
-            Target::Pose { phi, .. } => Some((begin.angle, wrap_angle(phi - begin.angle))),
-            Target::Position(_) => None,
-        };
+        let begin = centres[n - 1];
+        let to = begin - distance * dir;
         let line = Line {
-            from: begin.translation,
+            from: begin,
             to,
-            heading,
-            goal: leg,
+            heading: None,
+            goal: Target::Position(to),
         };
-        let step = (options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
-        let by_distance = (begin.translation.distance(to) / step).ceil();
-        let by_angle = heading.map_or(0.0, |(_, d)| {
-            (d.abs() / options.angle_step.max(1e-3)).ceil()
-        });
-        let steps = by_distance.max(by_angle).clamp(1.0, 10_000.0) as usize;
+        let step = (self.options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
+        let steps = (distance / step).ceil().clamp(1.0, 1000.0) as usize;
         let mut s0 = 0.0;
         for i in 1..=steps {
             let s1 = i as f64 / steps as f64;
-            advance(
-                checker,
-                solver,
-                compensator,
-                &line,
-                path,
-                s0,
-                s1,
-                options.max_depth,
-                budget,
-            )?;
+            if self.advance(&line, &mut path, s0, s1, 2).is_err() {
+                break;
+            }
             s0 = s1;
         }
+        path
     }
-    if let GoalSpec::Q(q) = goal {
-        let last = path.last().cloned().unwrap_or_else(|| start.clone());
-        if !checker.check_motion(&last, q).is_free() {
-            return Err(PaperFailure::Blocked { s0: 1.0, s1: 1.0 });
-        }
-        path.push(q.clone());
-    }
-    Ok(())
-}
 
-/// The arm pulled back along its own axis from `from`: the end point moves
-/// straight back against the last link's direction by `distance`, by the
-/// paper's method (position targets, the IK seeded by the previous
-/// configuration, the improved IK where it interferes). Returns the
-/// configurations reached, `from` first, as far as the method got; every
-/// consecutive motion is certified free. The sampling planner grows its
-/// goal tree from these branches: a goal deep in a notch or behind a slot
-/// is left the way the arm came in.
-pub(crate) fn retreat(
-    checker: &CollisionChecker,
-    solver: &Solver,
-    compensator: &Compensator,
-    from: &[f64],
-    distance: f64,
-    options: &PaperOptions,
-    budget: &Budget,
-) -> Vec<Vec<f64>> {
-    let robot = checker.robot();
-    let centres = robot.joint_centres(from);
-    let n = centres.len();
-    let mut path = vec![from.to_vec()];
-    if n < 2 {
-        return path;
-    }
-    let axis = centres[n - 1] - centres[n - 2];
-    let Some(dir) = axis.try_normalize() else {
-        return path;
-    };
-    let begin = centres[n - 1];
-    let to = begin - distance * dir;
-    let line = Line {
-        from: begin,
-        to,
-        heading: None,
-        goal: Target::Position(to),
-    };
-    let step = (options.step * robot.max_reach()).max(f64::MIN_POSITIVE);
-    let steps = (distance / step).ceil().clamp(1.0, 1000.0) as usize;
-    let mut s0 = 0.0;
-    for i in 1..=steps {
-        let s1 = i as f64 / steps as f64;
-        if advance(
-            checker,
-            solver,
-            compensator,
-            &line,
-            &mut path,
-            s0,
-            s1,
-            2,
-            budget,
-        )
-        .is_err()
-        {
-            break;
+    /// The configuration for one point of the end point's path: the IK
+    /// seeded by `seed`, repaired by the improved IK where it interferes.
+    fn solve_point(&self, target: &Target, seed: &[f64], s: f64) -> Result<Vec<f64>, PaperFailure> {
+        let q = match self.solver.solve_seeded(target, seed) {
+            Outcome::Solved(sol) => sol.q,
+            _ => return Err(PaperFailure::NoSolution { s }),
+        };
+        match self.checker.check(&q) {
+            Ok(()) => Ok(q),
+            Err(v) => self
+                .compensator
+                .repair_within(self.checker, target, &q, self.budget)
+                .ok_or_else(|| PaperFailure::Interference {
+                    s,
+                    what: v.to_string(),
+                }),
         }
-        s0 = s1;
     }
-    path
-}
 
-/// Extends `path` (ending at the configuration for s0) to s1, halving the
-/// step where the motion interferes.
-#[allow(clippy::too_many_arguments)]
-fn advance(
-    checker: &CollisionChecker,
-    solver: &Solver,
-    compensator: &Compensator,
-    line: &Line,
-    path: &mut Vec<Vec<f64>>,
-    s0: f64,
-    s1: f64,
-    depth: usize,
-    budget: &Budget,
-) -> Result<(), PaperFailure> {
-    if budget.expired() {
-        return Err(PaperFailure::Timeout);
-    }
-    let Some(last) = path.last().cloned() else {
-        return Err(PaperFailure::NoSolution { s: s0 });
-    };
-    let attempt = solve_point(
-        checker,
-        solver,
-        compensator,
-        &line.at(s1),
-        &last,
-        s1,
-        budget,
-    );
-    let bisect = |path: &mut Vec<Vec<f64>>, failure: PaperFailure| {
-        if depth == 0 {
-            return Err(failure);
+    /// Extends `path` (ending at the configuration for s0) to s1, halving
+    /// the step where the motion interferes, at most `depth` times.
+    fn advance(
+        &self,
+        line: &Line,
+        path: &mut Vec<Vec<f64>>,
+        s0: f64,
+        s1: f64,
+        depth: usize,
+    ) -> Result<(), PaperFailure> {
+        if self.budget.expired() {
+            return Err(PaperFailure::Timeout);
         }
-        let mid = 0.5 * (s0 + s1);
-        advance(
-            checker,
-            solver,
-            compensator,
-            line,
-            path,
-            s0,
-            mid,
-            depth - 1,
-            budget,
-        )?;
-        advance(
-            checker,
-            solver,
-            compensator,
-            line,
-            path,
-            mid,
-            s1,
-            depth - 1,
-            budget,
-        )
-    };
-    match attempt {
-        Ok(q) => {
-            if checker.check_motion(&last, &q).is_free() {
-                path.push(q);
-                Ok(())
-            } else {
-                bisect(path, PaperFailure::Blocked { s0, s1 })
+        let Some(last) = path.last().cloned() else {
+            return Err(PaperFailure::NoSolution { s: s0 });
+        };
+        let attempt = self.solve_point(&line.at(s1), &last, s1);
+        let bisect = |path: &mut Vec<Vec<f64>>, failure: PaperFailure| {
+            if depth == 0 {
+                return Err(failure);
             }
-        }
-        Err(failure @ PaperFailure::Interference { .. }) => {
-            // A point inside a zone stays unreachable however the step is
-            // cut; a nearer seed may still help once.
-            if depth > 0 && s1 - s0 > 1e-3 {
-                bisect(path, failure)
-            } else {
-                Err(failure)
+            let mid = 0.5 * (s0 + s1);
+            self.advance(line, path, s0, mid, depth - 1)?;
+            self.advance(line, path, mid, s1, depth - 1)
+        };
+        match attempt {
+            Ok(q) => {
+                if self.checker.check_motion(&last, &q).is_free() {
+                    path.push(q);
+                    Ok(())
+                } else {
+                    bisect(path, PaperFailure::Blocked { s0, s1 })
+                }
             }
+            Err(failure @ PaperFailure::Interference { .. }) => {
+                // A point inside a zone stays unreachable however the step is
+                // cut; a nearer seed may still help once.
+                if depth > 0 && s1 - s0 > 1e-3 {
+                    bisect(path, failure)
+                } else {
+                    Err(failure)
+                }
+            }
+            Err(failure) => bisect(path, failure),
         }
-        Err(failure) => bisect(path, failure),
     }
 }

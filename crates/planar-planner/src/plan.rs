@@ -12,7 +12,7 @@ use planar_kinematics::seeded_rng;
 
 use crate::astar::{self, AStarFailure, AStarOptions};
 use crate::goal::{self, GoalConfigs};
-use crate::paper::{self, Compensator, PaperFailure, PaperOptions};
+use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
 use crate::space::{Space, simplify};
@@ -545,16 +545,14 @@ impl Planner {
                 _ => budget.share(0.5, Duration::from_millis(1000)),
             };
             let mut prefix = vec![start.clone()];
-            let attempt = paper::plan_into(
+            let attempt = PaperContext {
                 checker,
-                &self.solver,
-                &self.compensator,
-                &mut prefix,
-                &[],
-                &goal,
-                &self.options.paper,
-                &paper_budget,
-            );
+                solver: &self.solver,
+                compensator: &self.compensator,
+                options: &self.options.paper,
+                budget: &paper_budget,
+            }
+            .plan_into(&mut prefix, &[], &goal);
             start_branch = prefix.clone();
             match attempt.map(|()| prefix) {
                 Ok(path) => {
@@ -657,19 +655,16 @@ impl Planner {
         // 4. RRT-Connect from the start to the goal configurations, each
         // with its branch pulled back along the arm's axis; then shortcuts.
         let reach = scene.robot().max_reach();
+        let retreating = PaperContext {
+            checker,
+            solver: self.quick(),
+            compensator: &self.compensator,
+            options: &self.options.paper,
+            budget: &budget,
+        };
         let branches: Vec<Vec<Vec<f64>>> = configs
             .iter()
-            .map(|g| {
-                paper::retreat(
-                    checker,
-                    self.quick(),
-                    &self.compensator,
-                    g,
-                    self.options.retreat * reach,
-                    &self.options.paper,
-                    &budget,
-                )
-            })
+            .map(|g| retreating.retreat(g, self.options.retreat * reach))
             .collect();
         match rrt::plan(
             checker,
@@ -775,16 +770,14 @@ impl Planner {
             {
                 continue;
             }
-            if let Ok(path) = paper::plan_through(
-                scene.checker(),
-                &self.solver,
-                &self.compensator,
-                scene.start(),
-                &[via],
-                goal,
-                &self.options.paper,
-                &share,
-            ) {
+            let context = PaperContext {
+                checker: scene.checker(),
+                solver: &self.solver,
+                compensator: &self.compensator,
+                options: &self.options.paper,
+                budget: &share,
+            };
+            if let Ok(path) = context.plan_through(scene.start(), &[via], goal) {
                 return Some(path);
             }
         }
