@@ -53,7 +53,7 @@ pub mod transform;
 pub use glam::DVec2;
 pub use parry2d_f64 as parry;
 
-pub use angle::{angle_diff, angle_in_range, angle_of, deg, rad, wrap_angle};
+pub use angle::{angle_diff, angle_in_range, angle_of, deg, fit_angle, rad, wrap_angle};
 pub use circle::{Circle, CircleIntersection};
 pub use polygon::{Polygon, PolygonError};
 pub use segment::{Segment, SegmentIntersection};

@@ -1,8 +1,6 @@
 //! Joint-angle helpers: fitting an angle, known modulo 2 pi, into a joint's
 //! limits.
 
-use std::f64::consts::TAU;
-
 /// Slack allowed when fitting into limits, radians (well below the 1e-6
 /// degree output tolerance).
 pub(crate) const LIMIT_EPS: f64 = 1e-12;
@@ -15,29 +13,11 @@ pub(crate) fn fit_angle(theta: f64, lo: f64, hi: f64, prefer: f64) -> Option<f64
     fit_angle_eps(theta, lo, hi, prefer, LIMIT_EPS)
 }
 
-/// As [`fit_angle`], with `eps` in place of [`LIMIT_EPS`].
+/// As [`fit_angle`], with `eps` in place of [`LIMIT_EPS`]
+/// ([`planar_geometry::fit_angle`]).
 #[inline]
 pub(crate) fn fit_angle_eps(theta: f64, lo: f64, hi: f64, prefer: f64, eps: f64) -> Option<f64> {
-    if !theta.is_finite() {
-        return None;
-    }
-    // Smallest representative >= lo - eps.
-    let k = ((lo - eps - theta) / TAU).ceil();
-    let first = theta + k * TAU;
-    if first > hi + eps {
-        return None;
-    }
-    let mut best = first;
-    if hi - lo >= TAU - 2.0 * eps {
-        // Several representatives: take the one nearest `prefer`.
-        let j = ((prefer - first) / TAU).round().max(0.0);
-        let mut candidate = first + j * TAU;
-        while candidate > hi + eps {
-            candidate -= TAU;
-        }
-        best = candidate.max(first);
-    }
-    Some(best.clamp(lo, hi))
+    planar_geometry::fit_angle(theta, lo, hi, prefer, eps)
 }
 
 /// Whether an angle known modulo 2 pi lies in the arc `[lo, hi]` (possibly

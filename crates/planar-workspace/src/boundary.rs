@@ -43,7 +43,7 @@
 //! are reported by [`BoundaryCurves::is_complete`] = `false` and the caller
 //! falls back to the sampled search.
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use planar_geometry::{DVec2, angle_of};
 use planar_kinematics::{JointKind, Robot};
@@ -120,24 +120,9 @@ pub struct BoundaryCurves {
 }
 
 /// `theta + 2 pi k` inside `[lo, hi]` (widened by `eps`, then clamped), if
-/// any.
+/// any: the smallest such.
 fn fit(theta: f64, lo: f64, hi: f64, eps: f64) -> Option<f64> {
-    if !theta.is_finite() {
-        return None;
-    }
-    let k = ((lo - theta) / TAU).ceil();
-    let mut t = theta + k * TAU;
-    if t > hi + eps {
-        // The representative just below lo may still be within eps.
-        t -= TAU;
-        if t < lo - eps {
-            return None;
-        }
-    }
-    if t < lo - eps {
-        return None;
-    }
-    Some(t.clamp(lo, hi))
+    planar_geometry::fit_angle(theta, lo, hi, lo, eps)
 }
 
 fn dir(a: f64) -> DVec2 {

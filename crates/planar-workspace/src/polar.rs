@@ -222,9 +222,7 @@ fn orientation_samples(
             q[n - 1] = 0.0;
             let c = robot.fk(&q).angle;
             let want = phi - c;
-            let k = ((last.min() - want) / std::f64::consts::TAU).ceil();
-            let theta = want + k * std::f64::consts::TAU;
-            (theta <= last.max()).then(|| {
+            planar_geometry::fit_angle(want, last.min(), last.max(), last.min(), 0.0).map(|theta| {
                 q[n - 1] = theta;
                 let v = robot.fk(&q).translation - base.translation;
                 (v.y.atan2(v.x), v.length(), q)
