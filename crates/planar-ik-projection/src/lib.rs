@@ -58,7 +58,3 @@ pub use solver::{Options, Outcome, Solution, Solver, Stage, Target, Tolerance, U
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
-
-// Here rather than beside its Display impl in solver.rs while that file is
-// being split; the cause of the planner's `NoPath::GoalUnreachable`.
-impl std::error::Error for Unreachable {}

@@ -1,0 +1,450 @@
+//! The vector-projection solver (the paper's Section 2) and what makes it
+//! complete: a search over its free choices and a numeric fallback.
+//!
+//! # The paper's method, as built here
+//!
+//! 1. **Posture by the last joint** (Section 2.2): in pose mode the end
+//!    orientation phi fixes the heading of the last revolute joint o (the
+//!    last joint, unless prismatic joints follow it), so the centre of joint
+//!    o is known from the target: C_o = P - h_o u(c_o) - (strokes of the
+//!    prismatic joints after o). The first o joints then only meet that
+//!    position, with the heading c_{o-1} restricted to c_o - [min_o, max_o]
+//!    so that joint o can take up the difference.
+//! 2. **Projection constraint for the free joints** (Eqs. (3)–(4), Fig. 2):
+//!    joints 1..k-2 of the position chain are set one after the other, from
+//!    the base. For joint i the remaining distance |T - C_{i+1}| must be one
+//!    the rest of the chain can span. Pointing link i at T (the maximum
+//!    projection point) gives the smallest remaining distance, pointing it
+//!    away (the maximum inverse projection point) the largest; in between,
+//!    the law of cosines gives the angle at which the remaining distance is
+//!    a chosen value d* in the sub-chain's range [d_min, d_max]
+//!    (`d* = d_min + lambda (d_max - d_min)`). The paper keeps the rest of the
+//!    chain stretched (`lambda = 1`); limits clamp the angle.
+//! 3. **Circle construction for the last two joints** (Section 2.3 step 3):
+//!    the private `tail` module intersects "Round 1" and "Round 2" in closed
+//!    form.
+//! 4. **Check the limits**, as the paper does after step 3.
+//!
+//! # Beyond the paper
+//!
+//! The greedy choice can fail where a solution exists (the paper
+//! "re-adjusts" without saying how). The solver therefore tries two of four
+//! strategies first (forward or reversed chain, steering by distance or by
+//! direction first; ranked per robot when the solver is built), repairs the
+//! first attempt with a few Levenberg–Marquardt steps, searches the free
+//! choices with a seeded generator, and as a last resort runs limit-clamped
+//! damped least squares from random starts. Every answer is verified by
+//! forward kinematics and polished by Newton steps if it misses by more than
+//! 1e-9. A target is `unreachable` only with a proof that no joint vector
+//! within limits comes within the tolerance ([`Options::tolerance`]) of it:
+//! beyond the chain's provable maximum reach, inside its provable minimum,
+//! an orientation outside the sum of the revolute limits, or — where the
+//! chain has no free joint (n <= 3 in pose mode, n <= 2 in position mode) —
+//! after an exhaustive branch and bound over the joint box.
+//! `docs/ik-projection.md` has the details.
+//!
+//! # Layout
+//!
+//! The solver's type, options and public entry points are here; each job
+//! has its own file:
+//!
+//! - `outcome.rs`: what a solve is given and returns ([`Target`],
+//!   [`Outcome`], [`Solution`], [`Unreachable`], [`Stage`]);
+//! - `disprove.rs`: proofs of unreachability, and the exhaustive search
+//!   where the chain has no free choice;
+//! - `projection.rs`: stage 1, the first attempts and their strategies;
+//! - `repair.rs`, `search.rs`, `fallback.rs`: stages 2 to 4;
+//! - `verify.rs`: verification by forward kinematics and the polish;
+//! - `attempt.rs`: one projection attempt (posture by the last joint, the
+//!   position chain);
+//! - `reversed.rs`: the reversed chain for pose targets;
+//! - `joint.rs`: the per-joint helpers (`steer`, `single`).
+
+mod attempt;
+mod disprove;
+mod fallback;
+mod joint;
+mod outcome;
+mod projection;
+mod repair;
+mod reversed;
+mod search;
+mod verify;
+
+use std::ops::ControlFlow;
+use std::sync::OnceLock;
+
+use planar_geometry::{Transform2, wrap_angle};
+use planar_kinematics::{Joint, JointKind, Robot};
+
+use crate::dls::DlsOptions;
+use crate::reach::ChainReach;
+use disprove::Proven;
+use reversed::Reversed;
+
+pub use outcome::{Outcome, Solution, Stage, Target, Unreachable};
+pub(crate) use verify::tight_position_tolerance;
+
+/// How closely an answer must meet its target, and how much room a proof
+/// of unreachability leaves: a target is `unreachable` only when no joint
+/// vector within limits comes within this tolerance of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Largest position error, length units.
+    pub position: f64,
+    /// Largest orientation error, radians (pose targets).
+    pub orientation: f64,
+}
+
+impl Tolerance {
+    /// The output tolerance of `docs/formats.md` (`planar ik`): 1e-6
+    /// length units and 1e-6 degrees.
+    pub const OUTPUT: Tolerance = Tolerance {
+        position: 1e-6,
+        orientation: 1e-6 * std::f64::consts::PI / 180.0,
+    };
+
+    /// This tolerance, capped at `fraction` of `robot`'s reach (position)
+    /// and `fraction` radians (orientation): for robots so small that a
+    /// tolerance in length units would be a sizeable part of them.
+    pub fn relative_to(self, robot: &Robot, fraction: f64) -> Tolerance {
+        Tolerance {
+            position: self
+                .position
+                .min(fraction * robot.max_reach())
+                .max(f64::MIN_POSITIVE),
+            orientation: self.orientation.min(fraction).max(f64::MIN_POSITIVE),
+        }
+    }
+}
+
+/// Tuning of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// The paper's method alone: one projection attempt with its own choices
+    /// (`lambda = 1`, the stretched sub-chain), no search, no fallback.
+    pub paper_only: bool,
+    /// lambda of the first attempt, in [0, 1].
+    pub lambda: f64,
+    /// Levenberg–Marquardt steps of the repair after a failed first attempt
+    /// (0: no repair).
+    pub repair_iterations: usize,
+    /// Searched projection attempts after the first.
+    pub search_attempts: usize,
+    /// The damped-least-squares fallback's budget.
+    pub fallback: DlsOptions,
+    /// How closely an answer must meet the target (and the room every
+    /// proof of unreachability leaves).
+    pub tolerance: Tolerance,
+    /// Levenberg–Marquardt steps spent on the fallback's best start when it
+    /// ended within 1% of the reach: singular answers (targets on the
+    /// workspace's boundary) converge only linearly.
+    pub boundary_polish: usize,
+    /// Cells the exhaustive search of the joint box may spend where the
+    /// chain has no free choice (n <= 3 in pose mode, n <= 2 in position
+    /// mode): it proves a target out of reach or finds it. 0 turns it off.
+    pub proof_cells: usize,
+    /// Cells each proof of the distances the chain spans may spend (the
+    /// bounds behind `TooFar` and `TooClose` beyond the simple ones,
+    /// computed once per solver on first need). 0 turns them off, for
+    /// callers that only need answers.
+    pub span_cells: usize,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            paper_only: false,
+            lambda: 0.6,
+            repair_iterations: 20,
+            search_attempts: 400,
+            fallback: DlsOptions {
+                restarts: 200,
+                ..DlsOptions::default()
+            },
+            tolerance: Tolerance::OUTPUT,
+            boundary_polish: 2_000,
+            proof_cells: 20_000,
+            span_cells: 20_000,
+        }
+    }
+}
+
+impl Options {
+    /// The paper's method alone (see [`Options::paper_only`]).
+    pub fn paper() -> Options {
+        Options {
+            paper_only: true,
+            lambda: 1.0,
+            ..Options::default()
+        }
+    }
+}
+
+/// Pose-mode set-up: the joint that takes up the orientation.
+#[derive(Debug, Clone)]
+struct PoseSetup {
+    /// Index of the last revolute joint.
+    o: usize,
+    /// Reach of the position chain [0, o).
+    reach: ChainReach,
+    /// Reach of the chain [0, o - 1), for the second peel.
+    reach_peeled: Option<ChainReach>,
+}
+
+/// The inverse-kinematics solver for one robot. Build once, solve many
+/// targets (it is `Sync`: share it across threads).
+#[derive(Debug, Clone)]
+pub struct Solver {
+    robot: Robot,
+    options: Options,
+    pose: Option<PoseSetup>,
+    position: ChainReach,
+    /// sum of the fixed angles of prismatic joints.
+    fixed_turn: f64,
+    /// (sum of lower, sum of upper) limits of the revolute joints.
+    revolute_span: (f64, f64),
+    /// The reversed chain, for pose targets of all-revolute robots.
+    reversed: Option<Reversed>,
+    /// Limit midpoints: the preference without a seed.
+    mid: Vec<f64>,
+    /// `options.lambda` per joint, and `false` per joint: the first
+    /// attempt's choices, kept to avoid allocating them per solve.
+    default_lambda: Vec<f64>,
+    no_flags: Vec<bool>,
+    /// The two best first-attempt strategies (reversed, aim first) for pose
+    /// and for position targets, ranked per robot on a small seeded sample.
+    strategies: [[(bool, bool); 2]; 2],
+    /// Proven span bounds, computed on first need.
+    proven: OnceLock<Proven>,
+}
+
+impl Solver {
+    /// A solver for `robot` with default options.
+    pub fn new(robot: &Robot) -> Solver {
+        Solver::with_options(robot, Options::default())
+    }
+
+    /// A solver for `robot` with `options`.
+    pub fn with_options(robot: &Robot, options: Options) -> Solver {
+        let joints = robot.joints();
+        let o = joints.iter().rposition(Joint::is_revolute);
+        let pose = o.map(|o| PoseSetup {
+            o,
+            reach: ChainReach::new(robot.joints(), o),
+            reach_peeled: (o >= 3).then(|| ChainReach::new(robot.joints(), o - 1)),
+        });
+        let fixed_turn = joints
+            .iter()
+            .filter_map(|j| match j.kind() {
+                JointKind::Prismatic { angle } => Some(angle),
+                JointKind::Revolute { .. } => None,
+            })
+            .sum();
+        let revolute_span = joints
+            .iter()
+            .filter(|j| j.is_revolute())
+            .fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
+        let reversed = Reversed::new(robot);
+        // One choice slot per unit of the longest chain solved (the reversed
+        // chain may have more units than the robot has joints).
+        let slots = reversed
+            .as_ref()
+            .map_or(0, |r| r.joints.len())
+            .max(robot.dof());
+        let mut solver = Solver {
+            robot: robot.clone(),
+            options,
+            pose,
+            position: ChainReach::new(robot.joints(), robot.dof()),
+            fixed_turn,
+            revolute_span,
+            reversed,
+            mid: robot.mid_configuration(),
+            default_lambda: vec![options.lambda; slots],
+            no_flags: vec![false; slots],
+            strategies: [[(false, false), (false, true)]; 2],
+            proven: OnceLock::new(),
+        };
+        if !options.paper_only {
+            solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
+        }
+        solver
+    }
+
+    /// A solver for the chain of this robot's joints from `from` on, based
+    /// at the origin (the frame after joint `from - 1`), with `options`.
+    /// The sub-chain reaches are this solver's own, so this costs far less
+    /// than [`Solver::with_options`] on the sub-chain; the reversed-chain
+    /// strategy is left out. `None` when `from` leaves no joint.
+    pub fn for_joints_from(&self, from: usize, options: Options) -> Option<Solver> {
+        let joints = self.robot.joints().get(from..)?.to_vec();
+        if joints.is_empty() {
+            return None;
+        }
+        let robot = Robot::new(self.robot.name(), Transform2::IDENTITY, joints).ok()?;
+        let pose = self.pose.as_ref().and_then(|p| {
+            let o = p.o.checked_sub(from)?;
+            Some(PoseSetup {
+                o,
+                reach: p.reach.starting_at(from),
+                reach_peeled: (o >= 3)
+                    .then(|| p.reach_peeled.as_ref().map(|r| r.starting_at(from)))
+                    .flatten(),
+            })
+        });
+        let sub = robot.joints();
+        let fixed_turn = sub
+            .iter()
+            .filter_map(|j| match j.kind() {
+                JointKind::Prismatic { angle } => Some(angle),
+                JointKind::Revolute { .. } => None,
+            })
+            .sum();
+        let revolute_span = sub
+            .iter()
+            .filter(|j| j.is_revolute())
+            .fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
+        let slots = robot.dof();
+        let mut solver = Solver {
+            options,
+            pose,
+            position: self.position.starting_at(from),
+            fixed_turn,
+            revolute_span,
+            reversed: None,
+            mid: robot.mid_configuration(),
+            default_lambda: vec![options.lambda; slots],
+            no_flags: vec![false; slots],
+            strategies: [[(false, false), (false, true)]; 2],
+            proven: OnceLock::new(),
+            robot,
+        };
+        if !options.paper_only {
+            solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
+        }
+        Some(solver)
+    }
+
+    /// This solver's robot with other `options`: what the solver derived
+    /// from the robot alone (sub-chain reaches, proven bounds) is kept, so
+    /// this is much cheaper than [`Solver::with_options`] on a long chain.
+    pub fn with_options_of(&self, options: Options) -> Solver {
+        let slots = self.default_lambda.len();
+        let mut solver = Solver {
+            options,
+            default_lambda: vec![options.lambda; slots],
+            ..self.clone()
+        };
+        if options.paper_only {
+            solver.strategies = [[(false, false), (false, true)]; 2];
+        } else if self.options.paper_only || self.options.lambda != options.lambda {
+            // The ranking depends on the first attempt's choices.
+            solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
+        }
+        solver
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The options.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// Solves `target`, preferring joint values near the limit midpoints.
+    pub fn solve(&self, target: &Target) -> Outcome {
+        self.solve_near(target, None)
+    }
+
+    /// Seeded mode: solves `target` preferring the solution nearest `seed`
+    /// (internal units; continuity along a path). The first attempt keeps
+    /// the free joints at the seed and closes the chain with the tail.
+    pub fn solve_seeded(&self, target: &Target, seed: &[f64]) -> Outcome {
+        self.solve_near(target, Some(seed))
+    }
+
+    /// The pipeline behind [`Solver::solve`] and [`Solver::solve_seeded`]:
+    /// the cheap proofs, then the stages in order until one answers.
+    fn solve_near(&self, target: &Target, seed: Option<&[f64]>) -> Outcome {
+        let n = self.robot.dof();
+        // A target that is not a point of the plane has no answer to find.
+        let target = &match *target {
+            Target::Pose { position, phi } if position.is_finite() && phi.is_finite() => {
+                // One representative of the orientation, however many turns
+                // it was given with.
+                Target::Pose {
+                    position,
+                    phi: wrap_angle(phi),
+                }
+            }
+            Target::Position(position) if position.is_finite() => *target,
+            _ => return Outcome::Failed,
+        };
+        if let Some(reason) = self.disprove(target) {
+            return Outcome::Unreachable(reason);
+        }
+        let prefer: std::borrow::Cow<'_, [f64]> = match seed {
+            Some(s) if s.len() == n => self.robot.clamp(s).into(),
+            _ => (&self.mid[..]).into(),
+        };
+        let prefer = &prefer[..];
+        let mut q = prefer.to_vec();
+        let mut attempts = 0u32;
+        // 1. The projection method (`projection.rs`).
+        let closed =
+            match self.first_attempts(target, seed.is_some(), prefer, &mut q, &mut attempts) {
+                ControlFlow::Break(outcome) => return outcome,
+                ControlFlow::Continue(closed) => closed,
+            };
+        // The closed form found no branch, even with slack. With no free
+        // choice the joint box is small (at most three joints): search it
+        // exhaustively (`disprove.rs`).
+        if self.free_count(target) == 0
+            && !closed
+            && self.options.proof_cells > 0
+            && let Some(outcome) = self.exhaustive(target, attempts)
+        {
+            return outcome;
+        }
+        // 2. Repair: the first attempt's free joints are usually close
+        // (`repair.rs`).
+        if let Some(s) = self.repair(target, &mut q, attempts) {
+            return Outcome::Solved(s);
+        }
+        // 3. Search the free choices (`search.rs`).
+        if let Some(s) = self.search(target, prefer, &mut q, &mut attempts) {
+            return Outcome::Solved(s);
+        }
+        // 4. Numeric fallback (`fallback.rs`).
+        match self.fallback(target, prefer, attempts) {
+            Some(s) => Outcome::Solved(s),
+            None => Outcome::Failed,
+        }
+    }
+
+    /// Number of values chosen freely (not by the closed-form tail) for
+    /// targets of this kind.
+    fn free_count(&self, target: &Target) -> usize {
+        let n = self.robot.dof();
+        match (target, &self.pose) {
+            (Target::Pose { .. }, Some(p)) => (n - 1 - p.o) + p.o.saturating_sub(2),
+            _ => n.saturating_sub(2),
+        }
+    }
+
+    /// (position error, orientation error in radians) of `q`.
+    pub fn errors(&self, target: &Target, q: &[f64]) -> (f64, f64) {
+        let end = self.robot.fk(q);
+        match *target {
+            Target::Pose { position, phi } => (
+                end.translation.distance(position),
+                wrap_angle(phi - end.angle).abs(),
+            ),
+            Target::Position(position) => (end.translation.distance(position), 0.0),
+        }
+    }
+}

@@ -1,0 +1,133 @@
+//! What a solve is given and what it returns: the [`Target`], and the
+//! [`Outcome`] — a [`Solution`] (with the [`Stage`] that found it), a proof
+//! that the target is [`Unreachable`], or `Failed`.
+
+use planar_geometry::DVec2;
+
+/// What the end of the arm must meet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Target {
+    /// Position and orientation: `phi` in radians, world frame.
+    Pose {
+        /// End point, world frame, length units.
+        position: DVec2,
+        /// End orientation c_n, radians (any representative).
+        phi: f64,
+    },
+    /// Position only; the orientation is free.
+    Position(DVec2),
+}
+
+impl Target {
+    /// The target position.
+    pub fn position(&self) -> DVec2 {
+        match *self {
+            Target::Pose { position, .. } | Target::Position(position) => position,
+        }
+    }
+}
+
+/// Which stage of the solver found the answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Stage {
+    /// The paper's projection method with its default choices, first try.
+    Projection,
+    /// A few Levenberg–Marquardt steps from the first attempt's
+    /// configuration (its free joints, the rest at the preference).
+    Repair,
+    /// The projection method with searched choices (lambda, sides).
+    Search,
+    /// The damped-least-squares fallback.
+    Fallback,
+    /// The exhaustive search of the joint box, where the chain has no free
+    /// choice (see [`Options::proof_cells`](super::Options::proof_cells)).
+    Exhaustive,
+}
+
+/// A joint vector meeting the target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Joint values, internal units (radians, lengths), within limits.
+    pub q: Vec<f64>,
+    /// |FK(q) - target| in length units.
+    pub position_error: f64,
+    /// Orientation error in radians (0 in position mode).
+    pub orientation_error: f64,
+    /// The stage that found it.
+    pub stage: Stage,
+    /// Whether the Newton polish was needed (the closed form missed by more
+    /// than 1e-9).
+    pub polished: bool,
+    /// Largest change the polish made to a joint value (internal units; 0
+    /// when not polished).
+    pub correction: f64,
+    /// Number of projection attempts made (1 when the first succeeded).
+    pub attempts: u32,
+}
+
+/// Why a target is provably out of reach.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Unreachable {
+    /// Farther from the base (or, in pose mode, the wrist point farther from
+    /// the base) than the chain can stretch.
+    TooFar {
+        /// Distance to be spanned.
+        distance: f64,
+        /// Provable maximum span.
+        reach: f64,
+    },
+    /// Closer than the chain can fold.
+    TooClose {
+        /// Distance to be spanned.
+        distance: f64,
+        /// Provable minimum span.
+        minimum: f64,
+    },
+    /// The orientation is outside what the revolute joints' limits allow.
+    Orientation,
+    /// No branch of the closed-form solution (complete where the chain has
+    /// no free joint) meets the target within the limits.
+    Exhaustive,
+}
+
+impl std::fmt::Display for Unreachable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Unreachable::TooFar { distance, reach } => {
+                write!(f, "distance {distance} exceeds the maximum reach {reach}")
+            }
+            Unreachable::TooClose { distance, minimum } => {
+                write!(
+                    f,
+                    "distance {distance} is below the minimum reach {minimum}"
+                )
+            }
+            Unreachable::Orientation => write!(f, "orientation outside the joint limits"),
+            Unreachable::Exhaustive => write!(f, "no closed-form branch within the limits"),
+        }
+    }
+}
+
+// The cause of the planner's `NoPath::GoalUnreachable`.
+impl std::error::Error for Unreachable {}
+
+/// The result of one solve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// A joint vector meeting the target within limits.
+    Solved(Solution),
+    /// Proven out of reach.
+    Unreachable(Unreachable),
+    /// Not solved within the budget; reachability undecided.
+    Failed,
+}
+
+impl Outcome {
+    /// The solution, if solved.
+    pub fn solution(&self) -> Option<&Solution> {
+        match self {
+            Outcome::Solved(s) => Some(s),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,151 @@
+//! Stage 1, [`Stage::Projection`]: the paper's method with its default
+//! choices — the two strategies ranked best for the robot, the seed held
+//! in seeded mode, then a pass with loose slacks — and the ranking of the
+//! strategies when the solver is built.
+
+use std::ops::ControlFlow;
+
+use super::attempt::Choices;
+use super::{Outcome, Solver, Stage, Target};
+use crate::angles::Tol;
+
+impl Solver {
+    /// The projection stage: the first attempt with the best strategy for
+    /// the robot (held at the seed in seeded mode), the second-best, in
+    /// seeded mode the first steered, and a loose pass. Each attempt
+    /// counts in `attempts`; `q` is left at the first attempt's
+    /// configuration (steered, in seeded mode), where the repair starts.
+    /// Breaks with the answer, or with `Failed` for the paper's method
+    /// alone; otherwise continues with whether any attempt closed the
+    /// chain.
+    pub(super) fn first_attempts(
+        &self,
+        target: &Target,
+        seeded: bool,
+        prefer: &[f64],
+        q: &mut Vec<f64>,
+        attempts: &mut u32,
+    ) -> ControlFlow<Outcome, bool> {
+        let default_lambda = &self.default_lambda[..];
+        let no_flip = &self.no_flags[..];
+        let [(reversed, aim_first), (reversed2, aim_first2)] = match target {
+            Target::Pose { .. } => self.strategies[0],
+            Target::Position(_) => self.strategies[1],
+        };
+        let first = Choices {
+            lambda: default_lambda,
+            flip: no_flip,
+            uniform: no_flip,
+            hold: seeded,
+            peel: false,
+            mu: 0.5,
+            aim_first,
+            reversed: reversed && !seeded,
+            tol: Tol::TIGHT,
+        };
+        *attempts += 1;
+        let mut closed = false;
+        q.copy_from_slice(prefer);
+        if self.attempt(target, &first, prefer, q) {
+            closed = true;
+            if let Some(s) = self.finish(target, q, Stage::Projection, *attempts) {
+                return ControlFlow::Break(Outcome::Solved(s));
+            }
+        }
+        if !self.options.paper_only && self.free_count(target) > 0 {
+            // The second-best strategy.
+            let other = Choices {
+                hold: false,
+                aim_first: aim_first2,
+                reversed: reversed2,
+                ..first
+            };
+            let mut q2 = prefer.to_vec();
+            *attempts += 1;
+            if self.attempt(target, &other, prefer, &mut q2)
+                && let Some(s) = self.finish(target, &mut q2, Stage::Projection, *attempts)
+            {
+                return ControlFlow::Break(Outcome::Solved(s));
+            }
+        }
+        if seeded {
+            let steer = Choices {
+                hold: false,
+                ..first
+            };
+            *attempts += 1;
+            if self.attempt(target, &steer, prefer, q)
+                && let Some(s) = self.finish(target, q, Stage::Projection, *attempts)
+            {
+                return ControlFlow::Break(Outcome::Solved(s));
+            }
+        }
+        if self.options.paper_only {
+            return ControlFlow::Break(Outcome::Failed);
+        }
+        // A loose pass: slacks wider than the output tolerance, so that a
+        // target rounded in its last digit, or made with a joint at its
+        // limit, is met within tolerance (polished, then verified).
+        let loose = Choices {
+            hold: false,
+            reversed: false,
+            tol: Tol::LOOSE,
+            ..first
+        };
+        let mut q3 = prefer.to_vec();
+        *attempts += 1;
+        let loose_closed = self.attempt(target, &loose, prefer, &mut q3);
+        if loose_closed && let Some(s) = self.finish(target, &mut q3, Stage::Projection, *attempts)
+        {
+            return ControlFlow::Break(Outcome::Solved(s));
+        }
+        ControlFlow::Continue(closed || loose_closed)
+    }
+
+    /// The two strategies (reversed chain, aim first) that close the most
+    /// first attempts on 64 seeded FK targets of this robot.
+    pub(super) fn rank_strategies(&self, pose: bool) -> [(bool, bool); 2] {
+        let n = self.robot.dof();
+        let prefer = self.robot.mid_configuration();
+        let lambda = &self.default_lambda[..];
+        let no = &self.no_flags[..];
+        let mut q = vec![0.0; n];
+        let mut candidates = vec![(false, false), (false, true)];
+        if pose && self.reversed.is_some() {
+            candidates.extend([(true, false), (true, true)]);
+        }
+        let mut score = vec![0usize; candidates.len()];
+        for sample in self.robot.sample_seeded(0x7a11, 64) {
+            let end = self.robot.fk(&sample);
+            let target = if pose {
+                Target::Pose {
+                    position: end.translation,
+                    phi: end.angle,
+                }
+            } else {
+                Target::Position(end.translation)
+            };
+            for (k, &(reversed, aim_first)) in candidates.iter().enumerate() {
+                let choices = Choices {
+                    lambda,
+                    flip: no,
+                    uniform: no,
+                    hold: false,
+                    peel: false,
+                    mu: 0.5,
+                    aim_first,
+                    reversed,
+                    tol: Tol::TIGHT,
+                };
+                q.copy_from_slice(&prefer);
+                if self.attempt(&target, &choices, &prefer, &mut q) {
+                    score[k] += 1;
+                }
+            }
+        }
+        let mut order: Vec<usize> = (0..candidates.len()).collect();
+        // Stable: ties keep the forward, distance-first order.
+        order.sort_by_key(|&k| std::cmp::Reverse(score[k]));
+        [candidates[order[0]], candidates[order[1]]]
+    }
+}
