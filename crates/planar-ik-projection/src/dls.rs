@@ -15,6 +15,7 @@ use planar_geometry::wrap_angle;
 use planar_kinematics::{Robot, seeded_rng};
 
 use crate::Target;
+use crate::solver::{SeedError, check_seed};
 
 /// Residual of `q` against `target`: (dx, dy, weighted dphi), and the
 /// unweighted (position, orientation) errors.
@@ -233,15 +234,39 @@ impl Default for DlsOptions {
 /// restarts. Returns a joint vector meeting `target` to 1e-9 (position,
 /// scaled by the reach, 1e-7 at most) and 1e-9 rad, or `None` when the
 /// budget is spent.
+///
+/// The first start is `start` (clamped to the limits) or, without one, the
+/// limit midpoint. A `start` that is not one finite value per joint (the
+/// wrong length, a NaN or an infinite value) is not used: the answer is
+/// exactly that for `None`. [`try_dls_solve`] refuses such a start with a
+/// [`SeedError`] instead.
 pub fn dls_solve(
     robot: &Robot,
     target: &Target,
     start: Option<&[f64]>,
     options: &DlsOptions,
 ) -> Option<Vec<f64>> {
+    let start = start.filter(|s| check_seed(robot, s).is_ok());
     let pos_tol = crate::solver::tight_position_tolerance(robot);
     let (q, met) = dls_best(robot, target, start, options, pos_tol, 1e-9);
     met.then_some(q)
+}
+
+/// As [`dls_solve`], with `start` checked.
+///
+/// # Errors
+/// [`SeedError::Length`] when `start` does not have one value per joint,
+/// [`SeedError::NonFinite`] when a value is NaN or infinite.
+pub fn try_dls_solve(
+    robot: &Robot,
+    target: &Target,
+    start: Option<&[f64]>,
+    options: &DlsOptions,
+) -> Result<Option<Vec<f64>>, SeedError> {
+    if let Some(s) = start {
+        check_seed(robot, s)?;
+    }
+    Ok(dls_solve(robot, target, start, options))
 }
 
 /// As [`dls_solve`] to `pos_tol` and `ori_tol`, returning the best joint

@@ -51,8 +51,10 @@ mod reach;
 pub mod solver;
 mod tail;
 
-pub use dls::{DlsOptions, dls_solve};
-pub use solver::{Options, Outcome, Solution, Solver, Stage, Target, Tolerance, Unreachable};
+pub use dls::{DlsOptions, dls_solve, try_dls_solve};
+pub use solver::{
+    Options, Outcome, SeedError, Solution, Solver, Stage, Target, Tolerance, Unreachable,
+};
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

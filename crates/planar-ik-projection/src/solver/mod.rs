@@ -49,7 +49,8 @@
 //! has its own file:
 //!
 //! - `outcome.rs`: what a solve is given and returns ([`Target`],
-//!   [`Outcome`], [`Solution`], [`Unreachable`], [`Stage`]);
+//!   [`Outcome`], [`Solution`], [`Unreachable`], [`Stage`], and
+//!   [`SeedError`] for a seed that cannot be used);
 //! - `disprove.rs`: proofs of unreachability, and the exhaustive search
 //!   where the chain has no free choice;
 //! - `projection.rs`: stage 1, the first attempts and their strategies;
@@ -82,7 +83,8 @@ use crate::reach::ChainReach;
 use disprove::Proven;
 use reversed::Reversed;
 
-pub use outcome::{Outcome, Solution, Stage, Target, Unreachable};
+pub(crate) use outcome::check_seed;
+pub use outcome::{Outcome, SeedError, Solution, Stage, Target, Unreachable};
 pub(crate) use verify::tight_position_tolerance;
 
 /// How closely an answer must meet its target, and how much room a proof
@@ -363,14 +365,50 @@ impl Solver {
     /// Seeded mode: solves `target` preferring the solution nearest `seed`
     /// (internal units; continuity along a path). The first attempt keeps
     /// the free joints at the seed and closes the chain with the tail.
+    ///
+    /// The seed must hold one finite value per joint; values outside the
+    /// limits are clamped. A seed that does not (the wrong length, a NaN or
+    /// an infinite value) is not used: the outcome is exactly that of
+    /// [`Solver::solve`]. [`Solver::try_solve_seeded`] refuses such a seed
+    /// with a [`SeedError`] instead.
     pub fn solve_seeded(&self, target: &Target, seed: &[f64]) -> Outcome {
-        self.solve_near(target, Some(seed))
+        self.try_solve_seeded(target, seed)
+            .unwrap_or_else(|_| self.solve(target))
+    }
+
+    /// Seeded mode with the seed checked: as [`Solver::solve_seeded`], but
+    /// a seed that is not one finite value per joint is refused.
+    ///
+    /// # Errors
+    /// [`SeedError::Length`] when `seed` does not have one value per joint,
+    /// [`SeedError::NonFinite`] when a value is NaN or infinite; the target
+    /// is not looked at then.
+    ///
+    /// # Example
+    /// ```
+    /// use planar_geometry::DVec2;
+    /// use planar_ik_projection::{SeedError, Solver, Target};
+    /// use planar_kinematics::paper_robot;
+    ///
+    /// let robot = paper_robot();
+    /// let solver = Solver::new(&robot);
+    /// let target = Target::Position(DVec2::new(81.2017, 88.6496));
+    /// assert_eq!(
+    ///     solver.try_solve_seeded(&target, &[0.0; 2]),
+    ///     Err(SeedError::Length { expected: 5, found: 2 })
+    /// );
+    /// let seed = robot.mid_configuration();
+    /// assert!(solver.try_solve_seeded(&target, &seed).unwrap().solution().is_some());
+    /// ```
+    pub fn try_solve_seeded(&self, target: &Target, seed: &[f64]) -> Result<Outcome, SeedError> {
+        check_seed(&self.robot, seed)?;
+        Ok(self.solve_near(target, Some(seed)))
     }
 
     /// The pipeline behind [`Solver::solve`] and [`Solver::solve_seeded`]:
-    /// the cheap proofs, then the stages in order until one answers.
+    /// the cheap proofs, then the stages in order until one answers. A
+    /// seed has passed [`check_seed`].
     fn solve_near(&self, target: &Target, seed: Option<&[f64]>) -> Outcome {
-        let n = self.robot.dof();
         // A target that is not a point of the plane has no answer to find.
         let target = &match *target {
             Target::Pose { position, phi } if position.is_finite() && phi.is_finite() => {
@@ -388,8 +426,8 @@ impl Solver {
             return Outcome::Unreachable(reason);
         }
         let prefer: std::borrow::Cow<'_, [f64]> = match seed {
-            Some(s) if s.len() == n => self.robot.clamp(s).into(),
-            _ => (&self.mid[..]).into(),
+            Some(s) => self.robot.clamp(s).into(),
+            None => (&self.mid[..]).into(),
         };
         let prefer = &prefer[..];
         let mut q = prefer.to_vec();

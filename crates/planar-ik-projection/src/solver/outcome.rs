@@ -1,8 +1,11 @@
-//! What a solve is given and what it returns: the [`Target`], and the
-//! [`Outcome`] — a [`Solution`] (with the [`Stage`] that found it), a proof
-//! that the target is [`Unreachable`], or `Failed`.
+//! What a solve is given and what it returns: the [`Target`] (and the
+//! seed, checked by [`check_seed`]), and the [`Outcome`] — a [`Solution`]
+//! (with the [`Stage`] that found it), a proof that the target is
+//! [`Unreachable`], or `Failed` — or a [`SeedError`] for a seed that cannot
+//! be used.
 
 use planar_geometry::DVec2;
+use planar_kinematics::Robot;
 
 /// What the end of the arm must meet.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,5 +132,59 @@ impl Outcome {
             Outcome::Solved(s) => Some(s),
             _ => None,
         }
+    }
+}
+
+/// Why a joint-vector seed was refused ([`Solver::try_solve_seeded`],
+/// [`try_dls_solve`](crate::dls::try_dls_solve)): a seed must hold one
+/// finite value per joint, in internal units (values outside the limits
+/// are clamped, not refused).
+///
+/// [`Solver::try_solve_seeded`]: super::Solver::try_solve_seeded
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeedError {
+    /// The seed does not have one value per joint.
+    Length {
+        /// The robot's number of joints.
+        expected: usize,
+        /// The number of values given.
+        found: usize,
+    },
+    /// A seed value is NaN or infinite.
+    NonFinite {
+        /// Index of the first such value, from 0.
+        index: usize,
+    },
+}
+
+impl std::fmt::Display for SeedError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SeedError::Length { expected, found } => {
+                write!(
+                    f,
+                    "seed has {found} values, the robot has {expected} joints"
+                )
+            }
+            SeedError::NonFinite { index } => {
+                write!(f, "seed value {index} (from 0) is not finite")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SeedError {}
+
+/// Checks that `seed` holds one finite value per joint of `robot`.
+pub(crate) fn check_seed(robot: &Robot, seed: &[f64]) -> Result<(), SeedError> {
+    if seed.len() != robot.dof() {
+        return Err(SeedError::Length {
+            expected: robot.dof(),
+            found: seed.len(),
+        });
+    }
+    match seed.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(SeedError::NonFinite { index }),
+        None => Ok(()),
     }
 }

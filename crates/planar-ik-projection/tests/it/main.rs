@@ -4,4 +4,5 @@
 mod paper;
 mod proofs;
 mod roundtrip;
+mod seeds;
 mod snapshots;
