@@ -51,14 +51,12 @@ mod reach;
 pub mod solver;
 mod tail;
 
-pub use dls::{DlsOptions, dls_solve};
-pub use solver::{Options, Outcome, Solution, Solver, Stage, Target, Tolerance, Unreachable};
+pub use dls::{DlsOptions, dls_solve, try_dls_solve};
+pub use solver::{
+    Options, Outcome, SeedError, Solution, Solver, Stage, Target, Tolerance, Unreachable,
+};
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
-
-// Here rather than beside its Display impl in solver.rs while that file is
-// being split; the cause of the planner's `NoPath::GoalUnreachable`.
-impl std::error::Error for Unreachable {}
