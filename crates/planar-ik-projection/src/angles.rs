@@ -64,7 +64,7 @@ impl Tol {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
+    use std::f64::consts::{PI, TAU};
 
     #[test]
     fn fits_into_limits_modulo_tau() {

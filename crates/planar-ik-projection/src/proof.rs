@@ -405,7 +405,7 @@ mod tests {
     use super::*;
 
     fn r(link: f64, lo: f64, hi: f64) -> Joint {
-        Joint::revolute(link, [lo, hi]).unwrap()
+        Joint::revolute_deg(link, [lo, hi]).unwrap()
     }
 
     #[test]

@@ -531,8 +531,8 @@ mod tests {
 
     #[test]
     fn every_pair_type_recovers_its_configuration() {
-        let r = |l: f64| Joint::revolute(l, [-170.0, 170.0]).unwrap();
-        let p = |a: f64| Joint::prismatic(a, [1.0, 5.0]).unwrap();
+        let r = |l: f64| Joint::revolute_deg(l, [-170.0, 170.0]).unwrap();
+        let p = |a: f64| Joint::prismatic_deg(a, [1.0, 5.0]).unwrap();
         let pairs = [
             vec![r(2.0), r(3.0), r(1.5)],
             vec![r(2.0), r(3.0), p(30.0)],

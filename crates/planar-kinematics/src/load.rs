@@ -299,24 +299,24 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
         });
     }
     let mut joint = if spec.name == "revolute" {
-        Joint::revolute(
+        Joint::revolute_deg(
             required_number(table, "link")?,
             required_pair(table, "limits_deg")?,
         )?
     } else {
-        Joint::prismatic(
+        Joint::prismatic_deg(
             required_number(table, "angle_deg")?,
             required_pair(table, "limits")?,
         )?
     };
     if let Some(v) = number_field(table, "max_velocity")? {
-        joint = joint.with_max_velocity(v)?;
+        joint = joint.with_max_velocity_deg(v)?;
     }
     if let Some(a) = number_field(table, "max_acceleration")? {
-        joint = joint.with_max_acceleration(a)?;
+        joint = joint.with_max_acceleration_deg(a)?;
     }
     if let Some(j) = number_field(table, "max_jerk")? {
-        joint = joint.with_max_jerk(j)?;
+        joint = joint.with_max_jerk_deg(j)?;
     }
     Ok(joint)
 }

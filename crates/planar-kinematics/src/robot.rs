@@ -59,6 +59,15 @@ fn finite(field: &'static str, value: f64) -> Result<f64, JointError> {
 }
 
 /// A length within [`MAX_LENGTH`](crate::MAX_LENGTH).
+/// `value` when it is finite and > 0.
+fn positive(field: &'static str, value: f64) -> Result<f64, JointError> {
+    finite(field, value)?;
+    if value <= 0.0 {
+        return Err(JointError::NotPositive { field, value });
+    }
+    Ok(value)
+}
+
 fn not_too_long(field: &'static str, value: f64) -> Result<(), JointError> {
     if value > crate::MAX_LENGTH {
         return Err(JointError::TooLarge {
@@ -80,15 +89,65 @@ fn ordered(field: &'static str, [min, max]: [f64; 2]) -> Result<(), JointError> 
 }
 
 impl Joint {
+    /// A revolute joint with link length `link` and angle limits `limits`
+    /// = [min, max] in **radians** (inclusive, each within [-2 pi, 2 pi]);
+    /// [`Joint::revolute_deg`] takes degrees, as robot files do.
+    ///
+    /// ```
+    /// use std::f64::consts::FRAC_PI_2;
+    /// let joint = planar_kinematics::Joint::revolute(1.0, [-FRAC_PI_2, FRAC_PI_2])?;
+    /// assert_eq!(joint.max(), FRAC_PI_2);
+    /// assert!((joint.file_limits()[1] - 90.0).abs() < 1e-12);
+    /// # Ok::<(), planar_kinematics::JointError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`JointError`] naming `link` or `limits` when a value is not finite,
+    /// the link is negative or longer than [`MAX_LENGTH`](crate::MAX_LENGTH),
+    /// min > max or a limit is beyond 2 pi.
+    pub fn revolute(link: f64, limits: [f64; 2]) -> Result<Joint, JointError> {
+        ordered("limits", limits)?;
+        // 360 degrees, with the rounding of a conversion from degrees.
+        let most = std::f64::consts::TAU * (1.0 + 1e-15);
+        for value in limits {
+            if value.abs() > most {
+                return Err(JointError::AngleOutOfRange {
+                    field: "limits",
+                    value,
+                });
+            }
+        }
+        let degrees = limits.map(|a| a.to_degrees().clamp(-360.0, 360.0));
+        let mut joint = Joint::revolute_deg(link, degrees)?;
+        joint.min = limits[0];
+        joint.max = limits[1];
+        Ok(joint)
+    }
+
+    /// A prismatic joint at fixed angle `angle` (**radians**) with length
+    /// limits `limits` = [min, max] (0 <= min <= max <=
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH)); [`Joint::prismatic_deg`] takes
+    /// the angle in degrees, as robot files do.
+    ///
+    /// # Errors
+    /// [`JointError`] naming `angle` or `limits`.
+    pub fn prismatic(angle: f64, limits: [f64; 2]) -> Result<Joint, JointError> {
+        finite("angle", angle)?;
+        let mut joint = Joint::prismatic_deg(angle.to_degrees(), limits)?;
+        joint.kind = JointKind::Prismatic { angle };
+        Ok(joint)
+    }
+
     /// A revolute joint with link length `link` and angle limits `limits_deg`
-    /// = [min, max] in degrees (inclusive, each within [-360, 360]).
+    /// = [min, max] in degrees (inclusive, each within [-360, 360]), as a
+    /// robot file gives them.
     ///
     /// # Errors
     /// [`JointError`] naming `link` or `limits_deg` when a value is not
     /// finite, the link is negative or longer than
     /// [`MAX_LENGTH`](crate::MAX_LENGTH), min > max or a limit is out of
     /// range.
-    pub fn revolute(link: f64, limits_deg: [f64; 2]) -> Result<Joint, JointError> {
+    pub fn revolute_deg(link: f64, limits_deg: [f64; 2]) -> Result<Joint, JointError> {
         finite("link", link)?;
         if link < 0.0 {
             return Err(JointError::NegativeLength {
@@ -117,13 +176,13 @@ impl Joint {
         })
     }
 
-    /// A prismatic joint at fixed angle `angle_deg` (degrees) with length
-    /// limits `limits` = [min, max] (0 <= min <= max <=
-    /// [`MAX_LENGTH`](crate::MAX_LENGTH)).
+    /// A prismatic joint at fixed angle `angle_deg` (degrees, as a robot
+    /// file gives it) with length limits `limits` = [min, max]
+    /// (0 <= min <= max <= [`MAX_LENGTH`](crate::MAX_LENGTH)).
     ///
     /// # Errors
     /// [`JointError`] naming `angle_deg` or `limits`.
-    pub fn prismatic(angle_deg: f64, limits: [f64; 2]) -> Result<Joint, JointError> {
+    pub fn prismatic_deg(angle_deg: f64, limits: [f64; 2]) -> Result<Joint, JointError> {
         finite("angle_deg", angle_deg)?;
         ordered("limits", limits)?;
         if limits[0] < 0.0 {
@@ -146,12 +205,42 @@ impl Joint {
         })
     }
 
+    /// Sets the velocity limit in internal units: rad/s for a revolute
+    /// joint, length/s for a prismatic one ([`Joint::with_max_velocity_deg`]
+    /// takes deg/s).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `max_velocity` unless the value is finite and > 0.
+    pub fn with_max_velocity(mut self, value: f64) -> Result<Joint, JointError> {
+        self.max_velocity = Some(positive("max_velocity", value)?);
+        Ok(self)
+    }
+
+    /// Sets the acceleration limit in internal units (rad/s^2 or
+    /// length/s^2).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `max_acceleration` unless finite and > 0.
+    pub fn with_max_acceleration(mut self, value: f64) -> Result<Joint, JointError> {
+        self.max_acceleration = Some(positive("max_acceleration", value)?);
+        Ok(self)
+    }
+
+    /// Sets the jerk limit in internal units (rad/s^3 or length/s^3).
+    ///
+    /// # Errors
+    /// [`JointError`] naming `max_jerk` unless finite and > 0.
+    pub fn with_max_jerk(mut self, value: f64) -> Result<Joint, JointError> {
+        self.max_jerk = Some(positive("max_jerk", value)?);
+        Ok(self)
+    }
+
     /// Sets the velocity limit, given in file units (deg/s for revolute,
     /// length/s for prismatic joints).
     ///
     /// # Errors
     /// [`JointError`] naming `max_velocity` unless the value is finite and > 0.
-    pub fn with_max_velocity(mut self, value: f64) -> Result<Joint, JointError> {
+    pub fn with_max_velocity_deg(mut self, value: f64) -> Result<Joint, JointError> {
         self.max_velocity = Some(self.rate_from_file("max_velocity", value)?);
         Ok(self)
     }
@@ -161,7 +250,7 @@ impl Joint {
     ///
     /// # Errors
     /// [`JointError`] naming `max_acceleration` unless finite and > 0.
-    pub fn with_max_acceleration(mut self, value: f64) -> Result<Joint, JointError> {
+    pub fn with_max_acceleration_deg(mut self, value: f64) -> Result<Joint, JointError> {
         self.max_acceleration = Some(self.rate_from_file("max_acceleration", value)?);
         Ok(self)
     }
@@ -171,17 +260,13 @@ impl Joint {
     ///
     /// # Errors
     /// [`JointError`] naming `max_jerk` unless finite and > 0.
-    pub fn with_max_jerk(mut self, value: f64) -> Result<Joint, JointError> {
+    pub fn with_max_jerk_deg(mut self, value: f64) -> Result<Joint, JointError> {
         self.max_jerk = Some(self.rate_from_file("max_jerk", value)?);
         Ok(self)
     }
 
     fn rate_from_file(&self, field: &'static str, value: f64) -> Result<f64, JointError> {
-        finite(field, value)?;
-        if value <= 0.0 {
-            return Err(JointError::NotPositive { field, value });
-        }
-        Ok(self.value_from_file_units(value))
+        Ok(self.value_from_file_units(positive(field, value)?))
     }
 
     /// The joint's kind and fixed parameter.
@@ -653,7 +738,7 @@ pub fn random_robot<R: rand::Rng + ?Sized>(
         .map(|i| {
             let joint = if rng.random::<f64>() < 0.2 {
                 let lo = rng.random_range(0.0..30.0);
-                Joint::prismatic(
+                Joint::prismatic_deg(
                     rng.random_range(-90.0..90.0),
                     [lo, lo + rng.random_range(0.5..40.0)],
                 )
@@ -669,7 +754,7 @@ pub fn random_robot<R: rand::Rng + ?Sized>(
                     rng.random_range(30.0..340.0)
                 };
                 let lo = rng.random_range(-180.0..(180.0 - width).max(-179.0));
-                Joint::revolute(link, [lo, (lo + width).min(360.0)])
+                Joint::revolute_deg(link, [lo, (lo + width).min(360.0)])
             };
             joint.map_err(|error| RobotError::Joint {
                 joint: i + 1,

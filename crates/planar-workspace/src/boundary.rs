@@ -1102,8 +1102,8 @@ mod tests {
         // outer circle (r = 2) and the elbow-at-limit circle
         // (r = sqrt(2)).
         let robot = robot(vec![
-            Joint::revolute(1.0, [-180.0, 180.0]).unwrap(),
-            Joint::revolute(1.0, [-90.0, 90.0]).unwrap(),
+            Joint::revolute_deg(1.0, [-180.0, 180.0]).unwrap(),
+            Joint::revolute_deg(1.0, [-90.0, 90.0]).unwrap(),
         ]);
         let curves = BoundaryCurves::new(&robot);
         assert!(curves.is_complete());

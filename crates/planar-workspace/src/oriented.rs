@@ -541,8 +541,8 @@ mod tests {
             "point",
             Transform2::new(0.0, DVec2::new(3.0, -2.0)),
             vec![
-                Joint::revolute(0.0, [0.0, 236.0]).unwrap(),
-                Joint::revolute(0.5, [0.0, 123.0]).unwrap(),
+                Joint::revolute_deg(0.0, [0.0, 236.0]).unwrap(),
+                Joint::revolute_deg(0.5, [0.0, 123.0]).unwrap(),
             ],
         )
         .unwrap();
@@ -555,8 +555,8 @@ mod tests {
             "point",
             Transform2::IDENTITY,
             vec![
-                Joint::prismatic(0.0, [0.0, 0.0]).unwrap(),
-                Joint::revolute(5.0, [-90.0, 90.0]).unwrap(),
+                Joint::prismatic_deg(0.0, [0.0, 0.0]).unwrap(),
+                Joint::revolute_deg(5.0, [-90.0, 90.0]).unwrap(),
             ],
         )
         .unwrap();
@@ -569,8 +569,8 @@ mod tests {
             "segment",
             Transform2::IDENTITY,
             vec![
-                Joint::prismatic(0.0, [0.0, 10.0]).unwrap(),
-                Joint::revolute(5.0, [-90.0, 90.0]).unwrap(),
+                Joint::prismatic_deg(0.0, [0.0, 10.0]).unwrap(),
+                Joint::revolute_deg(5.0, [-90.0, 90.0]).unwrap(),
             ],
         )
         .unwrap();
@@ -582,9 +582,9 @@ mod tests {
             "segment",
             Transform2::IDENTITY,
             vec![
-                Joint::revolute(0.0, [-10.0, 10.0]).unwrap(),
-                Joint::prismatic(90.0, [0.0, 10.0]).unwrap(),
-                Joint::revolute(5.0, [-90.0, 90.0]).unwrap(),
+                Joint::revolute_deg(0.0, [-10.0, 10.0]).unwrap(),
+                Joint::prismatic_deg(90.0, [0.0, 10.0]).unwrap(),
+                Joint::revolute_deg(5.0, [-90.0, 90.0]).unwrap(),
             ],
         )
         .unwrap();
@@ -601,9 +601,9 @@ mod tests {
             "rpr",
             Transform2::IDENTITY,
             vec![
-                Joint::revolute(0.0, [-45.0, 45.0]).unwrap(),
-                Joint::prismatic(0.0, [2.0, 6.0]).unwrap(),
-                Joint::revolute(1.0, [-30.0, 30.0]).unwrap(),
+                Joint::revolute_deg(0.0, [-45.0, 45.0]).unwrap(),
+                Joint::prismatic_deg(0.0, [2.0, 6.0]).unwrap(),
+                Joint::revolute_deg(1.0, [-30.0, 30.0]).unwrap(),
             ],
         )
         .unwrap();

@@ -25,7 +25,7 @@ pub fn scenes_dir() -> PathBuf {
 pub fn revolute_robot(links: &[f64]) -> Robot {
     let joints = links
         .iter()
-        .map(|&l| Joint::revolute(l, [-180.0, 180.0]).unwrap())
+        .map(|&l| Joint::revolute_deg(l, [-180.0, 180.0]).unwrap())
         .collect();
     Robot::new("chain", Transform2::IDENTITY, joints).unwrap()
 }
@@ -41,9 +41,9 @@ pub fn robot_strategy() -> impl Strategy<Value = Robot> {
             let joints = joints
                 .into_iter()
                 .map(|(kind, len)| match kind {
-                    0 => Joint::prismatic(len * 90.0 - 180.0, [0.0, 4.0]).unwrap(),
-                    1 => Joint::revolute(0.0, [-180.0, 180.0]).unwrap(),
-                    _ => Joint::revolute(len, [-180.0, 180.0]).unwrap(),
+                    0 => Joint::prismatic_deg(len * 90.0 - 180.0, [0.0, 4.0]).unwrap(),
+                    1 => Joint::revolute_deg(0.0, [-180.0, 180.0]).unwrap(),
+                    _ => Joint::revolute_deg(len, [-180.0, 180.0]).unwrap(),
                 })
                 .collect();
             Robot::new("random", Transform2::new(b.to_radians(), v(bx, by)), joints).unwrap()

@@ -105,8 +105,8 @@ fn link_wholly_inside_an_obstacle() {
         "inside",
         Transform2::new(0.0, v(10.0, 0.0)),
         vec![
-            Joint::revolute(1.0, [-90.0, 90.0]).unwrap(),
-            Joint::revolute(1.0, [-90.0, 90.0]).unwrap(),
+            Joint::revolute_deg(1.0, [-90.0, 90.0]).unwrap(),
+            Joint::revolute_deg(1.0, [-90.0, 90.0]).unwrap(),
         ],
     )
     .unwrap();
@@ -126,9 +126,9 @@ fn zero_length_link_is_a_point() {
         "points",
         Transform2::new(0.0, v(0.0, 0.0)),
         vec![
-            Joint::revolute(0.0, [-180.0, 180.0]).unwrap(),
-            Joint::prismatic(0.0, [0.0, 5.0]).unwrap(),
-            Joint::revolute(4.0, [-180.0, 180.0]).unwrap(),
+            Joint::revolute_deg(0.0, [-180.0, 180.0]).unwrap(),
+            Joint::prismatic_deg(0.0, [0.0, 5.0]).unwrap(),
+            Joint::revolute_deg(4.0, [-180.0, 180.0]).unwrap(),
         ],
     )
     .unwrap();

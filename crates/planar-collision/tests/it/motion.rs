@@ -183,8 +183,8 @@ fn limits_along_the_motion() {
         "limited",
         planar_geometry::Transform2::IDENTITY,
         vec![
-            planar_kinematics::Joint::revolute(1.0, [-90.0, 90.0]).unwrap(),
-            planar_kinematics::Joint::prismatic(0.0, [1.0, 3.0]).unwrap(),
+            planar_kinematics::Joint::revolute_deg(1.0, [-90.0, 90.0]).unwrap(),
+            planar_kinematics::Joint::prismatic_deg(0.0, [1.0, 3.0]).unwrap(),
         ],
     )
     .unwrap();
@@ -232,7 +232,7 @@ fn zero_motion_and_step_limit() {
     let robot = planar_kinematics::Robot::new(
         "slider",
         planar_geometry::Transform2::IDENTITY,
-        vec![planar_kinematics::Joint::prismatic(0.0, [1.0, 9.0]).unwrap()],
+        vec![planar_kinematics::Joint::prismatic_deg(0.0, [1.0, 9.0]).unwrap()],
     )
     .unwrap();
     let lid = poly(&[(0.0, 1.000001), (10.0, 1.000001), (10.0, 3.0), (0.0, 3.0)]);

@@ -54,7 +54,7 @@ impl Reversed {
         let wrist_fixed = last.is_revolute();
         if !wrist_fixed {
             let [lo, hi] = last.file_limits();
-            units.push(Joint::prismatic(0.0, [lo, hi]).ok()?);
+            units.push(Joint::prismatic_deg(0.0, [lo, hi]).ok()?);
             maps.push(Some((n - 1, 1.0)));
         }
         for k in (1..n).rev() {
@@ -62,22 +62,23 @@ impl Reversed {
             match (jk.kind(), jprev.kind()) {
                 (JointKind::Revolute { .. }, JointKind::Revolute { link }) => {
                     let [lo, hi] = jk.file_limits();
-                    units.push(Joint::revolute(link, [-hi, -lo]).ok()?);
+                    units.push(Joint::revolute_deg(link, [-hi, -lo]).ok()?);
                     maps.push(Some((k, -1.0)));
                 }
                 (JointKind::Revolute { .. }, JointKind::Prismatic { .. }) => {
                     let [lo, hi] = jk.file_limits();
-                    units.push(Joint::revolute(0.0, [-hi, -lo]).ok()?);
+                    units.push(Joint::revolute_deg(0.0, [-hi, -lo]).ok()?);
                     maps.push(Some((k, -1.0)));
-                    units.push(Joint::prismatic(0.0, jprev.file_limits()).ok()?);
+                    units.push(Joint::prismatic_deg(0.0, jprev.file_limits()).ok()?);
                     maps.push(Some((k - 1, 1.0)));
                 }
                 (JointKind::Prismatic { angle }, JointKind::Revolute { link }) => {
-                    units.push(Joint::prismatic(-angle.to_degrees(), [link, link]).ok()?);
+                    units.push(Joint::prismatic_deg(-angle.to_degrees(), [link, link]).ok()?);
                     maps.push(None);
                 }
                 (JointKind::Prismatic { angle }, JointKind::Prismatic { .. }) => {
-                    units.push(Joint::prismatic(-angle.to_degrees(), jprev.file_limits()).ok()?);
+                    units
+                        .push(Joint::prismatic_deg(-angle.to_degrees(), jprev.file_limits()).ok()?);
                     maps.push(Some((k - 1, 1.0)));
                 }
             }

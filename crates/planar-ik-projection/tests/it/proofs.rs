@@ -8,7 +8,7 @@ use planar_kinematics::{Joint, Robot, paper_robot, seeded_rng};
 use rand::RngExt;
 
 fn ill_conditioned() -> Robot {
-    let joint = |link| Joint::revolute(link, [-170.0, 170.0]).unwrap();
+    let joint = |link| Joint::revolute_deg(link, [-170.0, 170.0]).unwrap();
     Robot::new(
         "ill",
         Transform2::IDENTITY,

@@ -11,9 +11,9 @@ use proptest::prelude::*;
 fn joint() -> impl Strategy<Value = Joint> {
     prop_oneof![
         4 => (prop_oneof![1 => Just(0.0), 6 => 0.5..60.0f64], -180.0..150.0f64, 5.0..300.0f64)
-            .prop_map(|(link, lo, w)| Joint::revolute(link, [lo, (lo + w).min(360.0)]).unwrap()),
+            .prop_map(|(link, lo, w)| Joint::revolute_deg(link, [lo, (lo + w).min(360.0)]).unwrap()),
         1 => (-90.0..90.0f64, 0.0..30.0f64, 0.5..30.0f64)
-            .prop_map(|(a, lo, w)| Joint::prismatic(a, [lo, lo + w]).unwrap()),
+            .prop_map(|(a, lo, w)| Joint::prismatic_deg(a, [lo, lo + w]).unwrap()),
     ]
 }
 
@@ -129,11 +129,12 @@ fn zero_length_rr_tail_never_panics() {
         "zero-tail",
         Transform2::IDENTITY,
         vec![
-            Joint::revolute(0.0, [0.0, 5.0]).unwrap(),
-            Joint::revolute(0.5, [0.0, 5.0]).unwrap(),
-            Joint::revolute(9.679744010001393, [119.72213317493211, 322.3741400816849]).unwrap(),
-            Joint::revolute(0.0, [-81.39800584948738, -76.39800584948738]).unwrap(),
-            Joint::revolute(0.0, [-101.11647518145786, -96.11647518145786]).unwrap(),
+            Joint::revolute_deg(0.0, [0.0, 5.0]).unwrap(),
+            Joint::revolute_deg(0.5, [0.0, 5.0]).unwrap(),
+            Joint::revolute_deg(9.679744010001393, [119.72213317493211, 322.3741400816849])
+                .unwrap(),
+            Joint::revolute_deg(0.0, [-81.39800584948738, -76.39800584948738]).unwrap(),
+            Joint::revolute_deg(0.0, [-101.11647518145786, -96.11647518145786]).unwrap(),
         ],
     )
     .unwrap();

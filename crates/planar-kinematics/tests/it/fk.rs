@@ -53,11 +53,11 @@ fn robot_and_q() -> impl Strategy<Value = (Robot, Vec<f64>)> {
             for (spec, s) in specs {
                 let (joint, value) = match spec {
                     JointSpec::Revolute { link, lo, hi } => (
-                        Joint::revolute(link, [lo, hi]).unwrap(),
+                        Joint::revolute_deg(link, [lo, hi]).unwrap(),
                         (lo + s * (hi - lo)).to_radians(),
                     ),
                     JointSpec::Prismatic { angle, lo, hi } => (
-                        Joint::prismatic(angle, [lo, hi]).unwrap(),
+                        Joint::prismatic_deg(angle, [lo, hi]).unwrap(),
                         lo + s * (hi - lo),
                     ),
                 };
@@ -188,4 +188,36 @@ fn paper_table2_misses_eq5() {
     assert!((end.angle.to_degrees() + 50.01).abs() < 1e-9);
     let target = DVec2::new(81.2017, 88.6496);
     assert!(end.translation.distance(target) > 12.0);
+}
+
+/// Code constructors take radians; the `_deg` ones degrees, as files do.
+#[test]
+fn constructors_take_radians_and_deg_helpers_degrees() {
+    use planar_kinematics::{Joint, JointError};
+    let rad = Joint::revolute(1.0, [-1.57, 1.57]).unwrap();
+    assert_eq!([rad.min(), rad.max()], [-1.57, 1.57]);
+    let deg = Joint::revolute_deg(1.0, [-90.0, 90.0]).unwrap();
+    assert_eq!(deg.max(), 90f64.to_radians());
+    assert_eq!(deg.file_limits(), [-90.0, 90.0]);
+    let slide = Joint::prismatic(std::f64::consts::FRAC_PI_2, [0.0, 2.0]).unwrap();
+    assert_eq!(
+        slide.kind(),
+        planar_kinematics::JointKind::Prismatic {
+            angle: std::f64::consts::FRAC_PI_2
+        }
+    );
+    assert!(matches!(
+        Joint::revolute(1.0, [-7.0, 0.0]),
+        Err(JointError::AngleOutOfRange {
+            field: "limits",
+            ..
+        })
+    ));
+    assert!(Joint::prismatic(f64::NAN, [0.0, 1.0]).is_err());
+    let fast = rad.with_max_velocity(2.0).unwrap();
+    assert_eq!(fast.max_velocity(), Some(2.0));
+    let fast = deg.with_max_velocity_deg(180.0).unwrap();
+    assert!((fast.max_velocity().unwrap() - std::f64::consts::PI).abs() < 1e-12);
+    assert!(fast.clone().with_max_jerk(0.0).is_err());
+    assert!(fast.with_max_acceleration(f64::NAN).is_err());
 }

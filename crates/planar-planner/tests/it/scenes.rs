@@ -187,7 +187,7 @@ fn a_long_arm_keeps_to_its_budget() {
     use planar_kinematics::{Joint, Robot};
     let n = 100;
     let joints = (0..n)
-        .map(|_| Joint::revolute(1.0 / n as f64, [-30.0, 30.0]).unwrap())
+        .map(|_| Joint::revolute_deg(1.0 / n as f64, [-30.0, 30.0]).unwrap())
         .collect();
     let robot = Robot::new("chain-100", Transform2::IDENTITY, joints).unwrap();
     let block = Polygon::new(vec![

@@ -117,8 +117,8 @@ fn a_thin_annulus_is_found_exactly() {
         "thin",
         Transform2::IDENTITY,
         vec![
-            Joint::revolute(1.0, [-180.0, 180.0]).unwrap(),
-            Joint::revolute(1.0, [170.0, 170.01]).unwrap(),
+            Joint::revolute_deg(1.0, [-180.0, 180.0]).unwrap(),
+            Joint::revolute_deg(1.0, [170.0, 170.01]).unwrap(),
         ],
     )
     .unwrap();
@@ -161,9 +161,9 @@ mod random_robots {
                 -180.0f64..150.0,
                 5.0f64..300.0
             )
-                .prop_map(|(link, lo, w)| Joint::revolute(link, [lo, (lo + w).min(360.0)]).unwrap()),
+                .prop_map(|(link, lo, w)| Joint::revolute_deg(link, [lo, (lo + w).min(360.0)]).unwrap()),
             1 => (-90.0f64..90.0, 0.0f64..20.0, 0.5f64..30.0)
-                .prop_map(|(a, lo, w)| Joint::prismatic(a, [lo, lo + w]).unwrap()),
+                .prop_map(|(a, lo, w)| Joint::prismatic_deg(a, [lo, lo + w]).unwrap()),
         ]
     }
 
@@ -274,7 +274,7 @@ fn a_tiny_arm_has_the_workspace_of_a_large_one_scaled() {
     use planar_geometry::Transform2;
     use planar_kinematics::Joint;
     let arm = |scale: f64| {
-        let joint = |link: f64| Joint::revolute(link * scale, [-170.0, 170.0]).unwrap();
+        let joint = |link: f64| Joint::revolute_deg(link * scale, [-170.0, 170.0]).unwrap();
         Robot::new(
             "arm",
             Transform2::IDENTITY,

@@ -82,11 +82,11 @@ fn dense_check(robot: &Robot, phi: f64, count: usize, seed: u64) -> (usize, usiz
 const ORIENTATIONS: [f64; 6] = [0.0, 30.0, 90.0, -60.0, 170.0, -135.0];
 
 fn joint_r(link: f64, lo: f64, hi: f64) -> Joint {
-    Joint::revolute(link, [lo, hi]).unwrap()
+    Joint::revolute_deg(link, [lo, hi]).unwrap()
 }
 
 fn joint_p(angle: f64, lo: f64, hi: f64) -> Joint {
-    Joint::prismatic(angle, [lo, hi]).unwrap()
+    Joint::prismatic_deg(angle, [lo, hi]).unwrap()
 }
 
 /// Arms with prismatic joints before, between and after the revolute ones.
