@@ -100,6 +100,51 @@ pub fn angle_in_range(a: f64, lo: f64, hi: f64) -> bool {
     offset <= width || offset >= TAU
 }
 
+/// The representative of `theta + 2 pi k` (radians) within `[lo, hi]`
+/// nearest to `prefer`, if any: the one angle helper for joint limits, an
+/// angle known modulo 2 pi fitted into a range that may be wider than
+/// 2 pi. The range is widened by `eps` on both sides and the result
+/// clamped onto `[lo, hi]`, so an angle a rounding error outside a limit
+/// lands on it. `None` for a non-finite `theta` or when no representative
+/// fits.
+///
+/// ```
+/// use std::f64::consts::PI;
+/// use planar_geometry::fit_angle;
+///
+/// // 350 degrees is -10 degrees, inside [-90, 90] degrees.
+/// let t = fit_angle(350f64.to_radians(), -PI / 2.0, PI / 2.0, 0.0, 0.0).unwrap();
+/// assert!((t - (-10f64).to_radians()).abs() < 1e-12);
+/// // In a range of 540 degrees, the representative nearest `prefer`.
+/// let t = fit_angle(0.0, -PI, 2.0 * PI, 1.9 * PI, 0.0).unwrap();
+/// assert!((t - 2.0 * PI).abs() < 1e-12);
+/// assert_eq!(fit_angle(PI, -0.1, 0.1, 0.0, 1e-12), None);
+/// ```
+#[inline]
+pub fn fit_angle(theta: f64, lo: f64, hi: f64, prefer: f64, eps: f64) -> Option<f64> {
+    use std::f64::consts::TAU;
+    if !theta.is_finite() {
+        return None;
+    }
+    // Smallest representative >= lo - eps.
+    let k = ((lo - eps - theta) / TAU).ceil();
+    let first = theta + k * TAU;
+    if first > hi + eps {
+        return None;
+    }
+    let mut best = first;
+    if hi - lo >= TAU - 2.0 * eps {
+        // Several representatives: take the one nearest `prefer`.
+        let j = ((prefer - first) / TAU).round().max(0.0);
+        let mut candidate = first + j * TAU;
+        while candidate > hi + eps {
+            candidate -= TAU;
+        }
+        best = candidate.max(first);
+    }
+    Some(best.clamp(lo, hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,49 +275,4 @@ mod tests {
             prop_assert_eq!(inside, expected);
         }
     }
-}
-
-/// The representative of `theta + 2 pi k` (radians) within `[lo, hi]`
-/// nearest to `prefer`, if any: the one angle helper for joint limits, an
-/// angle known modulo 2 pi fitted into a range that may be wider than
-/// 2 pi. The range is widened by `eps` on both sides and the result
-/// clamped onto `[lo, hi]`, so an angle a rounding error outside a limit
-/// lands on it. `None` for a non-finite `theta` or when no representative
-/// fits.
-///
-/// ```
-/// use std::f64::consts::PI;
-/// use planar_geometry::fit_angle;
-///
-/// // 350 degrees is -10 degrees, inside [-90, 90] degrees.
-/// let t = fit_angle(350f64.to_radians(), -PI / 2.0, PI / 2.0, 0.0, 0.0).unwrap();
-/// assert!((t - (-10f64).to_radians()).abs() < 1e-12);
-/// // In a range of 540 degrees, the representative nearest `prefer`.
-/// let t = fit_angle(0.0, -PI, 2.0 * PI, 1.9 * PI, 0.0).unwrap();
-/// assert!((t - 2.0 * PI).abs() < 1e-12);
-/// assert_eq!(fit_angle(PI, -0.1, 0.1, 0.0, 1e-12), None);
-/// ```
-#[inline]
-pub fn fit_angle(theta: f64, lo: f64, hi: f64, prefer: f64, eps: f64) -> Option<f64> {
-    use std::f64::consts::TAU;
-    if !theta.is_finite() {
-        return None;
-    }
-    // Smallest representative >= lo - eps.
-    let k = ((lo - eps - theta) / TAU).ceil();
-    let first = theta + k * TAU;
-    if first > hi + eps {
-        return None;
-    }
-    let mut best = first;
-    if hi - lo >= TAU - 2.0 * eps {
-        // Several representatives: take the one nearest `prefer`.
-        let j = ((prefer - first) / TAU).round().max(0.0);
-        let mut candidate = first + j * TAU;
-        while candidate > hi + eps {
-            candidate -= TAU;
-        }
-        best = candidate.max(first);
-    }
-    Some(best.clamp(lo, hi))
 }
