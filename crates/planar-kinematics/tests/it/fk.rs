@@ -218,6 +218,6 @@ fn constructors_take_radians_and_deg_helpers_degrees() {
     assert_eq!(fast.max_velocity(), Some(2.0));
     let fast = deg.with_max_velocity_deg(180.0).unwrap();
     assert!((fast.max_velocity().unwrap() - std::f64::consts::PI).abs() < 1e-12);
-    assert!(fast.clone().with_max_jerk(0.0).is_err());
+    assert!(fast.with_max_jerk(0.0).is_err());
     assert!(fast.with_max_acceleration(f64::NAN).is_err());
 }
