@@ -8,18 +8,18 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use planar_benches::workspace::{monte_carlo_bounds, rays, workspace};
-use planar_workspace::Method;
+use planar_workspace::WorkspaceMethod;
 
 fn rays_360(c: &mut Criterion) {
     let mut group = c.benchmark_group("workspace_360_rays");
     group.sample_size(10);
     for robot in planar_benches::all_robots() {
-        let ws = workspace(&robot, Method::Exact);
+        let ws = workspace(&robot, WorkspaceMethod::Exact);
         group.bench_function(BenchmarkId::new("exact", robot.name()), |b| {
             b.iter(|| black_box(rays(&ws)));
         });
         if robot.name() == "paper-5dof" {
-            for method in [Method::Sampled, Method::Paper] {
+            for method in [WorkspaceMethod::Sampled, WorkspaceMethod::Paper] {
                 let ws = workspace(&robot, method);
                 group.bench_function(
                     BenchmarkId::new(format!("{method:?}").to_lowercase(), robot.name()),

@@ -20,7 +20,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use planar_ik_projection::ccd::{CcdOptions, ccd_solve};
-use planar_ik_projection::{DlsOptions, Options, Outcome, Solver, Target, dls_solve};
+use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target, dls_solve};
 use planar_kinematics::Robot;
 
 pub mod k_peer;
@@ -133,9 +133,9 @@ impl Prepared {
     /// Prepares `peer` for `robot` (builds the projection solver once).
     pub fn new(robot: &Robot, peer: Peer) -> Prepared {
         let options = if peer == Peer::Paper {
-            Options::paper()
+            IkOptions::paper()
         } else {
-            Options::default()
+            IkOptions::default()
         };
         Prepared {
             robot: robot.clone(),

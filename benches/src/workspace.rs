@@ -7,19 +7,19 @@ use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
 use planar_kinematics::Robot;
-use planar_workspace::{Interval, Method, Options, Workspace, monte_carlo_radii};
+use planar_workspace::{Interval, Workspace, WorkspaceMethod, WorkspaceOptions, monte_carlo_radii};
 
 /// Rays per benchmark run.
 pub const RAYS: usize = 360;
 
 /// The workspace of `robot` by `method` (position workspace, defaults).
-pub fn workspace(robot: &Robot, method: Method) -> Workspace {
+pub fn workspace(robot: &Robot, method: WorkspaceMethod) -> Workspace {
     Workspace::new(
         robot,
         None,
-        Options {
+        WorkspaceOptions {
             method,
-            ..Options::default()
+            ..WorkspaceOptions::default()
         },
     )
 }
@@ -134,11 +134,11 @@ pub fn workspace_report(out: &mut String) {
          |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for robot in crate::all_robots() {
-        let exact_ws = workspace(&robot, Method::Exact);
+        let exact_ws = workspace(&robot, WorkspaceMethod::Exact);
         let (t_exact, exact) = time(5, || rays(&exact_ws));
-        let sampled_ws = workspace(&robot, Method::Sampled);
+        let sampled_ws = workspace(&robot, WorkspaceMethod::Sampled);
         let (t_sampled, sampled) = time(1, || rays(&sampled_ws));
-        let paper_ws = workspace(&robot, Method::Paper);
+        let paper_ws = workspace(&robot, WorkspaceMethod::Paper);
         let (t_paper, paper) = time(1, || rays(&paper_ws));
         // Samples per second of the baseline, then its equal-time budget.
         let probe = 200_000;

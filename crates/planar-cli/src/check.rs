@@ -16,6 +16,7 @@ use crate::output::short;
 use crate::{Failure, Outcome};
 use planar_collision::SCENE_FILE_LIMIT;
 use planar_kinematics::ROBOT_FILE_LIMIT;
+use planar_kinematics::Target;
 use planar_kinematics::toml_util::{ReadError, read_to_string_capped, size_text};
 
 /// Arguments of `planar check`.
@@ -201,13 +202,13 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
         }
     }
     let goal_line = match scene.goal() {
-        Goal::Pose { position, phi } => format!(
+        Goal::Target(Target::Pose { position, phi }) => format!(
             "pose x = {}, y = {}, phi = {} deg",
             short(position.x),
             short(position.y),
             short(phi.to_degrees())
         ),
-        Goal::Position(p) => format!(
+        Goal::Target(Target::Position(p)) => format!(
             "position x = {}, y = {} (any orientation)",
             short(p.x),
             short(p.y)
@@ -217,7 +218,7 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
     let _ = writeln!(text, "  goal: {goal_line}");
     // Notes on goals that cannot be met, which the planner will report.
     let goal_point = match scene.goal() {
-        Goal::Pose { position, .. } | Goal::Position(position) => Some(*position),
+        Goal::Target(Target::Pose { position, .. } | Target::Position(position)) => Some(*position),
         Goal::Q(_) => None,
     };
     if let Some(point) = goal_point {

@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use planar_geometry::{DVec2, wrap_angle};
-use planar_ik_projection::{Options as IkOptions, Outcome as IkOutcome, Solver, Target};
+use planar_ik_projection::{IkOptions, Outcome as IkOutcome, Solver, Target};
 use planar_kinematics::{Robot, paper_robot};
-use planar_workspace::{Interval, Options as WsOptions, Workspace, area};
+use planar_workspace::{Interval, Workspace, WorkspaceOptions, area};
 
 use crate::output::fixed;
 use crate::{Failure, Outcome};
@@ -160,7 +160,7 @@ fn inverse_kinematics(robot: &Robot, dir: &Path, md: &mut String) -> Result<(), 
 
 /// Section 3: the polar workspace of Fig. 4.
 fn workspace(robot: &Robot, dir: &Path, md: &mut String) -> Result<(), Failure> {
-    let ws = Workspace::new(robot, None, WsOptions::default());
+    let ws = Workspace::new(robot, None, WorkspaceOptions::default());
     let rays = 360;
     let t = Instant::now();
     let intervals: Vec<Vec<Interval>> = (0..rays)

@@ -12,6 +12,7 @@ use planar_kinematics::Robot;
 use planar_planner::{Method, NoPath, Plan, Planner, PlannerOptions};
 
 use crate::Failure;
+use planar_kinematics::Target;
 
 /// The paper's scene (Figs. 8-9, `configs/scenes/paper.toml`): a 20 cm
 /// square obstacle where the plain IK's arm passes on its way from the
@@ -20,10 +21,10 @@ pub(crate) fn paper_scene(robot: &Robot) -> Result<Scene, Failure> {
     scene(
         robot,
         &[[40.0, 60.0], [60.0, 60.0], [60.0, 80.0], [40.0, 80.0]],
-        Goal::Pose {
+        Goal::Target(Target::Pose {
             position: DVec2::new(81.2017, 88.6496),
             phi: (-30f64).to_radians(),
-        },
+        }),
     )
 }
 
@@ -42,7 +43,7 @@ pub(crate) fn u_trap_scene(robot: &Robot) -> Result<Scene, Failure> {
             [105.0, 45.0],
             [70.0, 45.0],
         ],
-        Goal::Position(DVec2::new(95.0, 55.0)),
+        Goal::Target(Target::Position(DVec2::new(95.0, 55.0))),
     )
 }
 

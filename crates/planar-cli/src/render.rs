@@ -21,6 +21,7 @@ use crate::input::parse_q;
 use crate::output::short;
 use crate::svg::{self, Bounds, escape, n, polygon_points, pt, zone_path};
 use crate::{Failure, Outcome};
+use planar_kinematics::Target;
 
 /// Arguments of `planar render`.
 #[derive(Debug, clap::Args)]
@@ -198,7 +199,9 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
         .flat_map(|p| p.vertices())
         .for_each(|&v| b.add(v));
     match scene.map(Scene::goal) {
-        Some(Goal::Pose { position, .. } | Goal::Position(position)) => b.add(*position),
+        Some(Goal::Target(Target::Pose { position, .. } | Target::Position(position))) => {
+            b.add(*position)
+        }
         Some(Goal::Q(_)) => goal_q.iter().flatten().for_each(|&c| b.add(c)),
         None => {}
     }
@@ -295,7 +298,7 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
     // The goal.
     let mark = font * 0.6;
     match scene.map(Scene::goal) {
-        Some(Goal::Pose { position, phi }) => {
+        Some(Goal::Target(Target::Pose { position, phi })) => {
             let tip = *position + 3.0 * mark * DVec2::from_angle(*phi);
             let _ = writeln!(
                 s,
@@ -310,7 +313,7 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
                 n(-tip.y)
             );
         }
-        Some(Goal::Position(position)) => {
+        Some(Goal::Target(Target::Position(position))) => {
             let (a, c) = (
                 *position + DVec2::new(-mark, -mark),
                 *position + DVec2::new(mark, mark),
@@ -452,13 +455,15 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
             }
         }
         let goal = match scene.map(Scene::goal) {
-            Some(Goal::Pose { position, phi }) => format!(
+            Some(Goal::Target(Target::Pose { position, phi })) => format!(
                 "goal pose ({}, {}, {} deg)",
                 short(position.x),
                 short(position.y),
                 short(phi.to_degrees())
             ),
-            Some(Goal::Position(p)) => format!("goal position ({}, {})", short(p.x), short(p.y)),
+            Some(Goal::Target(Target::Position(p))) => {
+                format!("goal position ({}, {})", short(p.x), short(p.y))
+            }
             Some(Goal::Q(_)) => "goal q (dashed)".to_string(),
             None => String::new(),
         };

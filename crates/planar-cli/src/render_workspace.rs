@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use planar_geometry::DVec2;
 use planar_kinematics::Robot;
-use planar_workspace::{Interval, Options, Workspace, area};
+use planar_workspace::{Interval, Workspace, WorkspaceOptions, area};
 use rayon::prelude::*;
 
 use crate::svg::{n, pt};
@@ -18,7 +18,7 @@ const FILL: &str = "#7fb8e6";
 /// The intervals on `rays` equally spaced rays (the first at 0 degrees),
 /// computed in parallel.
 pub(crate) fn rays(robot: &Robot, rays: usize) -> Vec<Vec<Interval>> {
-    let ws = Workspace::new(robot, None, Options::default());
+    let ws = Workspace::new(robot, None, WorkspaceOptions::default());
     (0..rays)
         .into_par_iter()
         .map(|k| ws.ray(std::f64::consts::TAU * k as f64 / rays as f64))

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use indicatif::ProgressBar;
 use planar_kinematics::Robot;
 use planar_kinematics::toml_util::clip;
-use planar_workspace::{Interval, Options, Workspace};
+use planar_workspace::{Interval, Workspace, WorkspaceOptions};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -267,9 +267,9 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         (None, Some(path)) => Angles::List(read_angles(path)?),
         (None, None) => return Err(Failure::input("give --rays N or --angles FILE")),
     };
-    let options = Options {
+    let options = WorkspaceOptions {
         tolerance: args.tolerance,
-        ..Options::default()
+        ..WorkspaceOptions::default()
     };
     // Degrees reduced modulo 360 exactly before the conversion, so that a
     // huge angle (1e16) keeps its true residue; the output echoes the

@@ -18,6 +18,7 @@ use toml::{Table, Value};
 
 use crate::error::{ObstacleError, SceneError};
 use crate::scene::{Goal, Scene};
+use planar_kinematics::Target;
 
 const SCENE_KEYS: &str = "robot, safety_distance, obstacles, start, goal";
 
@@ -252,10 +253,10 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
             within_bounds("goal.pose", &[x, y])?;
             // Reduced modulo 360 exactly, in degrees, before the conversion:
             // a huge angle (1e16) keeps its true residue.
-            Goal::Pose {
+            Goal::Target(Target::Pose {
                 position: DVec2::new(x, y),
                 phi: (phi % 360.0).to_radians(),
-            }
+            })
         }
         (["position"], t) => {
             let v = numbers(&t["position"], "goal.position", "an array [x, y]")?;
@@ -268,7 +269,7 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
                 });
             };
             within_bounds("goal.position", &[x, y])?;
-            Goal::Position(DVec2::new(x, y))
+            Goal::Target(Target::Position(DVec2::new(x, y)))
         }
         (["q"], t) => {
             let values = numbers(&t["q"], "goal.q", "an array of joint values")?;

@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use planar_geometry::{DVec2, Polygon};
-use planar_kinematics::Robot;
+use planar_geometry::Polygon;
 use planar_kinematics::toml_util::{ReadError, read_to_string_capped};
+use planar_kinematics::{Robot, Target};
 
 use crate::checker::{Clearance, CollisionChecker, Violation};
 use crate::error::{SceneError, SceneLoadError};
@@ -14,17 +14,26 @@ use crate::zone::SafetyZone;
 /// Where the motion should end (internal units: radians, lengths).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Goal {
-    /// The end point at `position` with end orientation `phi` (radians).
-    Pose {
-        /// Target end point.
-        position: DVec2,
-        /// Target end orientation phi = c_n, radians.
-        phi: f64,
-    },
-    /// The end point at this position, any orientation.
-    Position(DVec2),
+    /// The end of the arm at a pose or a position ([`Target`], radians).
+    Target(Target),
     /// This joint vector.
     Q(Vec<f64>),
+}
+
+impl From<Target> for Goal {
+    fn from(target: Target) -> Goal {
+        Goal::Target(target)
+    }
+}
+
+impl Goal {
+    /// The task-space target, unless the goal is a joint vector.
+    pub fn target(&self) -> Option<&Target> {
+        match self {
+            Goal::Target(t) => Some(t),
+            Goal::Q(_) => None,
+        }
+    }
 }
 
 /// A validated scene: the robot's start is within its limits and free, the
@@ -305,10 +314,12 @@ fn check_task(robot: &Robot, start: &[f64], goal: &Goal) -> Result<(), SceneErro
             }
             finite("goal.q", q)?;
         }
-        Goal::Pose { position, phi } => {
+        Goal::Target(Target::Pose { position, phi }) => {
             finite("goal.pose", &[position.x, position.y, *phi])?;
         }
-        Goal::Position(position) => finite("goal.position", &[position.x, position.y])?,
+        Goal::Target(Target::Position(position)) => {
+            finite("goal.position", &[position.x, position.y])?
+        }
     }
     Ok(())
 }

@@ -7,7 +7,7 @@
 
 use std::time::Instant;
 
-use planar_ik_projection::{Options, Outcome, Solver, Stage, Target};
+use planar_ik_projection::{IkOptions, IkStage, Outcome, Solver, Target};
 use planar_kinematics::Robot;
 
 fn main() {
@@ -27,7 +27,10 @@ fn main() {
         if only.as_deref().is_some_and(|o| o != robot.name()) {
             continue;
         }
-        for (label, options) in [("paper", Options::paper()), ("full", Options::default())] {
+        for (label, options) in [
+            ("paper", IkOptions::paper()),
+            ("full", IkOptions::default()),
+        ] {
             let solver = Solver::with_options(&robot, options);
             for pose in [true, false] {
                 let qs = robot.sample_seeded(42, n);
@@ -53,11 +56,11 @@ fn main() {
                             attempts += u64::from(s.attempts);
                             max_correction = f64::max(max_correction, s.correction);
                             stages[match s.stage {
-                                Stage::Projection => 0,
-                                Stage::Repair => 1,
-                                Stage::Search => 2,
-                                Stage::Fallback => 3,
-                                Stage::Exhaustive => 4,
+                                IkStage::Projection => 0,
+                                IkStage::Repair => 1,
+                                IkStage::Search => 2,
+                                IkStage::Fallback => 3,
+                                IkStage::Exhaustive => 4,
                             }] += 1;
                         }
                         Outcome::Unreachable(_) => unreachable += 1,

@@ -38,9 +38,11 @@
 mod error;
 mod load;
 mod robot;
+mod target;
 pub mod toml_util;
 
 pub use error::{JointError, LoadError, RobotError};
+pub use target::Target;
 
 /// The largest length a robot may have, in its own length unit: every
 /// `link`, every prismatic upper limit, the maximum reach (their sum) and

@@ -87,11 +87,11 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
             }
             return Ok(GoalSpec::Q(q.clone()));
         }
-        Goal::Pose { position, phi } => Target::Pose {
+        Goal::Target(Target::Pose { position, phi }) => Target::Pose {
             position: *position,
             phi: *phi,
         },
-        Goal::Position(p) => Target::Position(*p),
+        Goal::Target(Target::Position(p)) => Target::Position(*p),
     };
     let point = target.position();
     // Claimed only when clearly inside: a goal on the zone's boundary is

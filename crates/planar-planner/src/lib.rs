@@ -26,19 +26,17 @@
 //!
 //! # Example
 //! ```
-//! use planar_collision::{Goal, Scene};
-//! use planar_geometry::{DVec2, Polygon};
-//! use planar_planner::{Planner, PlannerOptions};
+//! use planar_planner::prelude::*;
 //!
 //! // The paper's scene (configs/scenes/paper.toml): its robot, one square
 //! // obstacle, k = 2, from the stretched arm to the pose of Eq. (5).
 //! let square = [[40.0, 60.0], [60.0, 60.0], [60.0, 80.0], [40.0, 80.0]];
 //! let obstacle = Polygon::new(square.iter().map(|&[x, y]| DVec2::new(x, y)).collect())?;
-//! let goal = Goal::Pose {
+//! let goal = Goal::Target(Target::Pose {
 //!     position: DVec2::new(81.2017, 88.6496),
 //!     phi: (-30f64).to_radians(),
-//! };
-//! let robot = planar_kinematics::paper_robot();
+//! });
+//! let robot = paper_robot();
 //! let scene = Scene::new(robot, vec![obstacle], 2.0, vec![0.0; 5], goal)?;
 //! let plan = Planner::new(scene.clone(), PlannerOptions::default()).plan()?;
 //! let first = &plan.waypoints[0];
@@ -54,6 +52,19 @@
 // A library never prints: results and errors go to the caller (its unit
 // tests may, and see the dev-dependencies).
 #![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
+
+/// Everything one plan needs, in one `use`:
+/// `use planar_planner::prelude::*;` brings the scene and its parts (robot,
+/// joints, obstacles, goals and targets), the planner, its options and
+/// answers.
+pub mod prelude {
+    pub use crate::{
+        Method, NoPath, Plan, Planner, PlannerOptions, Stage, Trajectory, TrajectoryState, Waypoint,
+    };
+    pub use planar_collision::{CollisionChecker, Goal, Scene, SceneError};
+    pub use planar_geometry::{DVec2, Polygon, Transform2};
+    pub use planar_kinematics::{Joint, Robot, Target, paper_robot};
+}
 
 pub mod astar;
 mod goal;

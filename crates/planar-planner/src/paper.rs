@@ -43,13 +43,13 @@ use std::sync::OnceLock;
 
 use planar_collision::{CollisionChecker, Violation};
 use planar_geometry::{DVec2, Segment, Transform2, wrap_angle};
-use planar_ik_projection::{DlsOptions, Options, Outcome, Solver, Target};
+use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target};
 use planar_kinematics::Robot;
 
 use crate::goal::{GoalSpec, ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
 use crate::plan::Budget;
 
-/// Options of the paper's method.
+/// IkOptions of the paper's method.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperOptions {
     /// Step of the end point's path as a fraction of the robot's maximum
@@ -141,8 +141,8 @@ impl Clone for Compensator {
 /// IK options for the many solves of the improved IK and of goal
 /// sampling: a short search and a small numeric fallback, since another
 /// seed or another turn is tried next anyway.
-pub(crate) fn quick_options() -> Options {
-    Options {
+pub(crate) fn quick_options() -> IkOptions {
+    IkOptions {
         search_attempts: 24,
         fallback: DlsOptions {
             restarts: 2,
@@ -155,7 +155,7 @@ pub(crate) fn quick_options() -> Options {
         // target they still prove out of reach is not searched for).
         proof_cells: 500,
         span_cells: 200,
-        ..Options::default()
+        ..IkOptions::default()
     }
 }
 

@@ -7,7 +7,7 @@
 
 use planar_geometry::DVec2;
 use planar_kinematics::{Robot, random_robot, seeded_rng};
-use planar_workspace::{Interval, Method, Options, Workspace};
+use planar_workspace::{Interval, Workspace, WorkspaceMethod, WorkspaceOptions};
 
 /// (misses, bad witnesses) of `samples` uniform joint vectors.
 fn check(robot: &Robot, ws: &Workspace, samples: usize, seed: u64) -> (usize, usize) {
@@ -56,21 +56,21 @@ fn main() {
     println!("robot | dof | exact? | misses exact | misses sampled | misses paper | bad witnesses");
     let mut totals = [0usize; 4];
     for (k, robot) in robots.iter().enumerate() {
-        let exact = Workspace::new(robot, None, Options::default());
+        let exact = Workspace::new(robot, None, WorkspaceOptions::default());
         let sampled = Workspace::new(
             robot,
             None,
-            Options {
-                method: Method::Sampled,
-                ..Options::default()
+            WorkspaceOptions {
+                method: WorkspaceMethod::Sampled,
+                ..WorkspaceOptions::default()
             },
         );
         let paper = Workspace::new(
             robot,
             None,
-            Options {
-                method: Method::Paper,
-                ..Options::default()
+            WorkspaceOptions {
+                method: WorkspaceMethod::Paper,
+                ..WorkspaceOptions::default()
             },
         );
         let (me, be) = check(robot, &exact, samples, 100 + k as u64);

@@ -5,7 +5,7 @@
 use planar_geometry::DVec2;
 use planar_ik_projection::{Outcome, Solver, Target};
 use planar_kinematics::Robot;
-use planar_workspace::{BoundaryCurves, Options, Workspace, monte_carlo_radii};
+use planar_workspace::{BoundaryCurves, Workspace, WorkspaceOptions, monte_carlo_radii};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -14,7 +14,7 @@ fn main() {
     let alpha: f64 = match args.get(2) {
         Some(a) => a.parse::<f64>().unwrap().to_radians(),
         None => {
-            let ws = Workspace::new(&robot, None, Options::default());
+            let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
             monte_carlo_radii(
                 &robot,
                 40,
@@ -59,7 +59,7 @@ fn main() {
         walk(&robot, alpha, r0, 1.0);
         walk(&robot, alpha, r0, -1.0);
     }
-    let ws = Workspace::new(&robot, None, Options::default());
+    let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
     println!(
         "{:?}",
         ws.ray(alpha).iter().map(|i| i.r).collect::<Vec<_>>()

@@ -3,8 +3,8 @@
 //! union of disjoint closed intervals, each endpoint with a witness joint
 //! vector.
 //!
-//! Three methods ([`Method`]):
-//! - [`Method::Exact`] (default): the radii where
+//! Three methods ([`WorkspaceMethod`]):
+//! - [`WorkspaceMethod::Exact`] (default): the radii where
 //!   the ray meets the curves that can bound the workspace (arcs and
 //!   segments traced by joints at their limits and aligned, singular,
 //!   configurations, see [`BoundaryCurves`]) are every possible interval
@@ -12,10 +12,10 @@
 //!   per gap between them decides the ray. No reachable piece is missed,
 //!   however thin. The constant-orientation workspace is reduced to the
 //!   sub-chains' curves (joints 2..n revolute).
-//! - [`Method::Sampled`] (the fallback for degenerate chains): a coarse search in [0, R_max] with the
+//! - [`WorkspaceMethod::Sampled`] (the fallback for degenerate chains): a coarse search in [0, R_max] with the
 //!   IK as membership test, completed with the radii where seeded Monte Carlo
 //!   samples cross the ray, then bisection.
-//! - [`Method::Paper`]: the paper's method alone, its maximum (Eq. (6),
+//! - [`WorkspaceMethod::Paper`]: the paper's method alone, its maximum (Eq. (6),
 //!   Fig. 5, [`paper_max`]) and minimum (Figs. 6-7, [`paper_min`]) bounding
 //!   the coarse search, then bisection.
 //!
@@ -24,10 +24,10 @@
 //! # Example
 //! ```
 //! use planar_kinematics::paper_robot;
-//! use planar_workspace::{Options, Workspace};
+//! use planar_workspace::{WorkspaceOptions, Workspace};
 //!
 //! let robot = paper_robot();
-//! let ws = Workspace::new(&robot, None, Options::default());
+//! let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
 //! let intervals = ws.ray(0.0);
 //! // Along the x axis the stretched arm reaches 135 cm.
 //! let last = intervals.last().expect("the ray meets the workspace");
@@ -47,8 +47,8 @@ mod polar;
 pub use boundary::{BoundaryCurves, Candidate};
 pub use paper::{paper_max, paper_min};
 pub use polar::{
-    Interval, MAX_COARSE, MAX_SAMPLES, Method, Options, Workspace, WorkspaceOptionsError, area,
-    monte_carlo_radii,
+    Interval, MAX_COARSE, MAX_SAMPLES, Workspace, WorkspaceMethod, WorkspaceOptions,
+    WorkspaceOptionsError, area, monte_carlo_radii,
 };
 
 /// The README's example, compiled and run as a doc test.

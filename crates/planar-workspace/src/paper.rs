@@ -2,7 +2,7 @@
 //! the maximum along the target vector (Eq. (6) and the limit-angle
 //! procedure of Fig. 5) and the minimum (the swing-centre procedure of
 //! Figs. 6-7). They set the range [l_min, l_max] of the paper's coarse
-//! search ([`crate::Method::Paper`]).
+//! search ([`crate::WorkspaceMethod::Paper`]).
 //!
 //! The paper states both procedures in words for revolute chains; the
 //! reading chosen here (and written in `docs/workspace.md`):

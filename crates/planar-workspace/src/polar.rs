@@ -5,7 +5,7 @@ use planar_geometry::{DVec2, angle_diff};
 
 use crate::boundary::{BoundaryCurves, Candidate};
 use crate::oriented::OrientedCurves;
-use planar_ik_projection::{DlsOptions, Options as IkOptions, Outcome, Solver, Target, Tolerance};
+use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target, Tolerance};
 use planar_kinematics::Robot;
 
 /// One reachable interval [r_min, r_max] on a ray, with a witness joint
@@ -21,7 +21,7 @@ pub struct Interval {
 
 /// Tuning of the ray search.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Options {
+pub struct WorkspaceOptions {
     /// Accuracy of the interval endpoints, length units; `None`: 1e-6, or
     /// 1e-8 of the robot's reach where that is smaller (a tolerance in
     /// length units would be a sizeable part of a tiny robot). With the
@@ -35,12 +35,12 @@ pub struct Options {
     /// Angular half-width of the band of samples taken for a ray, radians.
     pub band: f64,
     /// Which method computes the rays.
-    pub method: Method,
+    pub method: WorkspaceMethod,
 }
 
 /// The method behind [`Workspace::ray`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Method {
+pub enum WorkspaceMethod {
     /// Boundary-curve candidates (exact, see [`BoundaryCurves`]) wherever
     /// they apply: the position workspace of a chain whose critical
     /// families the enumeration covers; the sampled search elsewhere.
@@ -55,12 +55,12 @@ pub enum Method {
     Paper,
 }
 
-/// The most coarse radii per ray [`Options::coarse`] may ask for.
+/// The most coarse radii per ray [`WorkspaceOptions::coarse`] may ask for.
 pub const MAX_COARSE: usize = 1 << 20;
-/// The most Monte Carlo samples [`Options::samples`] may ask for.
+/// The most Monte Carlo samples [`WorkspaceOptions::samples`] may ask for.
 pub const MAX_SAMPLES: usize = 1 << 24;
 
-/// An [`Options`] field out of its domain.
+/// An [`WorkspaceOptions`] field out of its domain.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum WorkspaceOptionsError {
@@ -90,7 +90,7 @@ pub enum WorkspaceOptionsError {
     Orientation(f64),
 }
 
-impl Options {
+impl WorkspaceOptions {
     /// Checks every field: a finite positive tolerance, a finite band of
     /// at least 0, 2..=[`MAX_COARSE`] coarse radii and at most
     /// [`MAX_SAMPLES`] samples.
@@ -132,9 +132,9 @@ impl Options {
     /// tolerance or band replaced by the default: what
     /// [`Workspace::new`] computes with, so that no value can make it
     /// allocate without bound.
-    fn bounded(self) -> Options {
-        let default = Options::default();
-        Options {
+    fn bounded(self) -> WorkspaceOptions {
+        let default = WorkspaceOptions::default();
+        WorkspaceOptions {
             tolerance: self.tolerance.filter(|t| t.is_finite() && *t > 0.0),
             coarse: self.coarse.clamp(2, MAX_COARSE),
             samples: self.samples.min(MAX_SAMPLES),
@@ -148,14 +148,14 @@ impl Options {
     }
 }
 
-impl Default for Options {
-    fn default() -> Options {
-        Options {
+impl Default for WorkspaceOptions {
+    fn default() -> WorkspaceOptions {
+        WorkspaceOptions {
             tolerance: None,
             coarse: 64,
             samples: 20_000,
             band: 0.5f64.to_radians(),
-            method: Method::Exact,
+            method: WorkspaceMethod::Exact,
         }
     }
 }
@@ -168,7 +168,7 @@ pub struct Workspace {
     /// The solver with a larger search budget, for the decisive gap tests.
     decisive: Solver,
     orientation: Option<f64>,
-    options: Options,
+    options: WorkspaceOptions,
     /// `options.tolerance`, resolved for this robot.
     tolerance: f64,
     /// Monte Carlo end points as (polar angle, radius), sorted by angle.
@@ -233,7 +233,7 @@ fn orientation_samples(
 
 impl Workspace {
     /// The workspace of `robot`, its options validated first
-    /// ([`Options::validate`]); `orientation` (radians) fixes the end
+    /// ([`WorkspaceOptions::validate`]); `orientation` (radians) fixes the end
     /// orientation (the constant-orientation workspace).
     ///
     /// # Errors
@@ -242,7 +242,7 @@ impl Workspace {
     pub fn try_new(
         robot: &Robot,
         orientation: Option<f64>,
-        options: Options,
+        options: WorkspaceOptions,
     ) -> Result<Workspace, WorkspaceOptionsError> {
         options.validate()?;
         if let Some(phi) = orientation.filter(|phi| !phi.is_finite()) {
@@ -252,12 +252,12 @@ impl Workspace {
     }
 
     /// The workspace of `robot`; `orientation` (radians) fixes the end
-    /// orientation (the constant-orientation workspace). Options out of
+    /// orientation (the constant-orientation workspace). WorkspaceOptions out of
     /// their domain are brought into it (counts clamped to
     /// 2..=[`MAX_COARSE`] and [`MAX_SAMPLES`], a bad tolerance or band
     /// replaced by the default), and a non-finite orientation is taken as
     /// 0: [`Workspace::try_new`] reports them instead.
-    pub fn new(robot: &Robot, orientation: Option<f64>, options: Options) -> Workspace {
+    pub fn new(robot: &Robot, orientation: Option<f64>, options: WorkspaceOptions) -> Workspace {
         let options = options.bounded();
         let orientation = orientation.map(|phi| if phi.is_finite() { phi } else { 0.0 });
         // Membership tests near a boundary are often out of reach: a smaller
@@ -286,7 +286,7 @@ impl Workspace {
             },
             ..IkOptions::default()
         };
-        let exact = options.method == Method::Exact;
+        let exact = options.method == WorkspaceMethod::Exact;
         let curves = (orientation.is_none() && exact)
             .then(|| BoundaryCurves::new(robot))
             .filter(BoundaryCurves::is_complete);
@@ -295,7 +295,7 @@ impl Workspace {
             .map(|phi| OrientedCurves::new(robot, phi))
             .filter(OrientedCurves::is_complete);
         let is_exact = curves.is_some() || oriented.is_some();
-        let mut seeds = if is_exact || options.method == Method::Paper {
+        let mut seeds = if is_exact || options.method == WorkspaceMethod::Paper {
             Vec::new()
         } else if let Some(phi) = orientation {
             orientation_samples(robot, phi, options.samples, 0x5eed_0f5a)
@@ -586,7 +586,7 @@ impl Workspace {
     /// The sampled search: coarse radii and Monte Carlo crossings, then
     /// bisection at every change of membership.
     fn sampled_ray(&self, alpha: f64) -> Vec<Interval> {
-        let (r_min, r_max) = if self.options.method == Method::Paper {
+        let (r_min, r_max) = if self.options.method == WorkspaceMethod::Paper {
             match crate::paper::paper_max(&self.robot, alpha) {
                 Some(hi) => (crate::paper::paper_min(&self.robot).min(hi), hi),
                 None => return Vec::new(),

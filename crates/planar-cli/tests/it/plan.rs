@@ -5,6 +5,7 @@
 use planar_collision::{Goal, Scene};
 
 use crate::support::{assert_input_error, planar, root, stderr, stdout, temp};
+use planar_kinematics::Target;
 
 fn json(out: &std::process::Output) -> serde_json::Value {
     serde_json::from_str(&stdout(out)).unwrap()
@@ -32,7 +33,7 @@ fn recheck(scene_path: &str, plan: &serde_json::Value) {
     assert_eq!(points[0].1.as_slice(), scene.start());
     let end = robot.fk(&points[points.len() - 1].1);
     match scene.goal() {
-        Goal::Pose { position, phi } => {
+        Goal::Target(Target::Pose { position, phi }) => {
             assert!(end.translation.distance(*position) <= 1e-6);
             assert!(
                 planar_geometry::wrap_angle(end.angle - phi)
@@ -41,7 +42,7 @@ fn recheck(scene_path: &str, plan: &serde_json::Value) {
                     <= 1e-6
             );
         }
-        Goal::Position(p) => assert!(end.translation.distance(*p) <= 1e-6),
+        Goal::Target(Target::Position(p)) => assert!(end.translation.distance(*p) <= 1e-6),
         Goal::Q(q) => assert_eq!(&points[points.len() - 1].1, q),
     }
     let k = scene.safety_distance();

@@ -7,6 +7,7 @@ use planar_collision::{Goal, ObstacleError, Scene, SceneError, SceneLoadError, c
 use proptest::prelude::*;
 
 use crate::common::scenes_dir;
+use planar_kinematics::Target;
 
 const GOOD: &str = r#"
 robot = "../robots/paper-5dof.toml"
@@ -66,7 +67,7 @@ fn good_scene_loads() {
     assert_eq!(scene.obstacles().len(), 1);
     assert_eq!(scene.start(), &[0.0; 5]);
     match scene.goal() {
-        Goal::Pose { position, phi } => {
+        Goal::Target(Target::Pose { position, phi }) => {
             assert_eq!(position.x, 81.2017);
             assert!((phi - (-30f64).to_radians()).abs() < 1e-15);
         }
@@ -646,7 +647,7 @@ fn goal_non_finite() {
 #[test]
 fn goal_inside_a_zone_is_a_valid_scene() {
     let scene = Scene::load(scenes_dir().join("goal-in-zone.toml")).unwrap();
-    let Goal::Position(p) = scene.goal() else {
+    let Goal::Target(Target::Position(p)) = scene.goal() else {
         panic!()
     };
     let d = scene.obstacles()[0].distance_to_point(*p);
@@ -727,12 +728,12 @@ fn goal_orientation_is_reduced_modulo_360_in_degrees() {
     // 1e16 = 27777777777777 * 360 + 280 exactly.
     let scene = load(&GOOD.replace("-30.0]", "1e16]")).unwrap();
     match scene.goal() {
-        Goal::Pose { phi, .. } => assert_eq!(*phi, 280f64.to_radians()),
+        Goal::Target(Target::Pose { phi, .. }) => assert_eq!(*phi, 280f64.to_radians()),
         other => panic!("{other:?}"),
     }
     let scene = load(&GOOD.replace("-30.0]", "-390.0]")).unwrap();
     match scene.goal() {
-        Goal::Pose { phi, .. } => assert_eq!(*phi, (-30f64).to_radians()),
+        Goal::Target(Target::Pose { phi, .. }) => assert_eq!(*phi, (-30f64).to_radians()),
         other => panic!("{other:?}"),
     }
 }

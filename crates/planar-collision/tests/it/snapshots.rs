@@ -2,6 +2,7 @@
 //! `configs/scenes/`, rounded to 1e-9 in the report type.
 
 use planar_collision::{Goal, check_scene};
+use planar_kinematics::Target;
 use serde::Serialize;
 
 fn round(v: f64) -> f64 {
@@ -35,13 +36,15 @@ fn start_clearance_of_config_scenes() {
         let (scene, clearance) = check_scene(path).unwrap();
         let robot = scene.robot();
         let goal = match scene.goal() {
-            Goal::Pose { position, phi } => format!(
+            Goal::Target(Target::Pose { position, phi }) => format!(
                 "pose [{}, {}, {} deg]",
                 round(position.x),
                 round(position.y),
                 round(phi.to_degrees())
             ),
-            Goal::Position(p) => format!("position [{}, {}]", round(p.x), round(p.y)),
+            Goal::Target(Target::Position(p)) => {
+                format!("position [{}, {}]", round(p.x), round(p.y))
+            }
             Goal::Q(q) => format!(
                 "q {:?}",
                 robot

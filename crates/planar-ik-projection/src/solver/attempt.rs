@@ -8,6 +8,7 @@
 use planar_geometry::{DVec2, Transform2};
 use planar_kinematics::Joint;
 
+use super::IkMethod;
 use super::joint::{single, steer};
 use super::{Solver, Target};
 use crate::angles::{Tol, fit_angle, fit_angle_eps};
@@ -231,7 +232,8 @@ impl Solver {
             } else {
                 let (dmin, dmax) = reach.estimate[i + 1];
                 let want = dmin + choices.lambda[i] * (dmax - dmin);
-                let aim = (!self.options.paper_only).then_some(reach.direction[i + 1]);
+                let aim =
+                    (self.options.method != IkMethod::Paper).then_some(reach.direction[i + 1]);
                 steer(
                     joint,
                     centre,

@@ -2,12 +2,12 @@
 //! any attempt (the chain's span, provable on first need, and the sum of
 //! the revolute limits), and the exhaustive search of the joint box where
 //! the chain has no free choice, which either proves the target
-//! unreachable or finds it ([`Stage::Exhaustive`]).
+//! unreachable or finds it ([`IkStage::Exhaustive`]).
 
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::JointKind;
 
-use super::{Outcome, Solver, Stage, Target, Unreachable};
+use super::{IkStage, Outcome, Solver, Target, Unreachable};
 use crate::proof::{self, Verdict};
 
 /// Provable (lower, upper) bounds of the distance from the base to the end
@@ -131,7 +131,7 @@ impl Solver {
             self.options.proof_cells,
         ) {
             Verdict::Met(mut q) => self
-                .finish(target, &mut q, Stage::Exhaustive, attempts)
+                .finish(target, &mut q, IkStage::Exhaustive, attempts)
                 .map(Outcome::Solved),
             Verdict::Impossible => Some(Outcome::Unreachable(Unreachable::Exhaustive)),
             Verdict::Undecided => None,

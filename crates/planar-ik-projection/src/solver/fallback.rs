@@ -1,13 +1,13 @@
-//! Stage 4, [`Stage::Fallback`]: limit-clamped damped least squares from
+//! IkStage 4, [`IkStage::Fallback`]: limit-clamped damped least squares from
 //! the preference and random starts, the best start polished further when
 //! it ended near a singular answer on the workspace's boundary.
 
-use super::{Solution, Solver, Stage, Target};
+use super::{IkStage, Solution, Solver, Target};
 use crate::dls;
 
 impl Solver {
     /// The fallback stage: [`dls::dls_best`] from `prefer` and random
-    /// starts within the [`Options::fallback`](super::Options::fallback)
+    /// starts within the [`IkOptions::fallback`](super::IkOptions::fallback)
     /// budget, then verification.
     pub(super) fn fallback(
         &self,
@@ -41,6 +41,6 @@ impl Solver {
                 tol.position / tol.orientation,
             );
         }
-        self.finish(target, &mut q, Stage::Fallback, attempts)
+        self.finish(target, &mut q, IkStage::Fallback, attempts)
     }
 }

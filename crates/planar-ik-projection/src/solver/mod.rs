@@ -36,7 +36,7 @@
 //! damped least squares from random starts. Every answer is verified by
 //! forward kinematics and polished by Newton steps if it misses by more than
 //! 1e-9. A target is `unreachable` only with a proof that no joint vector
-//! within limits comes within the tolerance ([`Options::tolerance`]) of it:
+//! within limits comes within the tolerance ([`IkOptions::tolerance`]) of it:
 //! beyond the chain's provable maximum reach, inside its provable minimum,
 //! an orientation outside the sum of the revolute limits, or — where the
 //! chain has no free joint (n <= 3 in pose mode, n <= 2 in position mode) —
@@ -49,7 +49,7 @@
 //! has its own file:
 //!
 //! - `outcome.rs`: what a solve is given and returns ([`Target`],
-//!   [`Outcome`], [`Solution`], [`Unreachable`], [`Stage`], and
+//!   [`Outcome`], [`Solution`], [`Unreachable`], [`IkStage`], and
 //!   [`SeedError`] for a seed that cannot be used);
 //! - `disprove.rs`: proofs of unreachability, and the exhaustive search
 //!   where the chain has no free choice;
@@ -84,7 +84,7 @@ use disprove::Proven;
 use reversed::Reversed;
 
 pub(crate) use outcome::check_seed;
-pub use outcome::{Outcome, SeedError, Solution, Stage, Target, Unreachable};
+pub use outcome::{IkStage, Outcome, SeedError, Solution, Target, Unreachable};
 pub(crate) use verify::tight_position_tolerance;
 
 /// How closely an answer must meet its target, and how much room a proof
@@ -120,12 +120,25 @@ impl Tolerance {
     }
 }
 
+/// Which method the solver runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum IkMethod {
+    /// The paper's projection first, then the repair, search, fallback and
+    /// exhaustive stages: every reachable target solved, every unreachable
+    /// one proven.
+    #[default]
+    Complete,
+    /// The paper's method alone: one projection attempt with its own
+    /// choices (`lambda = 1`, the stretched sub-chain), no search, no
+    /// fallback.
+    Paper,
+}
+
 /// Tuning of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Options {
-    /// The paper's method alone: one projection attempt with its own choices
-    /// (`lambda = 1`, the stretched sub-chain), no search, no fallback.
-    pub paper_only: bool,
+pub struct IkOptions {
+    /// Which method: the complete solver or the paper's method alone.
+    pub method: IkMethod,
     /// lambda of the first attempt, in [0, 1].
     pub lambda: f64,
     /// Levenberg–Marquardt steps of the repair after a failed first attempt
@@ -153,10 +166,10 @@ pub struct Options {
     pub span_cells: usize,
 }
 
-impl Default for Options {
-    fn default() -> Options {
-        Options {
-            paper_only: false,
+impl Default for IkOptions {
+    fn default() -> IkOptions {
+        IkOptions {
+            method: IkMethod::Complete,
             lambda: 0.6,
             repair_iterations: 20,
             search_attempts: 400,
@@ -172,13 +185,13 @@ impl Default for Options {
     }
 }
 
-impl Options {
-    /// The paper's method alone (see [`Options::paper_only`]).
-    pub fn paper() -> Options {
-        Options {
-            paper_only: true,
+impl IkOptions {
+    /// The paper's method alone (see [`IkMethod::Paper`]).
+    pub fn paper() -> IkOptions {
+        IkOptions {
+            method: IkMethod::Paper,
             lambda: 1.0,
-            ..Options::default()
+            ..IkOptions::default()
         }
     }
 }
@@ -199,7 +212,7 @@ struct PoseSetup {
 #[derive(Debug, Clone)]
 pub struct Solver {
     robot: Robot,
-    options: Options,
+    options: IkOptions,
     pose: Option<PoseSetup>,
     position: ChainReach,
     /// sum of the fixed angles of prismatic joints.
@@ -224,11 +237,11 @@ pub struct Solver {
 impl Solver {
     /// A solver for `robot` with default options.
     pub fn new(robot: &Robot) -> Solver {
-        Solver::with_options(robot, Options::default())
+        Solver::with_options(robot, IkOptions::default())
     }
 
     /// A solver for `robot` with `options`.
-    pub fn with_options(robot: &Robot, options: Options) -> Solver {
+    pub fn with_options(robot: &Robot, options: IkOptions) -> Solver {
         let joints = robot.joints();
         let o = joints.iter().rposition(Joint::is_revolute);
         let pose = o.map(|o| PoseSetup {
@@ -268,7 +281,7 @@ impl Solver {
             strategies: [[(false, false), (false, true)]; 2],
             proven: OnceLock::new(),
         };
-        if !options.paper_only {
+        if options.method != IkMethod::Paper {
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
         }
         solver
@@ -279,7 +292,7 @@ impl Solver {
     /// The sub-chain reaches are this solver's own, so this costs far less
     /// than [`Solver::with_options`] on the sub-chain; the reversed-chain
     /// strategy is left out. `None` when `from` leaves no joint.
-    pub fn for_joints_from(&self, from: usize, options: Options) -> Option<Solver> {
+    pub fn for_joints_from(&self, from: usize, options: IkOptions) -> Option<Solver> {
         let joints = self.robot.joints().get(from..)?.to_vec();
         if joints.is_empty() {
             return None;
@@ -322,7 +335,7 @@ impl Solver {
             proven: OnceLock::new(),
             robot,
         };
-        if !options.paper_only {
+        if options.method != IkMethod::Paper {
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
         }
         Some(solver)
@@ -331,16 +344,17 @@ impl Solver {
     /// This solver's robot with other `options`: what the solver derived
     /// from the robot alone (sub-chain reaches, proven bounds) is kept, so
     /// this is much cheaper than [`Solver::with_options`] on a long chain.
-    pub fn with_options_of(&self, options: Options) -> Solver {
+    pub fn with_options_of(&self, options: IkOptions) -> Solver {
         let slots = self.default_lambda.len();
         let mut solver = Solver {
             options,
             default_lambda: vec![options.lambda; slots],
             ..self.clone()
         };
-        if options.paper_only {
+        if options.method == IkMethod::Paper {
             solver.strategies = [[(false, false), (false, true)]; 2];
-        } else if self.options.paper_only || self.options.lambda != options.lambda {
+        } else if (self.options.method == IkMethod::Paper) || self.options.lambda != options.lambda
+        {
             // The ranking depends on the first attempt's choices.
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
         }
@@ -353,7 +367,7 @@ impl Solver {
     }
 
     /// The options.
-    pub fn options(&self) -> &Options {
+    pub fn options(&self) -> &IkOptions {
         &self.options
     }
 

@@ -1,38 +1,16 @@
 //! What a solve is given and what it returns: the [`Target`] (and the
 //! seed, checked by [`check_seed`]), and the [`Outcome`] — a [`Solution`]
-//! (with the [`Stage`] that found it), a proof that the target is
+//! (with the [`IkStage`] that found it), a proof that the target is
 //! [`Unreachable`], or `Failed` — or a [`SeedError`] for a seed that cannot
 //! be used.
 
-use planar_geometry::DVec2;
 use planar_kinematics::Robot;
 
-/// What the end of the arm must meet.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Target {
-    /// Position and orientation: `phi` in radians, world frame.
-    Pose {
-        /// End point, world frame, length units.
-        position: DVec2,
-        /// End orientation c_n, radians (any representative).
-        phi: f64,
-    },
-    /// Position only; the orientation is free.
-    Position(DVec2),
-}
-
-impl Target {
-    /// The target position.
-    pub fn position(&self) -> DVec2 {
-        match *self {
-            Target::Pose { position, .. } | Target::Position(position) => position,
-        }
-    }
-}
+pub use planar_kinematics::Target;
 
 /// Which stage of the solver found the answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Stage {
+pub enum IkStage {
     /// The paper's projection method with its default choices, first try.
     Projection,
     /// A few Levenberg–Marquardt steps from the first attempt's
@@ -43,7 +21,7 @@ pub enum Stage {
     /// The damped-least-squares fallback.
     Fallback,
     /// The exhaustive search of the joint box, where the chain has no free
-    /// choice (see [`Options::proof_cells`](super::Options::proof_cells)).
+    /// choice (see [`IkOptions::proof_cells`](super::IkOptions::proof_cells)).
     Exhaustive,
 }
 
@@ -57,7 +35,7 @@ pub struct Solution {
     /// Orientation error in radians (0 in position mode).
     pub orientation_error: f64,
     /// The stage that found it.
-    pub stage: Stage,
+    pub stage: IkStage,
     /// Whether the Newton polish was needed (the closed form missed by more
     /// than 1e-9).
     pub polished: bool,

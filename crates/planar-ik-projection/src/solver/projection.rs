@@ -1,12 +1,13 @@
-//! Stage 1, [`Stage::Projection`]: the paper's method with its default
+//! IkStage 1, [`IkStage::Projection`]: the paper's method with its default
 //! choices — the two strategies ranked best for the robot, the seed held
 //! in seeded mode, then a pass with loose slacks — and the ranking of the
 //! strategies when the solver is built.
 
 use std::ops::ControlFlow;
 
+use super::IkMethod;
 use super::attempt::Choices;
-use super::{Outcome, Solver, Stage, Target};
+use super::{IkStage, Outcome, Solver, Target};
 use crate::angles::Tol;
 
 impl Solver {
@@ -48,11 +49,11 @@ impl Solver {
         q.copy_from_slice(prefer);
         if self.attempt(target, &first, prefer, q) {
             closed = true;
-            if let Some(s) = self.finish(target, q, Stage::Projection, *attempts) {
+            if let Some(s) = self.finish(target, q, IkStage::Projection, *attempts) {
                 return ControlFlow::Break(Outcome::Solved(s));
             }
         }
-        if !self.options.paper_only && self.free_count(target) > 0 {
+        if (self.options.method != IkMethod::Paper) && self.free_count(target) > 0 {
             // The second-best strategy.
             let other = Choices {
                 hold: false,
@@ -63,7 +64,7 @@ impl Solver {
             let mut q2 = prefer.to_vec();
             *attempts += 1;
             if self.attempt(target, &other, prefer, &mut q2)
-                && let Some(s) = self.finish(target, &mut q2, Stage::Projection, *attempts)
+                && let Some(s) = self.finish(target, &mut q2, IkStage::Projection, *attempts)
             {
                 return ControlFlow::Break(Outcome::Solved(s));
             }
@@ -75,12 +76,12 @@ impl Solver {
             };
             *attempts += 1;
             if self.attempt(target, &steer, prefer, q)
-                && let Some(s) = self.finish(target, q, Stage::Projection, *attempts)
+                && let Some(s) = self.finish(target, q, IkStage::Projection, *attempts)
             {
                 return ControlFlow::Break(Outcome::Solved(s));
             }
         }
-        if self.options.paper_only {
+        if self.options.method == IkMethod::Paper {
             return ControlFlow::Break(Outcome::Failed);
         }
         // A loose pass: slacks wider than the output tolerance, so that a
@@ -95,7 +96,8 @@ impl Solver {
         let mut q3 = prefer.to_vec();
         *attempts += 1;
         let loose_closed = self.attempt(target, &loose, prefer, &mut q3);
-        if loose_closed && let Some(s) = self.finish(target, &mut q3, Stage::Projection, *attempts)
+        if loose_closed
+            && let Some(s) = self.finish(target, &mut q3, IkStage::Projection, *attempts)
         {
             return ControlFlow::Break(Outcome::Solved(s));
         }

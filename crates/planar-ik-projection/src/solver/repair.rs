@@ -1,12 +1,12 @@
-//! Stage 2, [`Stage::Repair`]: a few Levenberg–Marquardt steps from the
+//! IkStage 2, [`IkStage::Repair`]: a few Levenberg–Marquardt steps from the
 //! first attempt's configuration, whose free joints are usually close to
 //! a solution when only the closed-form tail missed.
 
-use super::{Solution, Solver, Stage, Target};
+use super::{IkStage, Solution, Solver, Target};
 use crate::dls;
 
 impl Solver {
-    /// The repair stage: [`Options::repair_iterations`](super::Options::repair_iterations)
+    /// The repair stage: [`IkOptions::repair_iterations`](super::IkOptions::repair_iterations)
     /// Levenberg–Marquardt steps on `q` (the first attempt's
     /// configuration), then verification. `None` when off (0 steps) or
     /// not met.
@@ -33,7 +33,7 @@ impl Solver {
         // repair came close, let `finish` balance the errors.
         let (pe, oe) = self.errors(target, q);
         if met || (pe <= 10.0 * tol.position && oe <= 10.0 * tol.orientation) {
-            self.finish(target, q, Stage::Repair, attempts)
+            self.finish(target, q, IkStage::Repair, attempts)
         } else {
             None
         }

@@ -1,4 +1,4 @@
-//! Stage 3, [`Stage::Search`]: further projection attempts with the free
+//! IkStage 3, [`IkStage::Search`]: further projection attempts with the free
 //! choices (lambda, sides, steering, strategy, the second peel) drawn from
 //! a seeded generator.
 
@@ -6,11 +6,11 @@ use planar_kinematics::{JointKind, seeded_rng};
 use rand::RngExt;
 
 use super::attempt::Choices;
-use super::{Solution, Solver, Stage, Target};
+use super::{IkStage, Solution, Solver, Target};
 use crate::angles::Tol;
 
 impl Solver {
-    /// The search stage: [`Options::search_attempts`](super::Options::search_attempts)
+    /// The search stage: [`IkOptions::search_attempts`](super::IkOptions::search_attempts)
     /// projection attempts with random choices, each from `prefer`, in the
     /// buffer `q`; each counts in `attempts`. The first that verifies is
     /// the answer.
@@ -57,7 +57,7 @@ impl Solver {
             *attempts += 1;
             q.copy_from_slice(prefer);
             if self.attempt(target, &choices, prefer, q)
-                && let Some(s) = self.finish(target, q, Stage::Search, *attempts)
+                && let Some(s) = self.finish(target, q, IkStage::Search, *attempts)
             {
                 return Some(s);
             }

@@ -6,7 +6,7 @@
 
 use planar_kinematics::Robot;
 
-use super::{Solution, Solver, Stage, Target};
+use super::{IkStage, Solution, Solver, Target};
 use crate::dls;
 
 /// The position tolerance answers are polished to: 1e-9 of the reach, but
@@ -35,7 +35,7 @@ impl Solver {
         &self,
         target: &Target,
         q: &mut Vec<f64>,
-        stage: Stage,
+        stage: IkStage,
         attempts: u32,
     ) -> Option<Solution> {
         let (tight, tight_angle) = self.tight();

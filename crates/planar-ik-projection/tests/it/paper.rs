@@ -2,7 +2,7 @@
 //! and the paper's own Table 2 angles do not meet it.
 
 use planar_geometry::{DVec2, wrap_angle};
-use planar_ik_projection::{Options, Outcome, Solver, Target};
+use planar_ik_projection::{IkOptions, Outcome, Solver, Target};
 use planar_kinematics::paper_robot;
 
 fn eq5() -> Target {
@@ -29,7 +29,7 @@ fn eq5_by_the_paper_method_alone() {
     // The pure method (stretched sub-chains, no search) on the paper's own
     // example: it closes the chain or says it failed, never a wrong answer.
     let robot = paper_robot();
-    match Solver::with_options(&robot, Options::paper()).solve(&eq5()) {
+    match Solver::with_options(&robot, IkOptions::paper()).solve(&eq5()) {
         Outcome::Solved(s) => {
             let end = robot.fk(&s.q);
             assert!(end.translation.distance(DVec2::new(81.2017, 88.6496)) < 1e-9);

@@ -14,6 +14,7 @@ use proptest::prelude::*;
 use rand::RngExt;
 
 use crate::recheck::recheck;
+use planar_kinematics::Target;
 
 fn robot(name: &str) -> Robot {
     let path =
@@ -76,11 +77,11 @@ fn random_scene(seed: u64) -> Option<Scene> {
     let end = robot.fk(&goal_q);
     let goal = match seed % 3 {
         0 => Goal::Q(goal_q),
-        1 => Goal::Position(end.translation),
-        _ => Goal::Pose {
+        1 => Goal::Target(Target::Position(end.translation)),
+        _ => Goal::Target(Target::Pose {
             position: end.translation,
             phi: end.angle,
-        },
+        }),
     };
     Scene::new(robot, obstacles, k, start, goal).ok()
 }

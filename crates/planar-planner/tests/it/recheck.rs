@@ -1,6 +1,7 @@
 //! An independent re-check of a plan, as an outside checker would do it.
 
 use planar_collision::{Goal, Scene};
+use planar_kinematics::Target;
 use planar_planner::{Plan, timing};
 
 /// Samples per motion between consecutive waypoints.
@@ -23,12 +24,14 @@ pub fn recheck(scene: &Scene, plan: &Plan) {
     let last = &w[w.len() - 1].q;
     let end = robot.fk(last);
     match scene.goal() {
-        Goal::Pose { position, phi } => {
+        Goal::Target(Target::Pose { position, phi }) => {
             assert!(end.translation.distance(*position) <= 1e-6, "goal position");
             let d = planar_geometry::wrap_angle(end.angle - phi).abs();
             assert!(d.to_degrees() <= 1e-6, "goal orientation off by {d}");
         }
-        Goal::Position(p) => assert!(end.translation.distance(*p) <= 1e-6, "goal position"),
+        Goal::Target(Target::Position(p)) => {
+            assert!(end.translation.distance(*p) <= 1e-6, "goal position")
+        }
         Goal::Q(q) => {
             for (a, b) in last.iter().zip(q) {
                 assert!((a - b).abs() <= 1e-9, "goal q");

@@ -7,6 +7,7 @@ use planar_geometry::DVec2;
 use planar_planner::{Method, NoPath, Planner, PlannerOptions, Stage};
 
 use crate::recheck::recheck;
+use planar_kinematics::Target;
 
 fn scene(name: &str) -> Scene {
     let path =
@@ -202,7 +203,7 @@ fn a_long_arm_keeps_to_its_budget() {
         vec![block],
         0.01,
         vec![0.0; n],
-        Goal::Position(DVec2::new(0.3, 0.6)),
+        Goal::Target(Target::Position(DVec2::new(0.3, 0.6))),
     )
     .unwrap();
     let started = std::time::Instant::now();
@@ -282,11 +283,11 @@ fn a_kept_planner_plans_between_any_start_and_goal() {
     recheck(&scene.with_task(end.clone(), home).unwrap(), &back);
     assert_eq!(back.path.last().unwrap().as_slice(), scene.start());
     let tasks = [
-        Goal::Position(DVec2::new(95.0, 55.0)),
-        Goal::Pose {
+        Goal::Target(Target::Position(DVec2::new(95.0, 55.0))),
+        Goal::Target(Target::Pose {
             position: DVec2::new(60.0, 100.0),
             phi: 90f64.to_radians(),
-        },
+        }),
     ];
     std::thread::scope(|s| {
         for goal in tasks {

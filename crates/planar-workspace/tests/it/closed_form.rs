@@ -15,7 +15,7 @@ use std::f64::consts::TAU;
 
 use planar_geometry::DVec2;
 use planar_kinematics::{JointKind, Robot};
-use planar_workspace::{Options, Workspace};
+use planar_workspace::{Workspace, WorkspaceOptions};
 
 use super::config_robot;
 
@@ -143,7 +143,7 @@ fn compare(name: &str, orientations: &[f64], rays: usize) {
     let arm = Arm::new(&robot).expect("a three-link revolute arm");
     for &phi_deg in orientations {
         let phi = phi_deg.to_radians();
-        let ws = Workspace::new(&robot, Some(phi), Options::default());
+        let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
         assert!(ws.is_exact(), "{name} at {phi_deg}");
         for k in 0..rays {
             let alpha_deg = 360.0 * k as f64 / rays as f64;
@@ -191,7 +191,7 @@ fn every_three_link_config_robot_matches_the_closed_form() {
 #[test]
 fn planar_3r_ray_117_keeps_its_gap() {
     let robot = config_robot("planar-3r");
-    let ws = Workspace::new(&robot, Some(0.0), Options::default());
+    let ws = Workspace::new(&robot, Some(0.0), WorkspaceOptions::default());
     let got: Vec<[f64; 2]> = ws.ray(117f64.to_radians()).iter().map(|i| i.r).collect();
     assert_eq!(got.len(), 2, "{got:?}");
     assert!((got[0][1] - 21.637104).abs() < 1e-5, "{got:?}");

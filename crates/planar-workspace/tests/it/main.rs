@@ -10,7 +10,7 @@ mod validation;
 
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::Robot;
-use planar_workspace::{Interval, Options, Workspace, area, monte_carlo_radii};
+use planar_workspace::{Interval, Workspace, WorkspaceOptions, area, monte_carlo_radii};
 
 fn config_robot(name: &str) -> Robot {
     Robot::load(format!(
@@ -46,7 +46,7 @@ fn check_witnesses(robot: &Robot, alpha: f64, intervals: &[Interval], phi: Optio
 fn samples_fall_inside_the_intervals_of_their_rays() {
     for name in ["paper-5dof", "planar-3r", "mixed-rprpr"] {
         let robot = config_robot(name);
-        let ws = Workspace::new(&robot, None, Options::default());
+        let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
         let mut misses = 0;
         let samples = monte_carlo_radii(&robot, 60, 777);
         for &(alpha, r) in &samples {
@@ -73,7 +73,7 @@ fn every_configs_robot_gets_the_exact_method() {
         "mixed-rprpr",
         "snake-12",
     ] {
-        let ws = Workspace::new(&config_robot(name), None, Options::default());
+        let ws = Workspace::new(&config_robot(name), None, WorkspaceOptions::default());
         assert!(ws.is_exact(), "{name}");
     }
 }
@@ -81,7 +81,7 @@ fn every_configs_robot_gets_the_exact_method() {
 #[test]
 fn stretched_arm_and_area() {
     let robot = config_robot("paper-5dof");
-    let ws = Workspace::new(&robot, None, Options::default());
+    let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
     let rays: Vec<Vec<Interval>> = (0..36)
         .map(|k| ws.ray((k as f64 * 10.0).to_radians()))
         .collect();
@@ -97,7 +97,7 @@ fn stretched_arm_and_area() {
 fn constant_orientation_witnesses_hold_the_orientation() {
     let robot = config_robot("planar-3r");
     let phi = 30f64.to_radians();
-    let ws = Workspace::new(&robot, Some(phi), Options::default());
+    let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
     for k in 0..12 {
         let alpha = (k as f64 * 30.0).to_radians();
         let intervals = ws.ray(alpha);
@@ -112,7 +112,7 @@ fn constant_orientation_witnesses_hold_the_orientation() {
 fn a_thin_annulus_is_found_exactly() {
     use planar_geometry::Transform2;
     use planar_kinematics::Joint;
-    use planar_workspace::Method;
+    use planar_workspace::WorkspaceMethod;
     let robot = Robot::new(
         "thin",
         Transform2::IDENTITY,
@@ -125,7 +125,7 @@ fn a_thin_annulus_is_found_exactly() {
     // |e| = 2 cos(theta2 / 2) for equal links.
     let r_of = |deg: f64| 2.0 * (deg.to_radians() / 2.0).cos();
     let (lo, hi) = (r_of(170.01), r_of(170.0));
-    let ws = Workspace::new(&robot, None, Options::default());
+    let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
     assert!(ws.is_exact());
     for k in 0..8 {
         let alpha = (k as f64 * 45.0).to_radians();
@@ -139,10 +139,10 @@ fn a_thin_annulus_is_found_exactly() {
     let coarse = Workspace::new(
         &robot,
         None,
-        Options {
-            method: Method::Sampled,
+        WorkspaceOptions {
+            method: WorkspaceMethod::Sampled,
             samples: 0,
-            ..Options::default()
+            ..WorkspaceOptions::default()
         },
     );
     assert!(coarse.ray(0.3).is_empty());
@@ -186,7 +186,7 @@ mod random_robots {
         /// sub-chains, prismatic joints anywhere.
         #[test]
         fn constant_orientation_of_random_robots(robot in robot(), phi in -3.1f64..3.1, seed in 0u64..1000) {
-            let ws = Workspace::new(&robot, Some(phi), Options::default());
+            let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
             prop_assert!(ws.is_exact());
             for (alpha, r) in super::oriented::oriented_samples(&robot, phi, 30, seed) {
                 let intervals = ws.ray(alpha);
@@ -204,7 +204,7 @@ mod random_robots {
         /// witness meets its radius.
         #[test]
         fn samples_of_random_robots_are_inside(robot in robot(), seed in 0u64..1000) {
-            let ws = Workspace::new(&robot, None, Options::default());
+            let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
             for (alpha, r) in monte_carlo_radii(&robot, 40, seed) {
                 let intervals = ws.ray(alpha);
                 check_witnesses(&robot, alpha, &intervals, None);
@@ -249,7 +249,7 @@ fn constant_orientation_samples_fall_inside() {
         let robot = config_robot(name);
         for phi_deg in [-30.0f64, 45.0, 150.0] {
             let phi = phi_deg.to_radians();
-            let ws = Workspace::new(&robot, Some(phi), Options::default());
+            let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
             assert!(ws.is_exact(), "{name}");
             for (alpha, r) in oriented::oriented_samples(&robot, phi, 40, 5) {
                 let intervals = ws.ray(alpha);
@@ -285,11 +285,11 @@ fn a_tiny_arm_has_the_workspace_of_a_large_one_scaled() {
     let (large, tiny) = (arm(1.0), arm(1e-7));
     for phi in [None, Some(30f64.to_radians())] {
         for tolerance in [None, Some(1e-12 * 1e-7)] {
-            let options = Options {
+            let options = WorkspaceOptions {
                 tolerance,
-                ..Options::default()
+                ..WorkspaceOptions::default()
             };
-            let big = Workspace::new(&large, phi, Options::default());
+            let big = Workspace::new(&large, phi, WorkspaceOptions::default());
             let small = Workspace::new(&tiny, phi, options);
             for k in 0..12 {
                 let alpha = (k as f64 * 30.0).to_radians();

@@ -6,7 +6,7 @@
 use planar_geometry::{DVec2, Transform2};
 use planar_ik_projection::{Outcome, Solver, Target};
 use planar_kinematics::{Joint, Robot, seeded_rng};
-use planar_workspace::{Options, Workspace};
+use planar_workspace::{Workspace, WorkspaceOptions};
 use rand::RngExt;
 
 use super::{check_witnesses, config_robot};
@@ -50,7 +50,7 @@ pub(crate) fn oriented_samples(
 /// intervals (at a quarter, half and three quarters) the IK proves out of
 /// reach or cannot solve.
 fn dense_check(robot: &Robot, phi: f64, count: usize, seed: u64) -> (usize, usize, usize) {
-    let ws = Workspace::new(robot, Some(phi), Options::default());
+    let ws = Workspace::new(robot, Some(phi), WorkspaceOptions::default());
     assert!(ws.is_exact(), "{} at {phi}", robot.name());
     let solver = Solver::new(robot);
     let base = robot.base().translation;
@@ -149,7 +149,7 @@ fn mixed_rprpr_ray_78_reaches_from_27_48() {
     let robot = config_robot("mixed-rprpr");
     let phi = 30f64.to_radians();
     let alpha = 78f64.to_radians();
-    let ws = Workspace::new(&robot, Some(phi), Options::default());
+    let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
     assert!(ws.is_exact());
     let intervals = ws.ray(alpha);
     let solver = Solver::new(&robot);
@@ -179,7 +179,7 @@ fn a_fixed_slide_and_a_link_at_one_orientation_are_a_point() {
         vec![joint_p(0.0, 0.0, 0.0), joint_r(5.0, -90.0, 90.0)],
     )
     .unwrap();
-    let ws = Workspace::new(&robot, Some(0.0), Options::default());
+    let ws = Workspace::new(&robot, Some(0.0), WorkspaceOptions::default());
     assert!(ws.is_exact());
     let got = radii(&ws, 0.0);
     assert_eq!(got.len(), 1, "{got:?}");
@@ -195,7 +195,7 @@ fn a_slide_and_a_link_at_one_orientation_are_a_segment() {
         vec![joint_p(0.0, 0.0, 10.0), joint_r(5.0, -90.0, 90.0)],
     )
     .unwrap();
-    let ws = Workspace::new(&robot, Some(0.0), Options::default());
+    let ws = Workspace::new(&robot, Some(0.0), WorkspaceOptions::default());
     assert!(ws.is_exact());
     let got = radii(&ws, 0.0);
     assert_eq!(got.len(), 1, "{got:?}");
@@ -208,7 +208,7 @@ fn a_slide_and_a_link_at_one_orientation_are_a_segment() {
     )
     .unwrap();
     // phi = 0: theta2 = -90, the end at (5, -5 + h): the segment x = 5.
-    let ws = Workspace::new(&slanted, Some(0.0), Options::default());
+    let ws = Workspace::new(&slanted, Some(0.0), WorkspaceOptions::default());
     assert!(ws.is_exact());
     let got = radii(&ws, 45f64.to_radians());
     let want = 5.0 * 2f64.sqrt();
@@ -227,14 +227,14 @@ fn a_robot_with_every_joint_fixed_reaches_one_point() {
     // The end at (3, 4): r = 5 on the ray at atan2(4, 3).
     let alpha = 4f64.atan2(3.0);
     for phi in [None, Some(90f64.to_radians())] {
-        let ws = Workspace::new(&robot, phi, Options::default());
+        let ws = Workspace::new(&robot, phi, WorkspaceOptions::default());
         assert!(ws.is_exact());
         let got = radii(&ws, alpha);
         assert_eq!(got.len(), 1, "{phi:?}: {got:?}");
         assert!((got[0][0] - 5.0).abs() < 1e-12, "{got:?}");
     }
     // At another orientation it reaches nothing.
-    let ws = Workspace::new(&robot, Some(0.0), Options::default());
+    let ws = Workspace::new(&robot, Some(0.0), WorkspaceOptions::default());
     assert!(radii(&ws, alpha).is_empty());
 }
 
@@ -244,7 +244,7 @@ fn a_robot_with_every_joint_fixed_reaches_one_point() {
 #[test]
 fn boundary_targets_of_mixed_rprpr_are_solved() {
     let robot = config_robot("mixed-rprpr");
-    let ws = Workspace::new(&robot, None, Options::default());
+    let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
     let solver = Solver::new(&robot);
     let base = robot.base().translation;
     let (mut solved, mut total) = (0, 0);
@@ -292,7 +292,7 @@ fn forty_joints_at_a_fixed_orientation_stay_bounded() {
         .collect();
     let robot = Robot::new("forty", Transform2::IDENTITY, joints).unwrap();
     let phi = 0.7;
-    let ws = Workspace::new(&robot, Some(phi), Options::default());
+    let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
     eprintln!("forty joints: exact = {}", ws.is_exact());
     let mut reached = 0;
     for k in 0..8 {

@@ -3,7 +3,7 @@
 //! area they give.
 
 use planar_kinematics::Robot;
-use planar_workspace::{Interval, Options, Workspace, area};
+use planar_workspace::{Interval, Workspace, WorkspaceOptions, area};
 use serde::Serialize;
 
 fn round(v: f64) -> f64 {
@@ -29,7 +29,7 @@ struct Report {
 fn polar_workspace_of_config_robots() {
     insta::glob!("../../../../configs/robots", "*.toml", |path| {
         let robot = Robot::load(path).unwrap();
-        let ws = Workspace::new(&robot, None, Options::default());
+        let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
         let rays: Vec<Vec<Interval>> = (0..36)
             .map(|k| ws.ray((10.0 * k as f64).to_radians()))
             .collect();

@@ -1,59 +1,59 @@
-//! Options out of their domain: `try_new` names the field, `new` stays
+//! WorkspaceOptions out of their domain: `try_new` names the field, `new` stays
 //! bounded (no value makes it allocate without bound or panic).
 
 use planar_kinematics::paper_robot;
-use planar_workspace::{MAX_COARSE, Options, Workspace, WorkspaceOptionsError};
+use planar_workspace::{MAX_COARSE, Workspace, WorkspaceOptions, WorkspaceOptionsError};
 
 #[test]
 fn options_out_of_their_domain_are_named() {
     let robot = paper_robot();
     let cases = [
         (
-            Options {
+            WorkspaceOptions {
                 coarse: 1 << 40,
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "coarse",
         ),
         (
-            Options {
+            WorkspaceOptions {
                 coarse: 1,
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "coarse",
         ),
         (
-            Options {
+            WorkspaceOptions {
                 samples: usize::MAX,
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "samples",
         ),
         (
-            Options {
+            WorkspaceOptions {
                 tolerance: Some(f64::NAN),
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "tolerance",
         ),
         (
-            Options {
+            WorkspaceOptions {
                 tolerance: Some(0.0),
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "tolerance",
         ),
         (
-            Options {
+            WorkspaceOptions {
                 band: f64::INFINITY,
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "band",
         ),
         (
-            Options {
+            WorkspaceOptions {
                 band: -1.0,
-                ..Options::default()
+                ..WorkspaceOptions::default()
             },
             "band",
         ),
@@ -62,30 +62,30 @@ fn options_out_of_their_domain_are_named() {
         let err = Workspace::try_new(&robot, None, options).unwrap_err();
         assert!(err.to_string().contains(field), "{err}");
     }
-    let err = Workspace::try_new(&robot, Some(f64::NAN), Options::default()).unwrap_err();
+    let err = Workspace::try_new(&robot, Some(f64::NAN), WorkspaceOptions::default()).unwrap_err();
     assert!(
         matches!(err, WorkspaceOptionsError::Orientation(_)),
         "{err}"
     );
-    assert!(Workspace::try_new(&robot, Some(0.3), Options::default()).is_ok());
+    assert!(Workspace::try_new(&robot, Some(0.3), WorkspaceOptions::default()).is_ok());
 }
 
 #[test]
 fn new_brings_options_into_their_domain() {
     let robot = paper_robot();
-    let options = Options {
+    let options = WorkspaceOptions {
         coarse: 1 << 40,
         samples: usize::MAX,
         tolerance: Some(f64::NAN),
         band: f64::NAN,
-        ..Options::default()
+        ..WorkspaceOptions::default()
     };
     assert!(options.coarse > MAX_COARSE);
     // The exact method needs no coarse radii; the samples are capped.
     let ws = Workspace::new(
         &robot,
         None,
-        Options {
+        WorkspaceOptions {
             samples: 1000,
             ..options
         },
@@ -97,7 +97,7 @@ fn new_brings_options_into_their_domain() {
     let ws = Workspace::new(
         &robot,
         Some(f64::NAN),
-        Options {
+        WorkspaceOptions {
             samples: 1000,
             ..options
         },
