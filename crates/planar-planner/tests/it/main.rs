@@ -4,6 +4,7 @@
 //! convex and concave scenes, quick no-path answers, determinism.
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
+mod consumer;
 mod random;
 mod recheck;
 mod scenes;
