@@ -164,7 +164,8 @@ impl Prepared {
     /// Whether `q` meets `target` (1e-6 in position and 1e-6 degrees) within
     /// the limits: the check every peer's answers pass.
     pub fn verify(&self, target: &Target, q: &[f64]) -> bool {
-        let (pe, oe) = self.solver.errors(target, q);
+        let errors = self.solver.errors(target, q);
+        let (pe, oe) = (errors.position, errors.orientation);
         self.robot.within_limits(q, 1e-12) && pe <= 1e-6 && oe <= 1e-6f64.to_radians()
     }
 }

@@ -21,7 +21,10 @@ fn main() {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let (vmax, amax) = timing::limits(scene.robot());
+        let timing::JointRates {
+            velocity: vmax,
+            acceleration: amax,
+        } = timing::limits(scene.robot());
         let safety = Timing::default().safety;
         for seed in 0..seeds {
             eprintln!("trajectory-export: {name} seed {seed}");

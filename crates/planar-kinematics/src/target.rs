@@ -2,7 +2,7 @@
 //! vocabulary of the crates above: the IK solves a `Target`, a scene's goal
 //! is a `Target` or a joint vector, the planner plans to either.
 
-use planar_geometry::{DVec2, Transform2, wrap_angle};
+use planar_geometry::DVec2;
 
 /// What the end of the arm must meet (world frame, internal units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,16 +45,5 @@ impl Target {
     /// Whether every number of the target is finite.
     pub fn is_finite(&self) -> bool {
         self.position().is_finite() && self.orientation().is_none_or(f64::is_finite)
-    }
-
-    /// How far an end frame `end` is from the target: the position error
-    /// (length units) and the orientation error (radians, wrapped; 0 for a
-    /// position target).
-    pub fn errors(&self, end: &Transform2) -> (f64, f64) {
-        let position = end.translation.distance(self.position());
-        let orientation = self
-            .orientation()
-            .map_or(0.0, |phi| wrap_angle(end.angle - phi).abs());
-        (position, orientation)
     }
 }

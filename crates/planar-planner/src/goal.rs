@@ -37,7 +37,8 @@ impl GoalSpec {
     pub(crate) fn met_by(&self, solver: &Solver, q: &[f64]) -> bool {
         match self {
             GoalSpec::Target { target, .. } => {
-                let (pe, oe) = solver.errors(target, q);
+                let errors = solver.errors(target, q);
+                let (pe, oe) = (errors.position, errors.orientation);
                 pe <= POSITION_TOLERANCE && oe <= ORIENTATION_TOLERANCE
             }
             GoalSpec::Q(g) => g.as_slice() == q,
@@ -183,7 +184,8 @@ pub(crate) fn configurations(
     // Solutions that collide, for the clearance ascent.
     let mut colliding: Vec<Vec<f64>> = Vec::new();
     let mut consider = |q: Vec<f64>, configs: &mut Vec<Vec<f64>>| {
-        let (pe, oe) = solver.errors(&target, &q);
+        let errors = solver.errors(&target, &q);
+        let (pe, oe) = (errors.position, errors.orientation);
         if !(pe <= POSITION_TOLERANCE
             && oe <= ORIENTATION_TOLERANCE
             && robot.within_limits(&q, 0.0))

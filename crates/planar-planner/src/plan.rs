@@ -403,7 +403,7 @@ impl Planner {
             .ok(),
             quick: std::sync::OnceLock::new(),
             space: Space::new(scene.robot()),
-            cost: smooth::TimeCost::new(&crate::timing::limits(scene.robot()).0),
+            cost: smooth::TimeCost::new(&crate::timing::limits(scene.robot()).velocity),
             scene,
             options,
         }

@@ -87,10 +87,20 @@ pub struct Waypoint {
     pub qd: Vec<f64>,
 }
 
+/// The velocity and acceleration limits of every joint, internal units
+/// (rad/s and rad/s^2, or length/s and length/s^2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointRates {
+    /// Largest speed of each joint.
+    pub velocity: Vec<f64>,
+    /// Largest acceleration of each joint.
+    pub acceleration: Vec<f64>,
+}
+
 /// The velocity and acceleration limits of every joint in internal units
 /// (the robot file's where given, else the documented defaults).
-pub fn limits(robot: &Robot) -> (Vec<f64>, Vec<f64>) {
-    robot
+pub fn limits(robot: &Robot) -> JointRates {
+    let (velocity, acceleration) = robot
         .joints()
         .iter()
         .map(|j| {
@@ -105,7 +115,11 @@ pub fn limits(robot: &Robot) -> (Vec<f64>, Vec<f64>) {
                 j.max_acceleration().unwrap_or(a),
             )
         })
-        .unzip()
+        .unzip();
+    JointRates {
+        velocity,
+        acceleration,
+    }
 }
 
 /// The profile of one segment: its duration and the position s(t).
@@ -238,7 +252,10 @@ pub fn parameterise(
     timing: &Timing,
 ) -> Result<Vec<Waypoint>, PathError> {
     check_path(robot, path)?;
-    let (vmax, amax) = limits(robot);
+    let JointRates {
+        velocity: vmax,
+        acceleration: amax,
+    } = limits(robot);
     let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
         timing.safety
     } else {

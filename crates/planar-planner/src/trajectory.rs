@@ -781,7 +781,10 @@ pub fn smooth_trajectory(
 ) -> Result<(Trajectory, Vec<Waypoint>), PathError> {
     check_path(robot, path)?;
     let n = robot.dof();
-    let (vmax, amax) = limits(robot);
+    let crate::timing::JointRates {
+        velocity: vmax,
+        acceleration: amax,
+    } = limits(robot);
     let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
         timing.safety
     } else {
@@ -938,7 +941,10 @@ mod tests {
     /// relative to the limits: (worst velocity ratio, worst acceleration
     /// ratio).
     pub(crate) fn worst(robot: &Robot, w: &[Waypoint]) -> (f64, f64) {
-        let (vmax, amax) = limits(robot);
+        let crate::timing::JointRates {
+            velocity: vmax,
+            acceleration: amax,
+        } = limits(robot);
         let n = robot.dof();
         let mut v: Vec<(f64, Vec<f64>)> = Vec::new();
         let mut worst_v: f64 = 0.0;

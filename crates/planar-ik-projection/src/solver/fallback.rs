@@ -28,7 +28,8 @@ impl Solver {
             tight,
             tight_angle,
         );
-        let (pe, oe) = self.errors(target, &q);
+        let errors = self.errors(target, &q);
+        let (pe, oe) = (errors.position, errors.orientation);
         if self.options.boundary_polish > 0 && pe <= 1e-2 * self.robot.max_reach() && oe <= 1e-2 {
             // Close: a singular answer converges slowly but surely.
             dls::refine_weighted(

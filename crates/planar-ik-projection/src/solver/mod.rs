@@ -106,6 +106,12 @@ impl Tolerance {
         orientation: 1e-6 * std::f64::consts::PI / 180.0,
     };
 
+    /// Whether errors (as [`Solver::errors`] gives them) are within this
+    /// tolerance.
+    pub fn admits(&self, errors: Tolerance) -> bool {
+        errors.position <= self.position && errors.orientation <= self.orientation
+    }
+
     /// This tolerance, capped at `fraction` of `robot`'s reach (position)
     /// and `fraction` radians (orientation): for robots so small that a
     /// tolerance in length units would be a sizeable part of them.
@@ -488,15 +494,20 @@ impl Solver {
         }
     }
 
-    /// (position error, orientation error in radians) of `q`.
-    pub fn errors(&self, target: &Target, q: &[f64]) -> (f64, f64) {
+    /// How far `q` is from `target`: the position error (length units) and
+    /// the orientation error (radians, wrapped; 0 for a position target),
+    /// as a [`Tolerance`] to compare with one ([`Tolerance::admits`]).
+    pub fn errors(&self, target: &Target, q: &[f64]) -> Tolerance {
         let end = self.robot.fk(q);
         match *target {
-            Target::Pose { position, phi } => (
-                end.translation.distance(position),
-                wrap_angle(phi - end.angle).abs(),
-            ),
-            Target::Position(position) => (end.translation.distance(position), 0.0),
+            Target::Pose { position, phi } => Tolerance {
+                position: end.translation.distance(position),
+                orientation: wrap_angle(phi - end.angle).abs(),
+            },
+            Target::Position(position) => Tolerance {
+                position: end.translation.distance(position),
+                orientation: 0.0,
+            },
         }
     }
 }

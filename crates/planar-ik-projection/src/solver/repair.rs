@@ -31,7 +31,8 @@ impl Solver {
         );
         // Over-determined targets have no exact solution: when the
         // repair came close, let `finish` balance the errors.
-        let (pe, oe) = self.errors(target, q);
+        let errors = self.errors(target, q);
+        let (pe, oe) = (errors.position, errors.orientation);
         if met || (pe <= 10.0 * tol.position && oe <= 10.0 * tol.orientation) {
             self.finish(target, q, IkStage::Repair, attempts)
         } else {

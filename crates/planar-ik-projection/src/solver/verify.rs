@@ -42,7 +42,8 @@ impl Solver {
         if !self.robot.within_limits(q, 0.0) {
             return None;
         }
-        let (pe, oe) = self.errors(target, q);
+        let errors = self.errors(target, q);
+        let (pe, oe) = (errors.position, errors.orientation);
         if pe <= tight && oe <= tight_angle {
             return Some(Solution {
                 q: std::mem::take(q),
@@ -80,7 +81,8 @@ impl Solver {
                 tol.position / tol.orientation,
             );
         }
-        let (pe2, oe2) = self.errors(target, &polished);
+        let errors = self.errors(target, &polished);
+        let (pe2, oe2) = (errors.position, errors.orientation);
         let correction = polished
             .iter()
             .zip(q.iter())

@@ -51,7 +51,8 @@ fn table2_does_not_meet_eq5() {
     assert!((end.translation.y - 76.01).abs() < 0.01);
     assert!((end.angle.to_degrees() + 50.01).abs() < 1e-9);
     let solver = Solver::new(&robot);
-    let (pe, oe) = solver.errors(&eq5(), &q);
+    let errors = solver.errors(&eq5(), &q);
+    let (pe, oe) = (errors.position, errors.orientation);
     assert!(pe > 12.9 && oe.to_degrees() > 20.0);
 }
 

@@ -56,7 +56,8 @@ fn corner_targets_of_an_ill_conditioned_arm_are_never_unreachable() {
             match solver.solve(target) {
                 Outcome::Solved(s) => {
                     assert!(robot.within_limits(&s.q, 0.0));
-                    let (pe, oe) = solver.errors(target, &s.q);
+                    let errors = solver.errors(target, &s.q);
+                    let (pe, oe) = (errors.position, errors.orientation);
                     assert!(pe <= 1e-6 && oe <= 1e-6f64.to_radians());
                     ok += 1;
                 }
@@ -134,7 +135,8 @@ fn orientations_of_many_turns_are_solved_like_their_reduction() {
     let Outcome::Solved(s) = solver.solve(&target) else {
         panic!("a million turns on");
     };
-    let (pe, oe) = solver.errors(&target, &s.q);
+    let errors = solver.errors(&target, &s.q);
+    let (pe, oe) = (errors.position, errors.orientation);
     assert!(pe <= 1e-9 && oe <= 1e-8, "{pe} {oe}");
 }
 

@@ -62,7 +62,10 @@ pub fn recheck(scene: &Scene, plan: &Plan) {
         }
     }
     // Velocities and accelerations by finite differences.
-    let (vmax, amax) = timing::limits(robot);
+    let timing::JointRates {
+        velocity: vmax,
+        acceleration: amax,
+    } = timing::limits(robot);
     let n = robot.dof();
     let mut velocities: Vec<(f64, Vec<f64>)> = Vec::new();
     for pair in w.windows(2) {
