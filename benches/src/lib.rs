@@ -13,6 +13,7 @@
 //! ```
 
 pub mod collision;
+pub mod ik_stages;
 pub mod planner;
 
 use std::fmt::Write as _;

@@ -1,12 +1,14 @@
 //! Writes the benchmark tables of `docs/benchmarks.md` to standard output:
 //! `cargo run --release -p planar-benches --bin bench-report`
 //! (`cargo xtask bench` runs it after criterion and writes the file).
-//! With `--planner-only` or `--workspace-only`, only that section, to look
-//! at.
+//! With `--planner-only`, `--workspace-only` or `--ik-stages`, only that
+//! section, to look at.
 
 fn main() {
     let only = |flag: &str| std::env::args().any(|a| a == flag);
-    if only("--planner-only") {
+    if only("--ik-stages") {
+        print!("{}", planar_benches::ik_stages::report());
+    } else if only("--planner-only") {
         print!("{}", planar_benches::planner::report());
     } else if only("--workspace-only") {
         let mut out = String::new();

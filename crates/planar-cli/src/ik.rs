@@ -3,9 +3,11 @@
 //!
 //! The target file is read twice: a first pass validates every row (a
 //! malformed row is exit 2 before any output), a second pass solves it in
-//! chunks, in parallel over the targets of a chunk (rayon, results kept in
-//! input order), writing each chunk before reading the next, so memory stays
-//! bounded however long the file. Output: `status,q1,...,qn` with full
+//! chunks: a reader thread parses the chunks (at most two ahead), the
+//! worker threads (rayon) solve and format the targets of a chunk, each a
+//! run of consecutive rows into one string, and the chunks are written in
+//! input order, so memory stays bounded however long the file and the
+//! output is the same whatever the thread count. Output: `status,q1,...,qn` with full
 //! precision; degrees for revolute joints.
 
 use std::fs::File;
@@ -26,6 +28,9 @@ use crate::{Failure, Outcome as CommandOutcome};
 
 /// Targets solved per parallel chunk.
 const CHUNK: usize = 8192;
+
+/// Consecutive targets one worker solves and formats into one string.
+const RUN: usize = 256;
 
 /// Rows from which a progress bar is shown (on a terminal).
 const PROGRESS_FROM: u64 = 20_000;
@@ -466,29 +471,51 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
             }
         }
     };
-    let mut rdr = reader(&replayable.path)?;
-    let mut record = csv::StringRecord::new();
-    // The header, validated above.
-    let _ = next_record(&mut rdr, &mut record);
-    let mut chunk: Vec<Target> = Vec::with_capacity(CHUNK);
-    let mut previous = seed.clone();
-    let mut text = String::new();
-    loop {
-        chunk.clear();
-        while chunk.len() < CHUNK
-            && next_record(&mut rdr, &mut record)
-                .map_err(|e| Failure::input(format!("{}: {e}", args.targets.display())))?
-        {
-            let v = parse_row(&record, columns).map_err(|(_, msg)| Failure::input(msg))?;
-            chunk.push(to_target(v));
-        }
-        if chunk.is_empty() {
-            break;
-        }
-        let outcomes: Vec<Outcome> = if args.continuous {
-            chunk
-                .iter()
-                .map(|t| {
+    let rdr = reader(&replayable.path)?;
+    // A reader thread parses chunk after chunk (at most two ahead) while
+    // the worker threads solve and format the one before, each worker a
+    // run of consecutive targets into one string; the chunks are written
+    // in input order.
+    std::thread::scope(|scope| -> Result<(), Failure> {
+        let (chunks, next_chunk) = std::sync::mpsc::sync_channel::<Result<Vec<Target>, Failure>>(2);
+        let shown = args.targets.display().to_string();
+        scope.spawn(move || {
+            let mut rdr = rdr;
+            let mut record = csv::StringRecord::new();
+            // The header, validated above.
+            let _ = next_record(&mut rdr, &mut record);
+            loop {
+                let mut chunk = Vec::with_capacity(CHUNK);
+                while chunk.len() < CHUNK {
+                    match next_record(&mut rdr, &mut record) {
+                        Ok(true) => {}
+                        Ok(false) => break,
+                        Err(e) => {
+                            let _ = chunks.send(Err(Failure::input(format!("{shown}: {e}"))));
+                            return;
+                        }
+                    }
+                    match parse_row(&record, columns) {
+                        Ok(v) => chunk.push(to_target(v)),
+                        Err((_, msg)) => {
+                            let _ = chunks.send(Err(Failure::input(msg)));
+                            return;
+                        }
+                    }
+                }
+                let done = chunk.len() < CHUNK;
+                if (!chunk.is_empty() && chunks.send(Ok(chunk)).is_err()) || done {
+                    return;
+                }
+            }
+        });
+        let mut previous = seed.clone();
+        let mut text = String::new();
+        for chunk in next_chunk {
+            let chunk = chunk?;
+            text.clear();
+            if args.continuous {
+                for t in &chunk {
                     let outcome = match &previous {
                         Some(q) => solver.solve_seeded(t, q),
                         None => solver.solve(t),
@@ -496,25 +523,32 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
                     if let Outcome::Solved(s) = &outcome {
                         previous = Some(s.q.clone());
                     }
-                    outcome
-                })
-                .collect()
-        } else {
-            chunk
-                .par_iter()
-                .map(|t| match &seed {
-                    Some(q) => solver.solve_seeded(t, q),
-                    None => solver.solve(t),
-                })
-                .collect()
-        };
-        text.clear();
-        for outcome in &outcomes {
-            format_row(&robot, outcome, &mut text);
+                    format_row(&robot, &outcome, &mut text);
+                }
+            } else {
+                let parts: Vec<String> = chunk
+                    .par_chunks(RUN)
+                    .map(|run| {
+                        let mut part = String::with_capacity(run.len() * 96);
+                        for t in run {
+                            let outcome = match &seed {
+                                Some(q) => solver.solve_seeded(t, q),
+                                None => solver.solve(t),
+                            };
+                            format_row(&robot, &outcome, &mut part);
+                        }
+                        part
+                    })
+                    .collect();
+                for part in &parts {
+                    text.push_str(part);
+                }
+            }
+            sink.put(text.as_bytes())?;
+            progress.inc(chunk.len() as u64);
         }
-        sink.put(text.as_bytes())?;
-        progress.inc(chunk.len() as u64);
-    }
+        Ok(())
+    })?;
     sink.finish()?;
     progress.finish_and_clear();
     // Everything is written already.

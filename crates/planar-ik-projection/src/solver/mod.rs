@@ -126,6 +126,9 @@ impl Tolerance {
     }
 }
 
+/// Searched attempts tried before the repair.
+const QUICK_SEARCH: usize = 8;
+
 /// Which method the solver runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IkMethod {
@@ -468,13 +471,23 @@ impl Solver {
         {
             return outcome;
         }
-        // 2. Repair: the first attempt's free joints are usually close
-        // (`repair.rs`).
-        if let Some(s) = self.repair(target, &mut q, attempts) {
+        // 2. A few searched attempts first: a projection attempt costs a
+        // fraction of the repair's Levenberg-Marquardt steps
+        // (`search.rs`).
+        let mut rng = planar_kinematics::seeded_rng(0x5eed_1c0f);
+        let quick = QUICK_SEARCH.min(self.options.search_attempts);
+        let mut repair_from = q.clone();
+        if let Some(s) = self.search_with(&mut rng, quick, target, prefer, &mut q, &mut attempts) {
             return Outcome::Solved(s);
         }
-        // 3. Search the free choices (`search.rs`).
-        if let Some(s) = self.search(target, prefer, &mut q, &mut attempts) {
+        // 3. Repair: the first attempt's free joints are usually close
+        // (`repair.rs`).
+        if let Some(s) = self.repair(target, &mut repair_from, attempts) {
+            return Outcome::Solved(s);
+        }
+        // 4. The rest of the search.
+        let rest = self.options.search_attempts - quick;
+        if let Some(s) = self.search_with(&mut rng, rest, target, prefer, &mut q, &mut attempts) {
             return Outcome::Solved(s);
         }
         // 4. Numeric fallback (`fallback.rs`).

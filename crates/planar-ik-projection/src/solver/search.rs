@@ -2,7 +2,7 @@
 //! choices (lambda, sides, steering, strategy, the second peel) drawn from
 //! a seeded generator.
 
-use planar_kinematics::{JointKind, seeded_rng};
+use planar_kinematics::JointKind;
 use rand::RngExt;
 
 use super::attempt::Choices;
@@ -10,24 +10,28 @@ use super::{IkStage, Solution, Solver, Target};
 use crate::angles::Tol;
 
 impl Solver {
-    /// The search stage: [`IkOptions::search_attempts`](super::IkOptions::search_attempts)
-    /// projection attempts with random choices, each from `prefer`, in the
-    /// buffer `q`; each counts in `attempts`. The first that verifies is
-    /// the answer.
-    pub(super) fn search(
+    /// The search stage: `count` projection attempts with random choices
+    /// drawn from `rng` (the search continues where an earlier call with
+    /// the same generator stopped; the solver takes
+    /// [`IkOptions::search_attempts`](super::IkOptions::search_attempts) in
+    /// all, a few before the repair and the rest after it), each from
+    /// `prefer`, in the buffer `q`; each counts in `attempts`. The first
+    /// that verifies is the answer.
+    pub(super) fn search_with(
         &self,
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        count: usize,
         target: &Target,
         prefer: &[f64],
         q: &mut Vec<f64>,
         attempts: &mut u32,
     ) -> Option<Solution> {
-        let mut rng = seeded_rng(0x5eed_1c0f);
         let slots = self.no_flags.len();
         let mut lambda = vec![0.0; slots];
         let mut flip = vec![false; slots];
         let mut uniform = vec![false; slots];
         let joints = self.robot.joints();
-        for _ in 0..self.options.search_attempts {
+        for _ in 0..count {
             for (i, ((l, f), u)) in lambda
                 .iter_mut()
                 .zip(flip.iter_mut())
