@@ -1,6 +1,7 @@
 //! Where the IK's time goes, per robot and mode: how many targets each
-//! stage of the solver answered (the paper's projection first, then the
-//! repair, the search, the DLS fallback and the exhaustive search), and
+//! stage of the solver answered (the paper's projection first, then a few
+//! searched attempts, the repair, the rest of the search, the DLS fallback
+//! and the exhaustive search), and
 //! the mean, median and 99th percentile time per solve, one core. The
 //! targets are FK of uniform within-limit joint vectors (seed 42), every
 //! answer checked by FK.
@@ -39,8 +40,9 @@ pub fn report() -> String {
          {STAGE_TARGETS} reachable targets per robot and mode (FK of uniform within-limit\n\
          joint vectors, seed 42), one core, every answer verified by FK. The stage\n\
          columns count the targets each stage answered; a target the projection\n\
-         misses goes to the repair, then the search, the DLS fallback and, where\n\
-         the chain has no free choice, the exhaustive search. Times per solve in\n\
+         misses goes to eight searched attempts, the repair, the rest of the\n\
+         search (both counted as search), the DLS fallback and, where the chain\n\
+         has no free choice, the exhaustive search. Times per solve in\n\
          microseconds (`cargo run --release -p planar-benches --bin bench-report --\n\
          --ik-stages`).\n\n\
          | robot | mode | projection | repair | search | fallback | exhaustive | not solved | mean us | median us | p99 us |\n\

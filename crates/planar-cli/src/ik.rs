@@ -1,13 +1,15 @@
 //! `planar ik ROBOT --targets FILE [--position-only]`: batch inverse
 //! kinematics, streamed.
 //!
-//! The target file is read twice: a first pass validates every row (a
-//! malformed row is exit 2 before any output), a second pass solves it in
-//! chunks: a reader thread parses the chunks (at most two ahead), the
-//! worker threads (rayon) solve and format the targets of a chunk, each a
-//! run of consecutive rows into one string, and the chunks are written in
-//! input order, so memory stays bounded however long the file and the
-//! output is the same whatever the thread count. Output: `status,q1,...,qn` with full
+//! The target file is read twice, both passes at once: a validation
+//! thread checks every row (a malformed row is exit 2 before any output),
+//! a reader thread parses chunks (at most two ahead), and the worker
+//! threads (rayon) solve and format the targets of a chunk, each a run of
+//! consecutive rows into one string. Until the validation has passed, the
+//! formatted chunks wait in memory (at most 64 MiB, then the solving waits
+//! for it); then every chunk is written in input order. Memory stays
+//! bounded however long the file, and the output is the same whatever the
+//! thread count. Output: `status,q1,...,qn` with full
 //! precision; degrees for revolute joints.
 
 use std::fs::File;
@@ -31,6 +33,9 @@ const CHUNK: usize = 8192;
 
 /// Consecutive targets one worker solves and formats into one string.
 const RUN: usize = 256;
+
+/// Formatted output held back while the validation runs, bytes.
+const BUFFER: usize = 64 << 20;
 
 /// Rows from which a progress bar is shown (on a terminal).
 const PROGRESS_FROM: u64 = 20_000;
@@ -434,28 +439,24 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         &["x", "y", "phi_deg"]
     };
     let replayable = Replayable::new(&args.targets)?;
-    let total = validate(&replayable.path, &args.targets, columns)?;
     let solver = Solver::new(&robot);
-
-    // Open the destination only now that the input is known to be valid.
-    let mut sink = Sink::open(args.out.out.as_deref())?;
     let mut header = String::from("status");
     for i in 1..=robot.dof() {
         header.push_str(&format!(",q{i}"));
     }
     header.push('\n');
-    sink.put(header.as_bytes())?;
-
-    let progress = if total >= PROGRESS_FROM {
-        let bar = ProgressBar::new(total);
-        if let Ok(style) =
-            ProgressStyle::with_template("{bar:40} {pos}/{len} targets ({per_sec}, {eta} left)")
-        {
-            bar.set_style(style);
+    let progress_for = |total: u64| {
+        if total >= PROGRESS_FROM {
+            let bar = ProgressBar::new(total);
+            if let Ok(style) =
+                ProgressStyle::with_template("{bar:40} {pos}/{len} targets ({per_sec}, {eta} left)")
+            {
+                bar.set_style(style);
+            }
+            bar
+        } else {
+            ProgressBar::hidden()
         }
-        bar
-    } else {
-        ProgressBar::hidden()
     };
 
     let to_target = |v: [f64; 3]| {
@@ -472,17 +473,22 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         }
     };
     let rdr = reader(&replayable.path)?;
-    // A reader thread parses chunk after chunk (at most two ahead) while
-    // the worker threads solve and format the one before, each worker a
-    // run of consecutive targets into one string; the chunks are written
-    // in input order.
+    // Three things at once: a validation thread checks every row (a
+    // malformed one is exit 2 before any output), a reader thread parses
+    // chunk after chunk (at most two ahead), and the worker threads solve
+    // and format the chunk before, each worker a run of consecutive rows
+    // into one string. Until the validation has passed, the formatted
+    // chunks wait in memory (at most BUFFER bytes; past that the solving
+    // waits for the validation); then they are written in input order.
     std::thread::scope(|scope| -> Result<(), Failure> {
+        let mut validation =
+            Some(scope.spawn(|| validate(&replayable.path, &args.targets, columns)));
         let (chunks, next_chunk) = std::sync::mpsc::sync_channel::<Result<Vec<Target>, Failure>>(2);
         let shown = args.targets.display().to_string();
         scope.spawn(move || {
             let mut rdr = rdr;
             let mut record = csv::StringRecord::new();
-            // The header, validated above.
+            // The header, checked by the validation.
             let _ = next_record(&mut rdr, &mut record);
             loop {
                 let mut chunk = Vec::with_capacity(CHUNK);
@@ -509,11 +515,29 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
                 }
             }
         });
+        // The validation's verdict, once: the row count, or its error
+        // (which names the line and column, unlike the reader's).
+        let validated =
+            |validation: &mut Option<std::thread::ScopedJoinHandle<'_, Result<u64, Failure>>>| {
+                validation.take().map(|handle| {
+                    handle.join().unwrap_or_else(|_| {
+                        Err(Failure::io("the validation of the targets stopped"))
+                    })
+                })
+            };
+        let mut output: Option<(Sink, ProgressBar)> = None;
+        let mut waiting: Vec<String> = Vec::new();
+        let mut waiting_bytes = 0usize;
         let mut previous = seed.clone();
-        let mut text = String::new();
         for chunk in next_chunk {
-            let chunk = chunk?;
-            text.clear();
+            let chunk = match chunk {
+                Ok(chunk) => chunk,
+                Err(reader_error) => {
+                    validated(&mut validation).transpose()?;
+                    return Err(reader_error);
+                }
+            };
+            let mut text = String::new();
             if args.continuous {
                 for t in &chunk {
                     let outcome = match &previous {
@@ -544,15 +568,59 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
                     text.push_str(part);
                 }
             }
-            sink.put(text.as_bytes())?;
-            progress.inc(chunk.len() as u64);
+            if output.is_none() {
+                let done = validation.as_ref().is_none_or(|h| h.is_finished());
+                if !done && waiting_bytes + text.len() <= BUFFER {
+                    waiting_bytes += text.len();
+                    waiting.push(text);
+                    continue;
+                }
+                let total = validated(&mut validation).transpose()?.unwrap_or(0);
+                output = Some(open_output(
+                    args,
+                    &header,
+                    total,
+                    &progress_for,
+                    &mut waiting,
+                )?);
+            }
+            if let Some((sink, progress)) = output.as_mut() {
+                sink.put(text.as_bytes())?;
+                progress.inc(chunk.len() as u64);
+            }
         }
+        let (sink, progress) = match output {
+            Some(open) => open,
+            None => {
+                let total = validated(&mut validation).transpose()?.unwrap_or(0);
+                open_output(args, &header, total, &progress_for, &mut waiting)?
+            }
+        };
+        sink.finish()?;
+        progress.finish_and_clear();
         Ok(())
     })?;
-    sink.finish()?;
-    progress.finish_and_clear();
     // Everything is written already.
     Ok(CommandOutcome::written())
+}
+
+/// Opens the destination once the input is known to be valid, and writes
+/// the header and the chunks that waited for the validation.
+fn open_output(
+    args: &Args,
+    header: &str,
+    total: u64,
+    progress_for: &dyn Fn(u64) -> ProgressBar,
+    waiting: &mut Vec<String>,
+) -> Result<(Sink, ProgressBar), Failure> {
+    let mut sink = Sink::open(args.out.out.as_deref())?;
+    sink.put(header.as_bytes())?;
+    let progress = progress_for(total);
+    for text in waiting.drain(..) {
+        sink.put(text.as_bytes())?;
+        progress.inc(text.lines().count() as u64);
+    }
+    Ok((sink, progress))
 }
 
 #[cfg(test)]
