@@ -258,3 +258,36 @@ fn targets_from_a_pipe() {
     assert!(rows[1].starts_with("ok,"));
     assert!(rows[2].starts_with("unreachable,"));
 }
+
+/// A malformed last row of a long file is exit 2 naming its line and
+/// column, with nothing written, whatever the thread count (the validation
+/// runs beside the solving); a valid file gives the same bytes on one
+/// thread and on several.
+#[test]
+fn threads_change_neither_the_output_nor_the_errors() {
+    let robot = Robot::load(root().join("configs/robots/paper-5dof.toml")).unwrap();
+    // More rows than one chunk of the solver (8192), all reachable.
+    let good = targets(&robot, true, 9_000);
+    let bad = format!("{good}1.0,2.0,oops\n");
+    let good = temp("threads-good.csv", &good);
+    let bad = temp("threads-bad.csv", &bad);
+    let run = |targets: &std::path::Path, threads: &str| {
+        Command::new(env!("CARGO_BIN_EXE_planar"))
+            .args(["ik", "configs/robots/paper-5dof.toml", "--targets"])
+            .arg(targets)
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(root())
+            .output()
+            .unwrap()
+    };
+    let one = run(&good, "1");
+    let two = run(&good, "2");
+    assert_eq!(one.status.code(), Some(0));
+    assert_eq!(one.stdout, two.stdout);
+    assert_eq!(crate::support::stdout(&one).lines().count(), 9_001);
+    for threads in ["1", "2", "4"] {
+        let out = run(&bad, threads);
+        assert_input_error(&out, &["line 9002", "column 3", "oops"]);
+        assert!(out.stdout.is_empty(), "nothing written before the error");
+    }
+}
