@@ -60,7 +60,7 @@
 //! it; otherwise the first parameter where a joint leaves its range is
 //! computed exactly, and the motion is checked up to there.
 
-use planar_kinematics::JointKind;
+use planar_kinematics::{JointKind, QLengthError};
 
 use crate::checker::{CollisionChecker, Proximity};
 
@@ -144,9 +144,21 @@ impl CollisionChecker {
     /// [module documentation](crate::motion).
     ///
     /// # Panics
-    /// If `qa` or `qb` does not have one value per joint.
+    /// If `qa` or `qb` does not have one value per joint
+    /// ([`CollisionChecker::try_check_motion`] returns an error instead).
     pub fn check_motion(&self, qa: &[f64], qb: &[f64]) -> MotionCheck {
         self.check_motion_with(qa, qb, &MotionOptions::default())
+    }
+
+    /// [`CollisionChecker::check_motion`] for joint vectors from outside:
+    /// their lengths checked first (a NaN value is `Blocked`, as always).
+    ///
+    /// # Errors
+    /// [`QLengthError`] for a joint vector without one value per joint.
+    pub fn try_check_motion(&self, qa: &[f64], qb: &[f64]) -> Result<MotionCheck, QLengthError> {
+        self.robot().check_q(qa)?;
+        self.robot().check_q(qb)?;
+        Ok(self.check_motion(qa, qb))
     }
 
     /// The motion bound B_l of every link (length units per unit of the

@@ -511,11 +511,30 @@ impl Robot {
         self.joints.iter().map(Joint::max_h).sum()
     }
 
+    /// [`Robot::fk`] for a joint vector from outside: checked first.
+    ///
+    /// # Errors
+    /// [`QLengthError`] when `q` does not have one value per joint.
+    pub fn try_fk(&self, q: &[f64]) -> Result<Transform2, QLengthError> {
+        self.check_len(q)?;
+        Ok(self.fk(q))
+    }
+
+    /// Whether `q` has one value per joint ([`Robot::fk`] and the other
+    /// hot-path functions panic otherwise, as slice indexing does).
+    ///
+    /// # Errors
+    /// [`QLengthError`] with the expected and found lengths.
+    pub fn check_q(&self, q: &[f64]) -> Result<(), QLengthError> {
+        self.check_len(q)
+    }
+
     /// End pose for joint vector `q` (internal units): position and
     /// orientation phi = c_n (radians, not wrapped).
     ///
     /// # Panics
-    /// If `q.len() != self.dof()`.
+    /// If `q.len() != self.dof()` ([`Robot::try_fk`] returns an error
+    /// instead).
     pub fn fk(&self, q: &[f64]) -> Transform2 {
         assert_eq!(q.len(), self.dof(), "joint vector length");
         let mut c = self.base.angle;

@@ -273,3 +273,30 @@ fn first_contact_parameter_is_tight() {
     assert!(p.distance >= 2.0 && p.distance <= 2.0 + 2.0 * checker.touch_tolerance());
     assert!(!checker.is_free(&lerp(&qa, &qb, t + 1e-6)));
 }
+
+/// Joint vectors from outside: a wrong length is an error, not a panic;
+/// a NaN value is a blocked motion.
+#[test]
+fn checked_motion_and_fk_refuse_wrong_lengths() {
+    let robot = revolute_robot(&[1.0, 1.0]);
+    let checker = CollisionChecker::new(robot.clone(), vec![], 0.0).unwrap();
+    let err = checker.try_check_motion(&[0.0], &[0.0, 0.0]).unwrap_err();
+    assert_eq!((err.expected, err.found), (2, 1));
+    assert!(
+        checker
+            .try_check_motion(&[0.0, 0.0], &[0.0, 0.0, 0.0])
+            .is_err()
+    );
+    let nan = checker
+        .try_check_motion(&[0.0, 0.0], &[f64::NAN, 0.0])
+        .unwrap();
+    assert!(!nan.is_free());
+    assert!(
+        checker
+            .try_check_motion(&[0.0, 0.0], &[0.5, 0.5])
+            .unwrap()
+            .is_free()
+    );
+    assert!(robot.try_fk(&[0.0; 3]).is_err());
+    assert!(robot.try_fk(&[0.0; 2]).is_ok());
+}
