@@ -65,6 +65,8 @@ mod error;
 mod load;
 pub mod motion;
 mod scene;
+#[cfg(feature = "serde")]
+mod serde_repr;
 pub mod zone;
 
 pub use checker::{BroadPhase, Clearance, CollisionChecker, Proximity, Violation};

@@ -13,6 +13,11 @@ use crate::zone::SafetyZone;
 
 /// Where the motion should end (internal units: radians, lengths).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Goal {
     /// The end of the arm at a pose or a position ([`Target`], radians).
     Target(Target),
@@ -43,6 +48,12 @@ impl Goal {
 /// for a joint vector): whether it can be reached, and reached without
 /// collision, is the planner's question (a goal inside a safety zone is a
 /// valid scene without a path).
+///
+/// With the `serde` feature a scene serialises as its `robot`,
+/// `obstacles`, `safety_distance`, `start` and `goal` (internal units, not
+/// the scene file's format; the robot is embedded and
+/// [`robot_path`](Scene::robot_path) is not kept) and deserialises through
+/// [`Scene::new`], so an invalid scene is a deserialisation error.
 #[derive(Debug, Clone)]
 pub struct Scene {
     robot_path: Option<PathBuf>,

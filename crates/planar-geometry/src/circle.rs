@@ -21,7 +21,6 @@
 
 use glam::DVec2;
 use parry2d_f64::bounding_volume::Aabb;
-use serde::{Deserialize, Serialize};
 
 /// Relative tolerance of tangency and coincidence tests, as a fraction of
 /// the sum of the radii (see the [module documentation](self)).
@@ -35,7 +34,8 @@ const ROUNDING_ULPS: f64 = 8.0;
 ///
 /// A radius of zero is allowed (the circle is the single point `centre`).
 /// Negative or NaN radii are invalid: such circles meet nothing.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Circle {
     /// Centre point.
     pub centre: DVec2,

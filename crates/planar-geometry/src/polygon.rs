@@ -12,7 +12,6 @@
 
 use glam::DVec2;
 use parry2d_f64::bounding_volume::Aabb;
-use serde::{Deserialize, Serialize};
 
 use crate::segment::{Segment, SegmentIntersection, orientation};
 
@@ -62,10 +61,16 @@ pub enum PolygonError {
 /// collinear, whose edges meet only where consecutive edges share a vertex.
 ///
 /// Either winding is accepted and kept as given; see
-/// [`is_ccw`](Self::is_ccw). Construct with [`Polygon::new`]. Serialises as
-/// its list of vertices, and is validated again when deserialised.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "Vec<DVec2>", into = "Vec<DVec2>")]
+/// [`is_ccw`](Self::is_ccw). Construct with [`Polygon::new`]. With the
+/// `serde` feature it serialises as its list of vertices (`[[x, y], ..]`)
+/// and deserialises through [`Polygon::new`], so invalid vertices are a
+/// deserialisation error.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "Vec<DVec2>", into = "Vec<DVec2>")
+)]
 pub struct Polygon {
     vertices: Vec<DVec2>,
     /// Cached shoelace area, positive for counter-clockwise.
@@ -872,15 +877,7 @@ mod tests {
     }
 
     #[test]
-    fn serde_round_trip_validates() {
-        let u = u_shape();
-        let text = serde_json::to_string(&u).unwrap_or_default();
-        assert!(text.starts_with("[[0.0,0.0],[4.0,0.0]"), "{text}");
-        let back: Result<Polygon, _> = serde_json::from_str(&text);
-        assert_eq!(back.ok(), Some(u));
-        let bad: Result<Polygon, _> = serde_json::from_str("[[0,0],[1,1],[0,0]]");
-        let message = bad.err().map(|e| e.to_string()).unwrap_or_default();
-        assert!(message.contains("vertex 2 repeats vertex 0"), "{message}");
+    fn vertices_round_trip_validates() {
         let vertices: Vec<DVec2> = u_shape().into();
         assert_eq!(Polygon::try_from(vertices).ok(), Some(u_shape()));
     }

@@ -28,7 +28,6 @@
 
 use glam::DVec2;
 use parry2d_f64::bounding_volume::Aabb;
-use serde::{Deserialize, Serialize};
 
 use crate::transform::Transform2;
 
@@ -76,7 +75,8 @@ pub(crate) fn orientation(a: DVec2, b: DVec2, p: DVec2) -> i8 {
 ///
 /// Positions along it are described by a parameter `t` in `[0, 1]`, with
 /// `point_at(0) == a` and `point_at(1) == b`.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Segment {
     /// Start point, at parameter `t = 0`.
     pub a: DVec2,

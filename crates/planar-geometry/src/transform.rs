@@ -23,13 +23,13 @@
 use core::ops::Mul;
 
 use glam::DVec2;
-use serde::{Deserialize, Serialize};
 
 /// A rigid planar transform (a pose): rotation by `angle` radians
 /// (counter-clockwise) followed by a translation.
 ///
 /// Maps a point `p` to `R(angle) p + translation`.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Transform2 {
     /// Rotation angle in radians, counter-clockwise; not necessarily wrapped.
     pub angle: f64,

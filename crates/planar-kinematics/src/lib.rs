@@ -38,6 +38,8 @@
 mod error;
 mod load;
 mod robot;
+#[cfg(feature = "serde")]
+mod serde_repr;
 mod target;
 pub mod toml_util;
 

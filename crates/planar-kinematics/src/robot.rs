@@ -20,6 +20,11 @@ use crate::error::{JointError, RobotError};
 
 /// What moves in a joint, and the fixed part of its unit transform.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum JointKind {
     /// theta varies; `link` is the fixed h, the distance from this joint's
     /// centre to the next one's (length units, >= 0).
@@ -38,7 +43,22 @@ pub enum JointKind {
 /// One joint: its kind, limits and optional rate limits, in internal units
 /// (radians, radians/s, radians/s^2 for revolute joints; lengths, length/s,
 /// length/s^2 for prismatic ones).
+///
+/// With the `serde` feature a joint serialises as its fields: `kind`,
+/// `min` and `max` (internal units), `file_limits` (file units, exactly as
+/// given) and the optional `max_velocity`, `max_acceleration` and
+/// `max_jerk` (internal units). It deserialises through the constructors
+/// ([`Joint::revolute_deg`] or [`Joint::revolute`], [`Joint::prismatic`] and
+/// the rate setters), so an invalid joint (min > max, a negative link, a
+/// limit beyond 2 pi, limits and `file_limits` that disagree by more than
+/// 1e-12 rad) is a deserialisation error; `file_limits` and the rates may
+/// be left out.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "crate::serde_repr::JointRepr")
+)]
 pub struct Joint {
     kind: JointKind,
     min: f64,
@@ -265,6 +285,14 @@ impl Joint {
         Ok(self)
     }
 
+    /// The same joint with its limits in file units replaced by `file`,
+    /// which the caller has checked to be the same limits (deserialisation).
+    #[cfg(feature = "serde")]
+    pub(crate) fn with_file_limits(mut self, file: [f64; 2]) -> Joint {
+        self.file_limits = file;
+        self
+    }
+
     fn rate_from_file(&self, field: &'static str, value: f64) -> Result<f64, JointError> {
         Ok(self.value_from_file_units(positive(field, value)?))
     }
@@ -418,7 +446,18 @@ impl Jacobian {
 }
 
 /// A planar serial manipulator: a base pose and a chain of joints.
+///
+/// With the `serde` feature a robot serialises as its `name`,
+/// `length_unit`, `base` (radians) and `joints` (see [`Joint`]): internal
+/// units, not the robot file's format. It deserialises through
+/// [`Robot::new`] (`length_unit` and `base`, the identity, may be left
+/// out), so an invalid robot is a deserialisation error.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "crate::serde_repr::RobotRepr")
+)]
 pub struct Robot {
     name: String,
     length_unit: Option<String>,

@@ -6,6 +6,11 @@ use planar_geometry::{DVec2, Transform2, wrap_angle};
 
 /// What the end of the arm must meet (world frame, internal units).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Target {
     /// Position and orientation: `phi` in radians, world frame.
     Pose {

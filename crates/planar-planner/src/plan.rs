@@ -182,8 +182,14 @@ impl Default for PlannerOptions {
     }
 }
 
-/// Which part of the planner found the path.
+/// Which part of the planner found the path. With the `serde` feature it
+/// serialises as its [`name`](Stage::name).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Stage {
     /// The start already meets the goal.
     AtGoal,
@@ -196,6 +202,7 @@ pub enum Stage {
     /// RRT-Connect.
     Rrt,
     /// A* on the grid.
+    #[cfg_attr(feature = "serde", serde(rename = "astar"))]
     AStar,
 }
 
@@ -215,6 +222,7 @@ impl Stage {
 
 /// A plan: the geometric path and its timed waypoints.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Plan {
     /// The path's vertices, internal units, from the start to a
     /// configuration meeting the goal; every straight motion between two

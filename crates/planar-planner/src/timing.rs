@@ -78,6 +78,7 @@ impl Default for Timing {
 
 /// A configuration at a time, with its velocity.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Waypoint {
     /// Seconds from the start.
     pub t: f64,

@@ -59,6 +59,9 @@ use planar_kinematics::Robot;
 
 use crate::timing::{MAX_STEPS, PathError, Timing, Waypoint, check_path, limits};
 
+#[cfg(feature = "serde")]
+mod serde_repr;
+
 /// How often a blend (or the blends a failed sample motion crosses) may be
 /// halved before its vertex becomes a stop.
 pub const MAX_HALVINGS: usize = 8;
@@ -88,6 +91,11 @@ impl Default for TrajectoryOptions {
 
 /// One piece of the path, over its own parameter u in [0, 1].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 enum Piece {
     /// The straight motion from `a` to `b`.
     Line { a: Vec<f64>, b: Vec<f64> },
@@ -141,6 +149,7 @@ impl Piece {
 /// A section of the path between two stops: pieces joined with continuous
 /// tangents, and where each starts in s.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Section {
     pieces: Vec<Piece>,
     /// s at the start of each piece, and the total at the end.
@@ -195,6 +204,7 @@ impl Section {
 /// The time law of one section: the TOPP-RA grid, x = s_dot^2 at each
 /// point, u = s_ddot per interval, and the time at each point.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Profile {
     s: Vec<f64>,
     x: Vec<f64>,
@@ -430,7 +440,17 @@ fn topp(section: &Section, vmax: &[f64], amax: &[f64], options: &TrajectoryOptio
 
 /// A continuous, time-optimal trajectory along a smoothed path: position,
 /// velocity and acceleration at any time (internal units, seconds).
+///
+/// With the `serde` feature it serialises as its internal representation
+/// (the blended path's pieces, the time law's grids, the sampling), and
+/// deserialises only when that representation has the shape a planner
+/// produces (else an error, never a trajectory whose methods panic).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "serde_repr::TrajectoryRepr")
+)]
 pub struct Trajectory {
     sections: Vec<(Section, Profile)>,
     /// Uniform slow-down applied for a jerk limit (1: none).
@@ -444,6 +464,7 @@ pub struct Trajectory {
 
 /// A configuration of a trajectory with its derivatives.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TrajectoryState {
     /// Joint values, internal units.
     pub q: Vec<f64>,
@@ -512,6 +533,7 @@ impl Trajectory {
 /// [start, end] (internal units; s is the parameter the time law follows,
 /// the joint-space length along straight pieces).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PathPiece {
     /// s where the piece starts.
     pub start: f64,

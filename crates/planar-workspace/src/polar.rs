@@ -12,6 +12,7 @@ use planar_kinematics::Robot;
 /// vector (internal units) for each endpoint: FK of `witness[0]` is the
 /// point at radius `r[0]` (within the IK's tolerance), and so on.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Interval {
     /// [r_min, r_max], length units, r_min <= r_max.
     pub r: [f64; 2],

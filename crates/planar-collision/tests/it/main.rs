@@ -6,5 +6,6 @@ mod degenerate;
 mod motion;
 mod predicate;
 mod scene_errors;
+mod serde;
 mod snapshots;
 mod zone;

@@ -1,6 +1,8 @@
 //! Integration tests of `planar-geometry` through its public API only,
 //! combining the modules the way the kinematics crates use them.
 
+mod serde;
+
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use planar_geometry::{

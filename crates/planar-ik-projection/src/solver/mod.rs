@@ -91,6 +91,7 @@ pub(crate) use verify::tight_position_tolerance;
 /// of unreachability leaves: a target is `unreachable` only when no joint
 /// vector within limits comes within this tolerance of it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tolerance {
     /// Largest position error, length units.
     pub position: f64,

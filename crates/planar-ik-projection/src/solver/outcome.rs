@@ -10,6 +10,11 @@ pub use planar_kinematics::Target;
 
 /// Which stage of the solver found the answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum IkStage {
     /// The paper's projection method with its default choices, first try.
     Projection,
@@ -27,6 +32,7 @@ pub enum IkStage {
 
 /// A joint vector meeting the target.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Solution {
     /// Joint values, internal units (radians, lengths), within limits.
     pub q: Vec<f64>,
@@ -48,6 +54,11 @@ pub struct Solution {
 
 /// Why a target is provably out of reach.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Unreachable {
     /// Farther from the base (or, in pose mode, the wrist point farther from
     /// the base) than the chain can stretch.
@@ -94,6 +105,11 @@ impl std::error::Error for Unreachable {}
 
 /// The result of one solve.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum Outcome {
     /// A joint vector meeting the target within limits.
     Solved(Solution),

@@ -5,4 +5,5 @@ mod paper;
 mod proofs;
 mod roundtrip;
 mod seeds;
+mod serde;
 mod snapshots;

@@ -3,6 +3,7 @@
 
 mod fk;
 mod load_errors;
+mod serde;
 mod snapshots;
 
 #[test]

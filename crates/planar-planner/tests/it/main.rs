@@ -7,4 +7,5 @@
 mod random;
 mod recheck;
 mod scenes;
+mod serde;
 mod snapshots;

@@ -5,6 +5,7 @@
 
 mod closed_form;
 mod oriented;
+mod serde;
 mod snapshots;
 mod validation;
 

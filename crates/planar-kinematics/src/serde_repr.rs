@@ -1,0 +1,128 @@
+//! The `serde` feature's validating proxies: [`Joint`] and [`Robot`]
+//! serialise their fields as they are (internal units) and deserialise
+//! through these plain structs, which the crate's constructors validate, so
+//! that invalid data is a deserialisation error and never an invalid value.
+
+use planar_geometry::Transform2;
+use serde::Deserialize;
+
+use crate::error::{JointError, RobotError};
+use crate::robot::{Joint, JointKind, Robot};
+
+/// A [`Joint`] as data: its kind, limits in internal units (radians or
+/// lengths), the limits in file units, and rate limits in internal units.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "Joint")]
+pub(crate) struct JointRepr {
+    kind: JointKind,
+    min: f64,
+    max: f64,
+    /// When absent, derived from `min` and `max` (degrees for a revolute
+    /// joint).
+    #[serde(default)]
+    file_limits: Option<[f64; 2]>,
+    #[serde(default)]
+    max_velocity: Option<f64>,
+    #[serde(default)]
+    max_acceleration: Option<f64>,
+    #[serde(default)]
+    max_jerk: Option<f64>,
+}
+
+/// Why a [`JointRepr`] is not a valid joint.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum JointReprError {
+    /// A constructor's error.
+    #[error(transparent)]
+    Joint(#[from] JointError),
+    /// The limits in internal and in file units are not the same limits.
+    #[error(
+        "limits [{min}, {max}] (internal units) and file_limits [{}, {}] disagree",
+        .file[0],
+        .file[1]
+    )]
+    Disagree { min: f64, max: f64, file: [f64; 2] },
+}
+
+/// How far apart (radians) a revolute joint's `min` and `max` and its
+/// `file_limits` converted to radians may be: the rounding of the
+/// conversion and of a decimal format that reads floats back to within an
+/// ulp, not a different limit.
+const AGREEMENT: f64 = 1e-12;
+
+impl TryFrom<JointRepr> for Joint {
+    type Error = JointReprError;
+
+    fn try_from(repr: JointRepr) -> Result<Joint, JointReprError> {
+        let JointRepr {
+            kind,
+            min,
+            max,
+            file_limits,
+            max_velocity,
+            max_acceleration,
+            max_jerk,
+        } = repr;
+        let disagree = |file| JointReprError::Disagree { min, max, file };
+        let mut joint = match kind {
+            JointKind::Revolute { link } => {
+                let joint = Joint::revolute(link, [min, max])?;
+                match file_limits {
+                    None => joint,
+                    Some(file) => {
+                        // Valid limits in degrees, and the same limits.
+                        let from_file = Joint::revolute_deg(link, file)?;
+                        if (from_file.min() - min).abs() > AGREEMENT
+                            || (from_file.max() - max).abs() > AGREEMENT
+                        {
+                            return Err(disagree(file));
+                        }
+                        joint.with_file_limits(file)
+                    }
+                }
+            }
+            JointKind::Prismatic { angle } => {
+                let joint = Joint::prismatic(angle, [min, max])?;
+                match file_limits {
+                    Some(file) if file != [min, max] => return Err(disagree(file)),
+                    _ => joint,
+                }
+            }
+        };
+        if let Some(value) = max_velocity {
+            joint = joint.with_max_velocity(value)?;
+        }
+        if let Some(value) = max_acceleration {
+            joint = joint.with_max_acceleration(value)?;
+        }
+        if let Some(value) = max_jerk {
+            joint = joint.with_max_jerk(value)?;
+        }
+        Ok(joint)
+    }
+}
+
+/// A [`Robot`] as data, validated by [`Robot::new`].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "Robot")]
+pub(crate) struct RobotRepr {
+    name: String,
+    #[serde(default)]
+    length_unit: Option<String>,
+    /// The identity when absent.
+    #[serde(default)]
+    base: Transform2,
+    joints: Vec<Joint>,
+}
+
+impl TryFrom<RobotRepr> for Robot {
+    type Error = RobotError;
+
+    fn try_from(repr: RobotRepr) -> Result<Robot, RobotError> {
+        let robot = Robot::new(repr.name, repr.base, repr.joints)?;
+        Ok(match repr.length_unit {
+            Some(unit) => robot.with_length_unit(unit),
+            None => robot,
+        })
+    }
+}
