@@ -8,4 +8,5 @@ mod consumer;
 mod random;
 mod recheck;
 mod scenes;
+mod serde;
 mod snapshots;
