@@ -1,20 +1,21 @@
 //! `planar ik ROBOT --targets FILE [--position-only]`: batch inverse
 //! kinematics, streamed.
 //!
-//! The target file is read twice, both passes at once: a validation
-//! thread checks every row (a malformed row is exit 2 before any output),
-//! a reader thread parses chunks (at most two ahead), and the worker
-//! threads (rayon) solve and format the targets of a chunk, each a run of
-//! consecutive rows into one string. Until the validation has passed, the
-//! formatted chunks wait in memory (at most 64 MiB, then the solving waits
-//! for it); then every chunk is written in input order. Memory stays
-//! bounded however long the file, and the output is the same whatever the
-//! thread count. Output: `status,q1,...,qn` with full
+//! One pass over the target file checks every row (a malformed row is
+//! exit 2 before any output) and feeds the rows, chunk by chunk, to the
+//! worker threads (rayon), which solve and format them, each a run of
+//! consecutive rows into one string. Until the pass has checked the last
+//! row, the formatted chunks wait in memory (at most 64 MiB); a file whose
+//! output is larger is checked to its end first, and a second pass solves
+//! the rows that were not fed. Chunks are written in input order: memory
+//! stays bounded however long the file, and the output is the same
+//! whatever the thread count. Output: `status,q1,...,qn` with full
 //! precision; degrees for revolute joints.
 
 use std::fs::File;
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::SyncSender;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use planar_geometry::DVec2;
@@ -317,8 +318,19 @@ fn line_of(path: &Path, offset: u64) -> u64 {
     line
 }
 
-/// Checks the header and every row; returns the number of rows.
-fn validate(path: &Path, shown_as: &Path, columns: &[&str]) -> Result<u64, Failure> {
+/// Where the checking pass sends the rows it has parsed: the conversion
+/// to a target and the channel to the solvers.
+type Feed<'a> = (&'a dyn Fn([f64; 3]) -> Target, SyncSender<Vec<Target>>);
+
+/// Checks the header and every row; returns the number of rows. With a
+/// `feed`, also sends the rows as targets, chunk by chunk, until the
+/// receiver hangs up (then it only checks the rest).
+fn validate(
+    path: &Path,
+    shown_as: &Path,
+    columns: &[&str],
+    mut feed: Option<Feed<'_>>,
+) -> Result<u64, Failure> {
     let shown = shown_as.display();
     let mut rdr = reader(path)?;
     let mut record = csv::StringRecord::new();
@@ -349,6 +361,7 @@ fn validate(path: &Path, shown_as: &Path, columns: &[&str]) -> Result<u64, Failu
         )));
     }
     let mut rows = 0u64;
+    let mut chunk: Vec<Target> = Vec::new();
     loop {
         match next_record(&mut rdr, &mut record) {
             Ok(false) => break,
@@ -359,12 +372,26 @@ fn validate(path: &Path, shown_as: &Path, columns: &[&str]) -> Result<u64, Failu
                 }));
             }
         }
-        parse_row(&record, columns).map_err(|(col, msg)| {
+        let v = parse_row(&record, columns).map_err(|(col, msg)| {
             // Only on error: find the line of the record's first byte.
             let line = line_at(&record, rows + 2);
             Failure::input(format!("{shown}: line {line}, column {col}: {msg}"))
         })?;
         rows += 1;
+        if let Some((to_target, sender)) = &feed {
+            chunk.push(to_target(v));
+            if chunk.len() == CHUNK {
+                if sender.send(std::mem::take(&mut chunk)).is_err() {
+                    feed = None;
+                }
+                chunk.reserve(CHUNK);
+            }
+        }
+    }
+    if let Some((_, sender)) = &feed
+        && !chunk.is_empty()
+    {
+        let _ = sender.send(chunk);
     }
     Ok(rows)
 }
@@ -472,148 +499,123 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
             }
         }
     };
-    let rdr = reader(&replayable.path)?;
-    // Three things at once: a validation thread checks every row (a
-    // malformed one is exit 2 before any output), a reader thread parses
-    // chunk after chunk (at most two ahead), and the worker threads solve
-    // and format the chunk before, each worker a run of consecutive rows
-    // into one string. Until the validation has passed, the formatted
-    // chunks wait in memory (at most BUFFER bytes; past that the solving
-    // waits for the validation); then they are written in input order.
-    std::thread::scope(|scope| -> Result<(), Failure> {
-        let mut validation =
-            Some(scope.spawn(|| validate(&replayable.path, &args.targets, columns)));
-        let (chunks, next_chunk) = std::sync::mpsc::sync_channel::<Result<Vec<Target>, Failure>>(2);
-        let shown = args.targets.display().to_string();
-        scope.spawn(move || {
-            let mut rdr = rdr;
-            let mut record = csv::StringRecord::new();
-            // The header, checked by the validation.
-            let _ = next_record(&mut rdr, &mut record);
-            loop {
-                let mut chunk = Vec::with_capacity(CHUNK);
-                while chunk.len() < CHUNK {
-                    match next_record(&mut rdr, &mut record) {
-                        Ok(true) => {}
-                        Ok(false) => break,
-                        Err(e) => {
-                            let _ = chunks.send(Err(Failure::input(format!("{shown}: {e}"))));
-                            return;
-                        }
-                    }
-                    match parse_row(&record, columns) {
-                        Ok(v) => chunk.push(to_target(v)),
-                        Err((_, msg)) => {
-                            let _ = chunks.send(Err(Failure::input(msg)));
-                            return;
-                        }
-                    }
+    // One pass checks every row (a malformed one is exit 2 before any
+    // output) and feeds the rows, chunk by chunk (at most two ahead), to
+    // the worker threads, which solve and format them, each worker a run of
+    // consecutive rows into one string. Until the pass has checked the last
+    // row, the formatted chunks wait in memory; past BUFFER bytes of them
+    // the pass goes on checking alone, and once it is done a second pass
+    // solves the rows that were not fed. Chunks are written in input order.
+    let solve_chunk = |chunk: &[Target], previous: &mut Option<Vec<f64>>| -> String {
+        let mut text = String::new();
+        if args.continuous {
+            for t in chunk {
+                let outcome = match &*previous {
+                    Some(q) => solver.solve_seeded(t, q),
+                    None => solver.solve(t),
+                };
+                if let Outcome::Solved(s) = &outcome {
+                    *previous = Some(s.q.clone());
                 }
-                let done = chunk.len() < CHUNK;
-                if (!chunk.is_empty() && chunks.send(Ok(chunk)).is_err()) || done {
-                    return;
-                }
+                format_row(&robot, &outcome, &mut text);
             }
-        });
-        // The validation's verdict, once: the row count, or its error
-        // (which names the line and column, unlike the reader's).
-        let validated =
-            |validation: &mut Option<std::thread::ScopedJoinHandle<'_, Result<u64, Failure>>>| {
-                validation.take().map(|handle| {
-                    handle.join().unwrap_or_else(|_| {
-                        Err(Failure::io("the validation of the targets stopped"))
-                    })
+        } else {
+            let parts: Vec<String> = chunk
+                .par_chunks(RUN)
+                .map(|run| {
+                    let mut part = String::with_capacity(run.len() * 96);
+                    for t in run {
+                        let outcome = match &seed {
+                            Some(q) => solver.solve_seeded(t, q),
+                            None => solver.solve(t),
+                        };
+                        format_row(&robot, &outcome, &mut part);
+                    }
+                    part
                 })
-            };
-        let mut output: Option<(Sink, ProgressBar)> = None;
-        let mut waiting: Vec<String> = Vec::new();
-        let mut waiting_bytes = 0usize;
-        let mut previous = seed.clone();
-        for chunk in next_chunk {
-            let chunk = match chunk {
-                Ok(chunk) => chunk,
-                Err(reader_error) => {
-                    validated(&mut validation).transpose()?;
-                    return Err(reader_error);
-                }
-            };
-            let mut text = String::new();
-            if args.continuous {
-                for t in &chunk {
-                    let outcome = match &previous {
-                        Some(q) => solver.solve_seeded(t, q),
-                        None => solver.solve(t),
-                    };
-                    if let Outcome::Solved(s) = &outcome {
-                        previous = Some(s.q.clone());
-                    }
-                    format_row(&robot, &outcome, &mut text);
-                }
-            } else {
-                let parts: Vec<String> = chunk
-                    .par_chunks(RUN)
-                    .map(|run| {
-                        let mut part = String::with_capacity(run.len() * 96);
-                        for t in run {
-                            let outcome = match &seed {
-                                Some(q) => solver.solve_seeded(t, q),
-                                None => solver.solve(t),
-                            };
-                            format_row(&robot, &outcome, &mut part);
-                        }
-                        part
-                    })
-                    .collect();
-                for part in &parts {
-                    text.push_str(part);
-                }
-            }
-            if output.is_none() {
-                let done = validation.as_ref().is_none_or(|h| h.is_finished());
-                if !done && waiting_bytes + text.len() <= BUFFER {
-                    waiting_bytes += text.len();
-                    waiting.push(text);
-                    continue;
-                }
-                let total = validated(&mut validation).transpose()?.unwrap_or(0);
-                output = Some(open_output(
-                    args,
-                    &header,
-                    total,
-                    &progress_for,
-                    &mut waiting,
-                )?);
-            }
-            if let Some((sink, progress)) = output.as_mut() {
-                sink.put(text.as_bytes())?;
-                progress.inc(chunk.len() as u64);
+                .collect();
+            for part in &parts {
+                text.push_str(part);
             }
         }
-        let (sink, progress) = match output {
-            Some(open) => open,
-            None => {
-                let total = validated(&mut validation).transpose()?.unwrap_or(0);
-                open_output(args, &header, total, &progress_for, &mut waiting)?
+        text
+    };
+    let mut previous = seed.clone();
+    let mut waiting: Vec<String> = Vec::new();
+    let mut fed = 0u64;
+    // The destination's temporary file exists from the start (nothing is
+    // written to it, or to standard output, before the input is valid).
+    let sink = Sink::open(args.out.out.as_deref())?;
+    let total = std::thread::scope(|scope| -> Result<u64, Failure> {
+        let (sender, chunks) = std::sync::mpsc::sync_channel::<Vec<Target>>(2);
+        let pass = scope.spawn(|| {
+            validate(
+                &replayable.path,
+                &args.targets,
+                columns,
+                Some((&to_target, sender)),
+            )
+        });
+        let mut waiting_bytes = 0usize;
+        for chunk in chunks.iter() {
+            let text = solve_chunk(&chunk, &mut previous);
+            fed += chunk.len() as u64;
+            waiting_bytes += text.len();
+            waiting.push(text);
+            if waiting_bytes > BUFFER {
+                // Hang up: the pass checks the rest alone.
+                break;
             }
-        };
-        sink.finish()?;
-        progress.finish_and_clear();
-        Ok(())
+        }
+        drop(chunks);
+        pass.join()
+            .unwrap_or_else(|_| Err(Failure::io("the check of the targets stopped")))
     })?;
+    // The input is valid: open the destination, write what waited, then
+    // solve the rows the first pass did not feed.
+    let (mut sink, progress) = open_output(sink, &header, total, &progress_for, &mut waiting)?;
+    if fed < total {
+        let mut rdr = reader(&replayable.path)?;
+        let mut record = csv::StringRecord::new();
+        let shown = args.targets.display();
+        // The header and the rows already solved.
+        for _ in 0..=fed {
+            next_record(&mut rdr, &mut record)
+                .map_err(|e| Failure::input(format!("{shown}: {e}")))?;
+        }
+        let mut chunk = Vec::with_capacity(CHUNK);
+        loop {
+            chunk.clear();
+            while chunk.len() < CHUNK
+                && next_record(&mut rdr, &mut record)
+                    .map_err(|e| Failure::input(format!("{shown}: {e}")))?
+            {
+                let v = parse_row(&record, columns).map_err(|(_, msg)| Failure::input(msg))?;
+                chunk.push(to_target(v));
+            }
+            if chunk.is_empty() {
+                break;
+            }
+            let text = solve_chunk(&chunk, &mut previous);
+            sink.put(text.as_bytes())?;
+            progress.inc(chunk.len() as u64);
+        }
+    }
+    sink.finish()?;
+    progress.finish_and_clear();
     // Everything is written already.
     Ok(CommandOutcome::written())
 }
 
-/// Opens the destination once the input is known to be valid, and writes
-/// the header and the chunks that waited for the validation.
+/// Starts the output once the input is known to be valid: the header and
+/// the chunks that waited for the validation.
 fn open_output(
-    args: &Args,
+    mut sink: Sink,
     header: &str,
     total: u64,
     progress_for: &dyn Fn(u64) -> ProgressBar,
     waiting: &mut Vec<String>,
 ) -> Result<(Sink, ProgressBar), Failure> {
-    let mut sink = Sink::open(args.out.out.as_deref())?;
     sink.put(header.as_bytes())?;
     let progress = progress_for(total);
     for text in waiting.drain(..) {
