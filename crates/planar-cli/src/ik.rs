@@ -4,10 +4,11 @@
 //! One pass over the target file checks every row (a malformed row is
 //! exit 2 before any output) and feeds the rows, chunk by chunk, to the
 //! worker threads (rayon), which solve and format them, each a run of
-//! consecutive rows into one string. Until the pass has checked the last
-//! row, the formatted chunks wait in memory (at most 64 MiB); a file whose
-//! output is larger is checked to its end first, and a second pass solves
-//! the rows that were not fed. Chunks are written in input order: memory
+//! consecutive rows into one string. An `--out` file gets the chunks at
+//! once (it is a temporary file until the command succeeds); for standard
+//! output they wait in memory until the pass has checked the last row (at
+//! most 64 MiB: a file whose output is larger is checked to its end first,
+//! and a second pass solves the rows that were not fed). Chunks are written in input order: memory
 //! stays bounded however long the file, and the output is the same
 //! whatever the thread count. Output: `status,q1,...,qn` with full
 //! precision; degrees for revolute joints.
@@ -545,7 +546,14 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
     let mut fed = 0u64;
     // The destination's temporary file exists from the start (nothing is
     // written to it, or to standard output, before the input is valid).
-    let sink = Sink::open(args.out.out.as_deref())?;
+    let mut sink = Sink::open(args.out.out.as_deref())?;
+    // A temporary file is seen by nobody before it is renamed into place:
+    // chunks go into it at once. Standard output (or a device) only gets
+    // them once the input is known to be valid.
+    let private = sink.is_private();
+    if private {
+        sink.put(header.as_bytes())?;
+    }
     let total = std::thread::scope(|scope| -> Result<u64, Failure> {
         let (sender, chunks) = std::sync::mpsc::sync_channel::<Vec<Target>>(2);
         let pass = scope.spawn(|| {
@@ -560,6 +568,10 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         for chunk in chunks.iter() {
             let text = solve_chunk(&chunk, &mut previous);
             fed += chunk.len() as u64;
+            if private {
+                sink.put(text.as_bytes())?;
+                continue;
+            }
             waiting_bytes += text.len();
             waiting.push(text);
             if waiting_bytes > BUFFER {
@@ -573,7 +585,13 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
     })?;
     // The input is valid: open the destination, write what waited, then
     // solve the rows the first pass did not feed.
-    let (mut sink, progress) = open_output(sink, &header, total, &progress_for, &mut waiting)?;
+    let (mut sink, progress) = if private {
+        let progress = progress_for(total);
+        progress.inc(fed);
+        (sink, progress)
+    } else {
+        open_output(sink, &header, total, &progress_for, &mut waiting)?
+    };
     if fed < total {
         let mut rdr = reader(&replayable.path)?;
         let mut record = csv::StringRecord::new();

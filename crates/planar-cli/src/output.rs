@@ -208,6 +208,12 @@ impl Sink {
         }
     }
 
+    /// Whether nothing written reaches anyone before [`Sink::finish`] (a
+    /// temporary file renamed into place then).
+    pub(crate) fn is_private(&self) -> bool {
+        matches!(self, Sink::File(_))
+    }
+
     /// What the destination is called in messages.
     fn name(&self) -> String {
         match self {
