@@ -583,15 +583,16 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         pass.join()
             .unwrap_or_else(|_| Err(Failure::io("the check of the targets stopped")))
     })?;
-    // The input is valid: open the destination, write what waited, then
-    // solve the rows the first pass did not feed.
-    let (mut sink, progress) = if private {
-        let progress = progress_for(total);
-        progress.inc(fed);
-        (sink, progress)
-    } else {
-        open_output(sink, &header, total, &progress_for, &mut waiting)?
-    };
+    // The input is valid: write what waited, then solve the rows the
+    // first pass did not feed.
+    if !private {
+        sink.put(header.as_bytes())?;
+        for text in &waiting {
+            sink.put(text.as_bytes())?;
+        }
+    }
+    let progress = progress_for(total);
+    progress.inc(fed);
     if fed < total {
         let mut rdr = reader(&replayable.path)?;
         let mut record = csv::StringRecord::new();
@@ -623,24 +624,6 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
     progress.finish_and_clear();
     // Everything is written already.
     Ok(CommandOutcome::written())
-}
-
-/// Starts the output once the input is known to be valid: the header and
-/// the chunks that waited for the validation.
-fn open_output(
-    mut sink: Sink,
-    header: &str,
-    total: u64,
-    progress_for: &dyn Fn(u64) -> ProgressBar,
-    waiting: &mut Vec<String>,
-) -> Result<(Sink, ProgressBar), Failure> {
-    sink.put(header.as_bytes())?;
-    let progress = progress_for(total);
-    for text in waiting.drain(..) {
-        sink.put(text.as_bytes())?;
-        progress.inc(text.lines().count() as u64);
-    }
-    Ok((sink, progress))
 }
 
 #[cfg(test)]
