@@ -85,7 +85,7 @@ pub struct PlannerOptions {
     /// planners aim at (for pose and position goals).
     pub goal_configurations: usize,
     /// Random shortcut attempts after a sampling planner, for an arm of up
-    /// to 5 joints; a longer arm gets fewer in proportion (every attempt
+    /// to 10 joints; a longer arm gets fewer in proportion (every attempt
     /// checks all its links), and a quarter of them in a row without a
     /// shortcut ends the search.
     pub shortcut_attempts: usize,
