@@ -7,16 +7,19 @@ For the paper robot, the 7-joint arm with tight asymmetric limits and the
 12-joint snake (configs/robots/: paper-5dof, redundant-7r, snake-12), writes
 ROWS (default 200,000) reachable pose targets (FK of uniform within-limit
 joint vectors, seed 1, six decimals), runs the release binary
-`target/release/planar ik ROBOT --targets FILE --out OUT` with
-RAYON_NUM_THREADS=1 and with every core, best of REPEATS (default 3) runs
-each, checks that both outputs are byte-identical, and prints rows per
-second and the ratio. Build first: `cargo build --release -p planar-cli`.
+`target/release/planar ik ROBOT --targets FILE --out OUT` on one core
+(the whole process pinned to core 0 by `taskset`, RAYON_NUM_THREADS=1) and
+on every core, best of REPEATS (default 3) runs each, checks that both
+outputs are byte-identical, and prints rows per second and the ratio.
+Build first: `cargo build --release -p planar-cli`. PLANAR_BIN=PATH times
+another binary (an older build) instead.
 """
 
 import math
 import os
 import pathlib
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -24,7 +27,8 @@ import time
 import tomllib
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PLANAR = ROOT / "target" / "release" / "planar"
+PLANAR = pathlib.Path(os.environ.get("PLANAR_BIN", ROOT / "target" / "release" / "planar"))
+TASKSET = shutil.which("taskset")
 ROBOTS = ["paper-5dof", "redundant-7r", "snake-12"]
 
 
@@ -51,13 +55,13 @@ def best_time(robot_file, target_file, out, threads, repeats):
         env["RAYON_NUM_THREADS"] = str(threads)
     else:
         env.pop("RAYON_NUM_THREADS", None)
+    command = [str(PLANAR), "ik", str(robot_file), "--targets", str(target_file), "--out", str(out)]
+    if threads == 1 and TASKSET:
+        command = [TASKSET, "-c", "0"] + command
     best = math.inf
     for _ in range(repeats):
         started = time.perf_counter()
-        subprocess.run(
-            [str(PLANAR), "ik", str(robot_file), "--targets", str(target_file), "--out", str(out)],
-            check=True, env=env,
-        )
+        subprocess.run(command, check=True, env=env)
         best = min(best, time.perf_counter() - started)
     return best
 
@@ -66,7 +70,8 @@ def main():
     rows = int(sys.argv[1]) if len(sys.argv) > 1 else 200_000
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     cores = os.cpu_count()
-    print(f"{rows} pose targets, best of {repeats}, {cores} cores.\n")
+    pinned = "pinned by taskset" if TASKSET else "RAYON_NUM_THREADS=1, not pinned (no taskset)"
+    print(f"{rows} pose targets, best of {repeats}, {cores} cores; one core: {pinned}.\n")
     print("| robot | one core, rows/s | all cores, rows/s | ratio |")
     print("|---|---:|---:|---:|")
     with tempfile.TemporaryDirectory() as tmp:

@@ -382,12 +382,20 @@ impl Joint {
         }
     }
 
-    /// Converts a joint value from internal units to file units.
+    /// Converts a joint value from internal units to file units (degrees
+    /// for a revolute joint). A value within the limits stays within the
+    /// limits as written in the file (70 degrees, not 70.00000000000001
+    /// after the radian round trip).
     pub fn value_to_file_units(&self, value: f64) -> f64 {
-        if self.is_revolute() {
+        let out = if self.is_revolute() {
             value.to_degrees()
         } else {
             value
+        };
+        if self.within_limits(value, 0.0) {
+            out.clamp(self.file_limits[0], self.file_limits[1])
+        } else {
+            out
         }
     }
 
@@ -737,14 +745,7 @@ impl Robot {
         self.joints
             .iter()
             .zip(q)
-            .map(|(j, &v)| {
-                let out = j.value_to_file_units(v);
-                if j.within_limits(v, 0.0) {
-                    out.clamp(j.file_limits[0], j.file_limits[1])
-                } else {
-                    out
-                }
-            })
+            .map(|(j, &v)| j.value_to_file_units(v))
             .collect()
     }
 

@@ -1,0 +1,260 @@
+//! `planar ik ROBOT --targets FILE [--position-only]`: batch inverse
+//! kinematics, streamed.
+//!
+//! The target file is read in chunks of whole raw lines ([`chunks`]): each
+//! worker thread checks, solves and formats the rows of one chunk, and the
+//! text is written in input order, so that memory stays bounded however
+//! long the file and the output is the same whatever the thread count. A
+//! malformed row is exit 2 naming its line and column before any output:
+//! an `--out` file is a temporary file until the command succeeds; for
+//! standard output the text waits in memory until the last row is checked
+//! (at most 64 MiB: a file whose output is larger is checked to its end
+//! first, and a second pass solves the rest).
+//!
+//! A file the chunks do not read (a quoted field, a lone carriage return,
+//! bytes that are not UTF-8) and `--continuous` (one row after the other)
+//! take the csv reader ([`serial`]) instead, with the same messages and the
+//! same output. Output: `status,q1,...,qn` with full precision; degrees for
+//! revolute joints.
+
+mod chunks;
+mod serial;
+mod spool;
+
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use planar_geometry::DVec2;
+use planar_ik_projection::{Outcome, Solver, Target};
+use planar_kinematics::Robot;
+use planar_kinematics::toml_util::clip;
+
+use crate::input::{load_robot, parse_q};
+use crate::output::Sink;
+use crate::{Failure, Outcome as CommandOutcome};
+
+/// Formatted output held back while the validation runs, bytes.
+const BUFFER: usize = 64 << 20;
+
+/// Arguments of `planar ik`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// Robot file (TOML).
+    robot: PathBuf,
+    /// Targets, CSV with header `x,y,phi_deg` (or `x,y` with
+    /// `--position-only`).
+    #[arg(long, value_name = "FILE")]
+    targets: PathBuf,
+    /// Position targets (`x,y`); the orientation is free.
+    #[arg(long)]
+    position_only: bool,
+    /// Seeded mode: prefer the solution nearest this joint vector
+    /// (degrees for revolute joints, lengths for prismatic ones).
+    #[arg(long, value_name = "Q1,...,Qn", allow_hyphen_values = true)]
+    seed_q: Option<String>,
+    /// Seed each target with the previous row's solution (continuity along a
+    /// path; sequential). The first row uses `--seed-q` if given.
+    #[arg(long)]
+    continuous: bool,
+    #[command(flatten)]
+    pub(crate) out: crate::OutArg,
+}
+
+impl Args {
+    /// The files read: the robot and the targets.
+    pub(crate) fn inputs(&self) -> Vec<&Path> {
+        vec![&self.robot, &self.targets]
+    }
+}
+
+/// One `planar ik` run: what every row is solved and formatted with.
+struct Job<'a> {
+    robot: Robot,
+    solver: Solver,
+    /// `--seed-q`, internal units.
+    seed: Option<Vec<f64>>,
+    /// The header columns, `x,y[,phi_deg]`.
+    columns: &'static [&'static str],
+    /// The output's header line, newline included.
+    header: String,
+    /// The target file as the user named it (for messages).
+    shown: &'a Path,
+    /// Where the result goes (`None`: standard output).
+    out: Option<&'a Path>,
+}
+
+impl Job<'_> {
+    /// The target of a parsed row (`x, y[, phi_deg]`).
+    fn target(&self, v: [f64; 3]) -> Target {
+        let position = DVec2::new(v[0], v[1]);
+        if self.columns.len() == 2 {
+            Target::Position(position)
+        } else {
+            // Reduced modulo 360 exactly, in degrees, before the
+            // conversion: a huge angle (1e16) keeps its true residue.
+            Target::Pose {
+                position,
+                phi: (v[2] % 360.0).to_radians(),
+            }
+        }
+    }
+
+    /// Solves one target (seeded by `seed` if given) and appends its row.
+    fn solve_into(&self, target: &Target, seed: Option<&[f64]>, out: &mut String) -> Outcome {
+        let outcome = match seed {
+            Some(q) => self.solver.solve_seeded(target, q),
+            None => self.solver.solve(target),
+        };
+        format_row(&self.robot, &outcome, out);
+        outcome
+    }
+
+    /// The message for row line `line` with a flaw at 1-based `column`.
+    fn bad_row(&self, line: u64, column: usize, message: &str) -> Failure {
+        Failure::input(format!(
+            "{}: line {line}, column {column}: {message}",
+            self.shown.display()
+        ))
+    }
+
+    /// The message for a header that is not [`Job::columns`] (`got`: the
+    /// header's fields, trimmed; empty for a file without one).
+    fn bad_header(&self, line: u64, got: &[&str]) -> Failure {
+        Failure::input(format!(
+            "{}: line {line}: expected the header `{}`, found `{}`",
+            self.shown.display(),
+            self.columns.join(","),
+            clip(&got.join(","))
+        ))
+    }
+
+    /// A progress bar over `bytes` bytes of targets, drawn (on a terminal)
+    /// from a megabyte on (some 30,000 rows).
+    fn progress(&self, bytes: u64) -> ProgressBar {
+        if bytes < 1 << 20 {
+            return ProgressBar::hidden();
+        }
+        let bar = ProgressBar::new(bytes);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{bar:40} {bytes}/{total_bytes} of targets ({bytes_per_sec}, {eta} left)",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    }
+}
+
+/// A header field as compared: trimmed, a byte-order mark dropped.
+fn header_field(field: &str) -> &str {
+    field.trim().trim_start_matches('\u{feff}')
+}
+
+/// Whether a line of one field is blank: spaces or tabs, a lone BOM
+/// included (empty lines never reach this).
+fn is_blank_field(field: &str) -> bool {
+    field.trim_start_matches('\u{feff}').trim().is_empty()
+}
+
+/// Parses the `count` fields of a row: the numbers of `columns`, or
+/// (1-based column, message).
+fn parse_fields<'f>(
+    count: usize,
+    fields: impl Iterator<Item = &'f str>,
+    columns: &[&str],
+) -> Result<[f64; 3], (usize, String)> {
+    if count != columns.len() {
+        return Err((
+            count.min(columns.len()) + 1,
+            format!("expected {} fields, found {count}", columns.len()),
+        ));
+    }
+    let mut v = [0.0; 3];
+    for (i, (field, name)) in fields.zip(columns).enumerate() {
+        match field.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => v[i] = x,
+            _ => {
+                return Err((
+                    i + 1,
+                    format!("`{name}` = `{}` is not a finite number", clip(field)),
+                ));
+            }
+        }
+    }
+    Ok(v)
+}
+
+/// Appends the output row of `outcome`: `ok,q1,...` in file units (full
+/// precision, no `-0`), or `unreachable,,...` / `failed,,...`.
+fn format_row(robot: &Robot, outcome: &Outcome, out: &mut String) {
+    use std::fmt::Write as _;
+    let n = robot.dof();
+    match outcome {
+        Outcome::Solved(s) => {
+            out.push_str("ok");
+            for (joint, &q) in robot.joints().iter().zip(&s.q) {
+                let v = joint.value_to_file_units(q);
+                // No "-0".
+                let v = if v == 0.0 { 0.0 } else { v };
+                let _ = write!(out, ",{v}");
+            }
+        }
+        Outcome::Unreachable(_) => {
+            out.push_str("unreachable");
+            out.extend(std::iter::repeat_n(',', n));
+        }
+        Outcome::Failed => {
+            out.push_str("failed");
+            out.extend(std::iter::repeat_n(',', n));
+        }
+    }
+    out.push('\n');
+}
+
+pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
+    let robot = load_robot(&args.robot)?;
+    let seed = args
+        .seed_q
+        .as_deref()
+        .map(|text| {
+            parse_q(&robot, text).map_err(|f| Failure::input(f.message.replace("--q", "--seed-q")))
+        })
+        .transpose()?;
+    if let Some(q) = &seed
+        && let Err(v) = robot.check_limits(q, 0.0)
+    {
+        eprintln!(
+            "warning: --seed-q value {} is outside its joint's limits; it is clamped",
+            v.index + 1
+        );
+    }
+    let columns: &'static [&'static str] = if args.position_only {
+        &["x", "y"]
+    } else {
+        &["x", "y", "phi_deg"]
+    };
+    let replayable = spool::Replayable::new(&args.targets)?;
+    let mut header = String::from("status");
+    for i in 1..=robot.dof() {
+        header.push_str(&format!(",q{i}"));
+    }
+    header.push('\n');
+    let job = Job {
+        solver: Solver::new(&robot),
+        robot,
+        seed,
+        columns,
+        header,
+        shown: &args.targets,
+        out: args.out.out.as_deref(),
+    };
+    let path = &replayable.path;
+    if args.continuous || !chunks::run(&job, path, Sink::open(job.out)?, chunks::Sizes::default())?
+    {
+        serial::run(&job, path, args.continuous, Sink::open(job.out)?)?;
+    }
+    // Everything is written already.
+    Ok(CommandOutcome::written())
+}
+
+#[cfg(test)]
+mod tests;
