@@ -186,7 +186,6 @@ fn parse_fields<'f>(
 /// Appends the output row of `outcome`: `ok,q1,...` in file units (full
 /// precision, no `-0`), or `unreachable,,...` / `failed,,...`.
 fn format_row(robot: &Robot, outcome: &Outcome, out: &mut String) {
-    use std::fmt::Write as _;
     let n = robot.dof();
     match outcome {
         Outcome::Solved(s) => {
@@ -195,7 +194,8 @@ fn format_row(robot: &Robot, outcome: &Outcome, out: &mut String) {
                 let v = joint.value_to_file_units(q);
                 // No "-0".
                 let v = if v == 0.0 { 0.0 } else { v };
-                let _ = write!(out, ",{v}");
+                out.push(',');
+                push_display(out, v);
             }
         }
         Outcome::Unreachable(_) => {
@@ -208,6 +208,92 @@ fn format_row(robot: &Robot, outcome: &Outcome, out: &mut String) {
         }
     }
     out.push('\n');
+}
+
+/// Appends `v` exactly as `format!("{v}")` writes it (the shortest digits
+/// that read back as `v`, in plain decimal notation, no `.0`), some three
+/// times faster: the digits from ryu, laid out here.
+///
+/// ryu and the standard library choose the same shortest, closest digits
+/// but for an exact tie between two of them (ryu takes the even one): a
+/// value exactly halfway, whose exact decimal expansion is one digit longer
+/// than the shortest, so at most 18 significant digits. Such a value is
+/// written by the standard library ([`tie_possible`]).
+fn push_display(out: &mut String, v: f64) {
+    if !v.is_finite() || tie_possible(v) {
+        use std::fmt::Write as _;
+        let _ = write!(out, "{v}");
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let text = buf.format_finite(v);
+    let (mantissa, exp) = match text.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i64>().unwrap_or(0)),
+        None => match text.strip_suffix(".0") {
+            Some(whole) => {
+                out.push_str(whole);
+                return;
+            }
+            None => {
+                out.push_str(text);
+                return;
+            }
+        },
+    };
+    let (sign, mantissa) = match mantissa.strip_prefix('-') {
+        Some(m) => ("-", m),
+        None => ("", mantissa),
+    };
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    // ryu writes one nonzero digit before the point in this notation.
+    let frac = frac.trim_end_matches('0');
+    let digits_len = (int.len() + frac.len()) as i64;
+    // The decimal point sits after `point` digits.
+    let point = int.len() as i64 + exp;
+    out.push_str(sign);
+    let digit = |i: i64| -> char {
+        let i = i as usize;
+        if i < int.len() {
+            char::from(int.as_bytes()[i])
+        } else {
+            char::from(frac.as_bytes()[i - int.len()])
+        }
+    };
+    if point <= 0 {
+        out.push_str("0.");
+        out.extend(std::iter::repeat_n('0', (-point) as usize));
+        out.extend((0..digits_len).map(digit));
+    } else if point >= digits_len {
+        out.extend((0..digits_len).map(digit));
+        out.extend(std::iter::repeat_n('0', (point - digits_len) as usize));
+    } else {
+        out.extend((0..point).map(digit));
+        out.push('.');
+        out.extend((point..digits_len).map(digit));
+    }
+}
+
+/// Whether the exact decimal expansion of `v` may have 18 significant
+/// digits or fewer while its shortest form is shorter (where ryu and `{}`
+/// can break a tie differently). With `v = m 2^e`, `m` odd: for `e < 0` the
+/// expansion is `m 5^-e` over a power of ten, at least `5^27 > 10^18` past
+/// `-e = 26`; for `e >= 0` it is an integer, written in full (its shortest
+/// form is itself) below `2^53`. Kept wide: `-e <= 30` or `|v| >= 1e15`
+/// (zero included), rare for joint values.
+fn tie_possible(v: f64) -> bool {
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i64;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), biased - 1075)
+    };
+    if m == 0 {
+        return true;
+    }
+    let e = e + i64::from(m.trailing_zeros());
+    if e >= 0 { v.abs() >= 1e15 } else { -e <= 30 }
 }
 
 pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {

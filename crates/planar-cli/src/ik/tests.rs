@@ -214,3 +214,57 @@ fn position_rows_across_many_chunks() {
     }
     assert_eq!(csv.iter().filter(|&&b| b == b'\n').count(), 501);
 }
+
+/// `push_display` writes what `{}` writes, on random bit patterns and on
+/// the values joint rows take.
+#[test]
+fn numbers_are_written_as_display_writes_them() {
+    // xorshift64*: bit patterns, no generator crate needed.
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        state.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    };
+    let check = |v: f64| {
+        let mut out = String::new();
+        push_display(&mut out, v);
+        assert_eq!(out, format!("{v}"), "{v:e}");
+    };
+    for v in [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.1,
+        1e-5,
+        1e-7,
+        1.5e-7,
+        1e15,
+        1e16,
+        1.25e16,
+        1e17,
+        123456789.0,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+        5e-324,
+        -2.5e-310,
+        70.0,
+        69.99999999999999,
+        f64::INFINITY,
+        f64::NAN,
+    ] {
+        check(v);
+    }
+    for _ in 0..200_000 {
+        let bits = next();
+        check(f64::from_bits(bits));
+        // A uniform value in [-360, 360) and its radian round trip.
+        let degrees = (bits >> 11) as f64 / (1u64 << 53) as f64 * 720.0 - 360.0;
+        check(degrees);
+        check(degrees.to_radians().to_degrees());
+        let scale = (next() % 60) as i32 - 30;
+        check(degrees * 10f64.powi(scale));
+    }
+}
