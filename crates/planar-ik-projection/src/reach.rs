@@ -27,6 +27,8 @@ pub(crate) struct ChainReach {
     /// joint i, with joints i..k-1 at their limit midpoints: the direction in
     /// which the sub-chain reaches most comfortably.
     pub(crate) direction: Vec<f64>,
+    /// The unit vectors of `direction` (cosine, sine), computed once.
+    pub(crate) direction_unit: Vec<DVec2>,
 }
 
 /// Distance from the centre of the first joint of `joints` to the end of the
@@ -165,6 +167,7 @@ impl ChainReach {
             estimate: self.estimate[from..].to_vec(),
             bound: self.bound[from..].to_vec(),
             direction: self.direction[from..].to_vec(),
+            direction_unit: self.direction_unit[from..].to_vec(),
         }
     }
 
@@ -194,10 +197,15 @@ impl ChainReach {
                 .fold(0.0f64, f64::max);
             bound.push((lower, upper));
         }
+        let direction_unit = direction
+            .iter()
+            .map(|&psi: &f64| DVec2::new(psi.cos(), psi.sin()))
+            .collect();
         ChainReach {
             estimate,
             bound,
             direction,
+            direction_unit,
         }
     }
 }

@@ -234,6 +234,7 @@ fn scan(job: &Job<'_>, bytes: &[u8], solve: bool) -> Result<Scanned, Stop> {
         text.reserve(bytes.len() / 32 * (8 + 20 * job.robot.dof()));
     }
     let mut newlines = 0u64;
+    let mut buffer = Vec::new();
     for (raw, ended) in split_lines(bytes) {
         let line = newlines;
         match classify(raw).map_err(|flaw| Stop::Flaw { line, flaw })? {
@@ -248,7 +249,8 @@ fn scan(job: &Job<'_>, bytes: &[u8], solve: bool) -> Result<Scanned, Stop> {
                     }
                 })?;
                 if solve {
-                    job.solve_into(&job.target(v), job.seed.as_deref(), &mut text);
+                    let target = job.target(v);
+                    job.solve_into(&target, job.seed.as_deref(), &mut buffer, &mut text);
                 }
             }
         }

@@ -99,14 +99,27 @@ impl Job<'_> {
         }
     }
 
-    /// Solves one target (seeded by `seed` if given) and appends its row.
-    fn solve_into(&self, target: &Target, seed: Option<&[f64]>, out: &mut String) -> Outcome {
-        let outcome = match seed {
-            Some(q) => self.solver.solve_seeded(target, q),
-            None => self.solver.solve(target),
-        };
+    /// Solves one target (seeded by `seed` if given) and appends its row;
+    /// `true` if solved. The answer's joint vector is left in `buffer`
+    /// (empty if none), whose allocation the next solve reuses.
+    fn solve_into(
+        &self,
+        target: &Target,
+        seed: Option<&[f64]>,
+        buffer: &mut Vec<f64>,
+        out: &mut String,
+    ) -> bool {
+        let outcome = self
+            .solver
+            .solve_reusing(target, seed, std::mem::take(buffer));
         format_row(&self.robot, &outcome, out);
-        outcome
+        match outcome {
+            Outcome::Solved(s) => {
+                *buffer = s.q;
+                true
+            }
+            Outcome::Unreachable(_) | Outcome::Failed => false,
+        }
     }
 
     /// The message for row line `line` with a flaw at 1-based `column`.

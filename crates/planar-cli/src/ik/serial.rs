@@ -9,7 +9,7 @@ use std::fs::File;
 use std::path::Path;
 use std::sync::mpsc::SyncSender;
 
-use planar_ik_projection::{Outcome, Target};
+use planar_ik_projection::Target;
 use rayon::prelude::*;
 
 use super::spool::{LineLimit, line_too_long};
@@ -178,9 +178,13 @@ fn solve_chunk(
 ) -> String {
     let mut text = String::new();
     if continuous {
+        let mut buffer = Vec::new();
         for t in chunk {
-            if let Outcome::Solved(s) = job.solve_into(t, previous.as_deref(), &mut text) {
-                *previous = Some(s.q);
+            if job.solve_into(t, previous.as_deref(), &mut buffer, &mut text) {
+                // The answer seeds the next row; the old seed's allocation
+                // serves the next answer.
+                let seed = previous.get_or_insert_with(Vec::new);
+                std::mem::swap(seed, &mut buffer);
             }
         }
         return text;
@@ -189,8 +193,9 @@ fn solve_chunk(
         .par_chunks(RUN)
         .map(|run| {
             let mut part = String::with_capacity(run.len() * 96);
+            let mut buffer = Vec::new();
             for t in run {
-                job.solve_into(t, job.seed.as_deref(), &mut part);
+                job.solve_into(t, job.seed.as_deref(), &mut buffer, &mut part);
             }
             part
         })

@@ -232,8 +232,8 @@ impl Solver {
             } else {
                 let (dmin, dmax) = reach.estimate[i + 1];
                 let want = dmin + choices.lambda[i] * (dmax - dmin);
-                let aim =
-                    (self.options.method != IkMethod::Paper).then_some(reach.direction[i + 1]);
+                let aim = (self.options.method != IkMethod::Paper)
+                    .then(|| (reach.direction[i + 1], reach.direction_unit[i + 1]));
                 steer(
                     joint,
                     centre,

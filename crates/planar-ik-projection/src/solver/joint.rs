@@ -65,7 +65,7 @@ pub(super) fn single(
 /// projection point and the maximum inverse projection point). `flip` takes
 /// the other of the two symmetric solutions. With `aim` (the direction, relative
 /// to the new heading, in which the rest of the chain reaches most
-/// comfortably), the side is chosen to face the target that way, and a
+/// comfortably: its angle and its unit vector), the side is chosen to face the target that way, and a
 /// zero-length link is turned to aim the rest of the chain at the target.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn steer(
@@ -75,7 +75,7 @@ pub(super) fn steer(
     target: DVec2,
     want: f64,
     range: (f64, f64),
-    aim: Option<f64>,
+    aim: Option<(f64, DVec2)>,
     aim_first: bool,
     flip: bool,
     prefer: f64,
@@ -92,22 +92,25 @@ pub(super) fn steer(
             if link <= 0.0 {
                 // The distance does not depend on theta: aim the rest.
                 return match aim {
-                    Some(psi) => fit_angle(toward - psi, lo, hi, prefer).unwrap_or_else(|| {
-                        let miss = |t: f64| wrap_angle(toward - psi - t).abs();
-                        if miss(lo) <= miss(hi) { lo } else { hi }
-                    }),
+                    Some((psi, _)) => {
+                        fit_angle(toward - psi, lo, hi, prefer).unwrap_or_else(|| {
+                            let miss = |t: f64| wrap_angle(toward - psi - t).abs();
+                            if miss(lo) <= miss(hi) { lo } else { hi }
+                        })
+                    }
                     None => prefer.clamp(lo, hi),
                 };
             }
-            if let (Some(psi), true) = (aim, aim_first) {
+            if let (Some((_, unit)), true) = (aim, aim_first) {
                 // Present the target to the rest of the chain in its
                 // comfortable direction, if the distance that leaves is one
                 // it can span: |v|^2 = h^2 + 2 h r cos(psi) + r^2.
-                let disc = dist * dist - link * link * psi.sin().powi(2);
+                let (cos_psi, sin_psi) = (unit.x, unit.y);
+                let disc = dist * dist - link * link * sin_psi.powi(2);
                 if disc >= 0.0 {
-                    let r = -link * psi.cos() + disc.sqrt();
+                    let r = -link * cos_psi + disc.sqrt();
                     if r >= range.0 && r <= range.1 {
-                        let theta = toward - (r * psi.sin()).atan2(link + r * psi.cos());
+                        let theta = toward - (r * sin_psi).atan2(link + r * cos_psi);
                         if let Some(t) = fit_angle(theta, lo, hi, prefer) {
                             return t;
                         }
@@ -125,7 +128,7 @@ pub(super) fn steer(
             // the target turned by +-delta: no trigonometry needed.
             let u = v / dist;
             let sin = (1.0 - cos * cos).max(0.0).sqrt();
-            let aim_unit = aim.map(|psi| DVec2::new(psi.cos(), psi.sin()));
+            let aim_unit = aim.map(|(_, unit)| unit);
             let score = |t: f64, side: f64| match aim_unit {
                 Some(w) => {
                     let d = DVec2::new(u.x * cos - side * u.y * sin, u.y * cos + side * u.x * sin);

@@ -383,7 +383,43 @@ impl Solver {
 
     /// Solves `target`, preferring joint values near the limit midpoints.
     pub fn solve(&self, target: &Target) -> Outcome {
-        self.solve_near(target, None)
+        self.solve_near(target, None, Vec::new())
+    }
+
+    /// As [`Solver::solve`], or [`Solver::solve_seeded`] with a `seed`, the
+    /// answer's joint vector built in `buffer`'s allocation (its contents do
+    /// not matter). A batch that hands each answer's vector back solves its
+    /// common targets (those the first attempt answers) without allocating.
+    /// The outcome is exactly that of `solve` or `solve_seeded`.
+    ///
+    /// ```
+    /// use planar_geometry::DVec2;
+    /// use planar_ik_projection::{Outcome, Solver, Target};
+    ///
+    /// let solver = Solver::new(&planar_kinematics::paper_robot());
+    /// let mut buffer = Vec::new();
+    /// for x in [70.0, 80.0, 90.0] {
+    ///     let target = Target::Position(DVec2::new(x, 80.0));
+    ///     let outcome = solver.solve_reusing(&target, None, buffer);
+    ///     assert_eq!(outcome, solver.solve(&target));
+    ///     buffer = match outcome {
+    ///         Outcome::Solved(s) => s.q,
+    ///         _ => Vec::new(),
+    ///     };
+    /// }
+    /// ```
+    pub fn solve_reusing(
+        &self,
+        target: &Target,
+        seed: Option<&[f64]>,
+        buffer: Vec<f64>,
+    ) -> Outcome {
+        match seed {
+            Some(s) if check_seed(&self.robot, s).is_ok() => {
+                self.solve_near(target, Some(s), buffer)
+            }
+            _ => self.solve_near(target, None, buffer),
+        }
     }
 
     /// Seeded mode: solves `target` preferring the solution nearest `seed`
@@ -426,13 +462,14 @@ impl Solver {
     /// ```
     pub fn try_solve_seeded(&self, target: &Target, seed: &[f64]) -> Result<Outcome, SeedError> {
         check_seed(&self.robot, seed)?;
-        Ok(self.solve_near(target, Some(seed)))
+        Ok(self.solve_near(target, Some(seed), Vec::new()))
     }
 
     /// The pipeline behind [`Solver::solve`] and [`Solver::solve_seeded`]:
     /// the cheap proofs, then the stages in order until one answers. A
     /// seed has passed [`check_seed`].
-    fn solve_near(&self, target: &Target, seed: Option<&[f64]>) -> Outcome {
+    /// `buffer` becomes the first attempt's joint vector.
+    fn solve_near(&self, target: &Target, seed: Option<&[f64]>, buffer: Vec<f64>) -> Outcome {
         // A target that is not a point of the plane has no answer to find.
         let target = &match *target {
             Target::Pose { position, phi } if position.is_finite() && phi.is_finite() => {
@@ -454,7 +491,9 @@ impl Solver {
             None => (&self.mid[..]).into(),
         };
         let prefer = &prefer[..];
-        let mut q = prefer.to_vec();
+        let mut q = buffer;
+        q.clear();
+        q.extend_from_slice(prefer);
         let mut attempts = 0u32;
         // 1. The projection method (`projection.rs`).
         let closed =

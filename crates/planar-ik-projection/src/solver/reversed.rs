@@ -137,8 +137,21 @@ impl Solver {
             None => rev.joints[k].min(),
         };
         let m = rev.joints.len();
-        let mut scratch: Vec<f64> = rev.maps.iter().enumerate().map(to_rev).collect();
-        scratch.extend_from_within(..);
+        // The reversed preference and joint vector, on the stack for up to
+        // 32 joints (no allocation per attempt).
+        let mut stack = [0.0f64; 64];
+        let mut heap = Vec::new();
+        let scratch: &mut [f64] = if 2 * m <= stack.len() {
+            &mut stack[..2 * m]
+        } else {
+            heap.resize(2 * m, 0.0);
+            &mut heap
+        };
+        for (k, map) in rev.maps.iter().enumerate() {
+            let v = to_rev((k, map));
+            scratch[k] = v;
+            scratch[m + k] = v;
+        }
         let (prefer_rev, q_rev) = scratch.split_at_mut(m);
         let prefer_rev: &[f64] = prefer_rev;
         let chain = Chain {

@@ -90,6 +90,35 @@ proptest! {
         prop_assert_eq!(check(&robot, false, seed, 50)?, 0);
     }
 
+    /// `solve_reusing` answers exactly as `solve` and `solve_seeded`,
+    /// whatever the buffer it is handed (empty, too short, too long, left
+    /// from the answer before).
+    #[test]
+    fn reusing_a_buffer_changes_no_answer(robot in robot(8), seed in any::<u64>()) {
+        let solver = Solver::new(&robot);
+        let mut buffer = vec![f64::NAN; 3];
+        let samples = robot.sample_seeded(seed, 20);
+        for (i, q) in samples.iter().enumerate() {
+            let end = robot.fk(q);
+            let target = if i % 2 == 0 {
+                Target::Pose { position: end.translation, phi: end.angle }
+            } else {
+                Target::Position(end.translation + DVec2::new(0.0, 1e3 * (i % 4) as f64))
+            };
+            let seed_q = &samples[(i + 1) % samples.len()];
+            let (outcome, expected) = if i % 3 == 0 {
+                (solver.solve_reusing(&target, Some(seed_q), buffer), solver.solve_seeded(&target, seed_q))
+            } else {
+                (solver.solve_reusing(&target, None, buffer), solver.solve(&target))
+            };
+            prop_assert_eq!(&outcome, &expected);
+            buffer = match outcome {
+                Outcome::Solved(s) => s.q,
+                _ => vec![1.0; 2 * robot.dof()],
+            };
+        }
+    }
+
     /// Seeded mode returns the seed itself when the seed meets the target.
     #[test]
     fn seeded_mode_keeps_a_solving_seed(robot in robot(8), seed in any::<u64>()) {
