@@ -267,6 +267,7 @@ pub fn report() -> String {
             );
         }
     }
+    out.push_str(&ik_stages::report());
     collision_report(&mut out);
     workspace::workspace_report(&mut out);
     out.push_str(&planner::report());

@@ -162,3 +162,68 @@ pub fn layering_problems(members: &[Member]) -> Vec<String> {
     }
     problems
 }
+
+/// The mark of a section of `docs/benchmarks.md` that a script makes (the
+/// section says which), not `bench-report`: `bench` keeps it.
+pub const KEPT: &str = "<!-- kept by cargo xtask bench";
+
+/// The sections of a markdown text: (its `## ` heading line, its text up to
+/// the next), the part before the first heading under "".
+fn sections(text: &str) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = vec![(String::new(), String::new())];
+    for line in text.split_inclusive('\n') {
+        if line.starts_with("## ") {
+            out.push((line.trim_end().to_string(), String::new()));
+        }
+        if let Some((_, body)) = out.last_mut() {
+            body.push_str(line);
+        }
+    }
+    out
+}
+
+/// `report` with the [`KEPT`] sections of `old` that it lacks put back,
+/// each after the section it followed in `old` (at the end if none).
+pub fn merge_kept(report: &str, old: &str) -> String {
+    let before = sections(old);
+    let mut merged = sections(report);
+    for (i, (heading, body)) in before.iter().enumerate() {
+        if !body.contains(KEPT) || merged.iter().any(|(h, _)| h == heading) {
+            continue;
+        }
+        let after = before[..i]
+            .iter()
+            .rev()
+            .find_map(|(h, _)| merged.iter().position(|(m, _)| m == h));
+        let at = after.map_or(merged.len(), |p| p + 1);
+        // A section that ended the file may lack the blank line before the
+        // next heading.
+        if let Some((_, previous)) = at.checked_sub(1).and_then(|p| merged.get_mut(p))
+            && !previous.ends_with("\n\n")
+        {
+            previous.push('\n');
+        }
+        merged.insert(at, (heading.clone(), body.clone()));
+    }
+    merged.into_iter().map(|(_, body)| body).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kept_sections_come_back_where_they_were() {
+        let old = "# B\n\n## IK\nold ik\n\n## CLI\n<!-- kept by cargo xtask bench: a script -->\ncli\n\n## Planner\nold\n\n## Trajectories\n<!-- kept by cargo xtask bench -->\ntraj\n";
+        let report = "# B\n\n## IK\nnew ik\n\n## Collision\nc\n\n## Planner\nnew\n";
+        assert_eq!(
+            merge_kept(report, old),
+            "# B\n\n## IK\nnew ik\n\n## CLI\n<!-- kept by cargo xtask bench: a script -->\ncli\n\n## Collision\nc\n\n## Planner\nnew\n\n## Trajectories\n<!-- kept by cargo xtask bench -->\ntraj\n"
+        );
+        // A section the report makes now is the report's, marked or not.
+        let old = "## IK\n<!-- kept by cargo xtask bench -->\nold\n";
+        assert_eq!(merge_kept("## IK\nnew\n", old), "## IK\nnew\n");
+        // Unmarked sections go.
+        assert_eq!(merge_kept("## A\n", "## A\n\n## B\nhand\n"), "## A\n");
+    }
+}

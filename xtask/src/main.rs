@@ -6,7 +6,9 @@
 //! - `bench [--report-only] [ARGS]`: runs the criterion benchmarks of the
 //!   `planar-benches` package (extra arguments go to criterion, e.g. a
 //!   filter), then regenerates `docs/benchmarks.md` with the side-by-side
-//!   success and timing tables (`--report-only` skips criterion).
+//!   success and timing tables (`--report-only` skips criterion). Sections
+//!   a script makes (marked `xtask::KEPT`: the CLI throughput, the trajectories
+//!   against TOPP-RA) are kept as they are, where they were.
 //!
 //! - `deps`: checks the architecture invariant that no crate depends
 //!   upward: the edges cargo resolves (`cargo tree`) against the layering
@@ -218,7 +220,10 @@ fn bench(rest: &[String]) -> Result<(), String> {
         ));
     }
     let path = root().join("docs").join("benchmarks.md");
-    std::fs::write(&path, &output.stdout).map_err(|e| format!("{}: {e}", path.display()))?;
+    let report = String::from_utf8_lossy(&output.stdout);
+    let old = std::fs::read_to_string(&path).unwrap_or_default();
+    std::fs::write(&path, xtask::merge_kept(&report, &old))
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     eprintln!("xtask: wrote {}", path.display());
     Ok(())
 }
