@@ -10,7 +10,10 @@ joint vectors, seed 1, six decimals), runs the release binary
 `target/release/planar ik ROBOT --targets FILE --out OUT` on one core
 (the whole process pinned to core 0 by `taskset`, RAYON_NUM_THREADS=1) and
 on every core, best of REPEATS (default 3) runs each, checks that both
-outputs are byte-identical, and prints rows per second and the ratio.
+outputs are byte-identical, and prints rows per second and the ratio. With
+taskset and two cores or more it also runs two one-core runs at once, each
+pinned to its own core, and prints their combined rate over one run's: what
+the machine gives two independent workers, the ceiling of the ratio.
 Build first: `cargo build --release -p planar-cli`. PLANAR_BIN=PATH times
 another binary (an older build) instead.
 """
@@ -66,14 +69,38 @@ def best_time(robot_file, target_file, out, threads, repeats):
     return best
 
 
+def best_pair_time(robot_file, target_file, tmp, repeats):
+    """Best wall time of two one-core runs at once, each pinned to its own
+    core (0 and 1): what the machine gives two independent workers."""
+    env = dict(os.environ, RAYON_NUM_THREADS="1")
+    best = math.inf
+    for _ in range(repeats):
+        started = time.perf_counter()
+        runs = [
+            subprocess.Popen([TASKSET, "-c", str(core), str(PLANAR), "ik", str(robot_file),
+                              "--targets", str(target_file), "--out", str(tmp / f"pair{core}.csv")],
+                             env=env)
+            for core in (0, 1)
+        ]
+        if any(run.wait() != 0 for run in runs):
+            sys.exit("a paired run failed")
+        best = min(best, time.perf_counter() - started)
+    return best
+
+
 def main():
     rows = int(sys.argv[1]) if len(sys.argv) > 1 else 200_000
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     cores = os.cpu_count()
     pinned = "pinned by taskset" if TASKSET else "RAYON_NUM_THREADS=1, not pinned (no taskset)"
     print(f"{rows} pose targets, best of {repeats}, {cores} cores; one core: {pinned}.\n")
-    print("| robot | one core, rows/s | all cores, rows/s | ratio |")
-    print("|---|---:|---:|---:|")
+    pair = TASKSET is not None and cores >= 2
+    if pair:
+        print("| robot | one core, rows/s | all cores, rows/s | ratio | two one-core runs at once |")
+        print("|---|---:|---:|---:|---:|")
+    else:
+        print("| robot | one core, rows/s | all cores, rows/s | ratio |")
+        print("|---|---:|---:|---:|")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         for name in ROBOTS:
@@ -84,8 +111,13 @@ def main():
             every = best_time(robot_file, target_file, tmp / "all.csv", 0, repeats)
             if (tmp / "one.csv").read_bytes() != (tmp / "all.csv").read_bytes():
                 sys.exit(f"{name}: the outputs differ between thread counts")
-            print(f"| {name} | {rows / one:,.0f} | {rows / every:,.0f} | {one / every:.2f}x |",
-                  flush=True)
+            row = f"| {name} | {rows / one:,.0f} | {rows / every:,.0f} | {one / every:.2f}x |"
+            if pair:
+                # Rows per second of both together over one alone: the
+                # machine's own ceiling for two workers.
+                both = best_pair_time(robot_file, target_file, tmp, repeats)
+                row += f" {2 * one / both:.2f}x |"
+            print(row, flush=True)
 
 
 if __name__ == "__main__":
