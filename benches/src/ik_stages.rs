@@ -39,8 +39,10 @@ pub fn report() -> String {
         "\n## Inverse kinematics by stage\n\n\
          {STAGE_TARGETS} reachable targets per robot and mode (FK of uniform within-limit\n\
          joint vectors, seed 42), one core, every answer verified by FK. The stage\n\
-         columns count the targets each stage answered; a target the projection\n\
-         misses goes to eight searched attempts, the repair, the rest of the\n\
+         columns count the targets each stage answered (the projection's first\n\
+         attempts include, for pose targets, three with the second peel); a\n\
+         target the projection misses goes to eight searched attempts, the\n\
+         repair, the rest of the\n\
          search (both counted as search), the DLS fallback and, where the chain\n\
          has no free choice, the exhaustive search. Times per solve in\n\
          microseconds (`cargo run --release -p planar-benches --bin bench-report --\n\

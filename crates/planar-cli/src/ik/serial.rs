@@ -23,7 +23,8 @@ const CHUNK: usize = 8192;
 /// Consecutive targets one worker solves and formats into one string.
 const RUN: usize = 256;
 
-/// Opens the target file as a CSV reader, lines limited to [`MAX_LINE`],
+/// Opens the target file as a CSV reader, lines limited to
+/// [`MAX_LINE`](super::spool::MAX_LINE),
 /// without a header row (the first non-blank record is the header).
 pub(super) fn reader(path: &Path) -> Result<csv::Reader<LineLimit<File>>, Failure> {
     let file = File::open(path)

@@ -30,7 +30,9 @@
 //! The greedy choice can fail where a solution exists (the paper
 //! "re-adjusts" without saying how). The solver therefore tries two of four
 //! strategies first (forward or reversed chain, steering by distance or by
-//! direction first; ranked per robot when the solver is built), repairs the
+//! direction first; ranked per robot when the solver is built), then, for
+//! pose targets, three attempts that also choose the heading before the
+//! last revolute joint (the second peel), repairs the
 //! first attempt with a few Levenberg–Marquardt steps, searches the free
 //! choices with a seeded generator, and as a last resort runs limit-clamped
 //! damped least squares from random starts. Every answer is verified by

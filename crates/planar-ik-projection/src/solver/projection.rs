@@ -10,10 +10,25 @@ use super::attempt::Choices;
 use super::{IkStage, Outcome, Solver, Target};
 use crate::angles::Tol;
 
+/// Where in the interval joint o allows the peeled attempts of the
+/// projection stage put the heading after joint o - 1 (0 = its lower end).
+const PEEL_FRACTIONS: [f64; 3] = [0.5, 0.25, 0.75];
+
 impl Solver {
+    /// Whether pose attempts can take the second peel: the last revolute
+    /// joint o has a revolute joint before it, and at least two joints
+    /// before that.
+    fn second_peel_applies(&self) -> bool {
+        let joints = self.robot.joints();
+        self.pose
+            .as_ref()
+            .is_some_and(|p| p.o >= 3 && joints[p.o - 1].is_revolute() && p.reach_peeled.is_some())
+    }
+
     /// The projection stage: the first attempt with the best strategy for
     /// the robot (held at the seed in seeded mode), the second-best, in
-    /// seeded mode the first steered, and a loose pass. Each attempt
+    /// seeded mode the first steered, for pose targets three attempts with
+    /// the second peel, and a loose pass. Each attempt
     /// counts in `attempts`; `q` is left at the first attempt's
     /// configuration (steered, in seeded mode), where the repair starts.
     /// Breaks with the answer, or with `Failed` for the paper's method
@@ -83,6 +98,32 @@ impl Solver {
         }
         if self.options.method == IkMethod::Paper {
             return ControlFlow::Break(Outcome::Failed);
+        }
+        // Pose targets: the second peel (the heading after joint o - 1
+        // chosen too) at the middle, a quarter and three quarters of the
+        // interval joint o allows. Of the targets the attempts above miss,
+        // these answer over half on the paper robot and the snake, each for
+        // a fraction of what a searched attempt or the repair costs
+        // (`docs/benchmarks.md`, "Inverse kinematics by stage").
+        if matches!(target, Target::Pose { .. }) && self.second_peel_applies() {
+            let mut q4 = prefer.to_vec();
+            for mu in PEEL_FRACTIONS {
+                let peeled = Choices {
+                    hold: false,
+                    peel: true,
+                    mu,
+                    aim_first: false,
+                    reversed: false,
+                    ..first
+                };
+                *attempts += 1;
+                q4.copy_from_slice(prefer);
+                if self.attempt(target, &peeled, prefer, &mut q4)
+                    && let Some(s) = self.finish(target, &mut q4, IkStage::Projection, *attempts)
+                {
+                    return ControlFlow::Break(Outcome::Solved(s));
+                }
+            }
         }
         // A loose pass: slacks wider than the output tolerance, so that a
         // target rounded in its last digit, or made with a joint at its

@@ -2,7 +2,7 @@
 //! and the paper's own Table 2 angles do not meet it.
 
 use planar_geometry::{DVec2, wrap_angle};
-use planar_ik_projection::{IkOptions, Outcome, Solver, Target};
+use planar_ik_projection::{IkOptions, IkStage, Outcome, Solver, Target};
 use planar_kinematics::paper_robot;
 
 fn eq5() -> Target {
@@ -85,4 +85,31 @@ fn far_targets_are_proven_unreachable() {
         Solver::new(&tight).solve(&target),
         Outcome::Unreachable(_)
     ));
+}
+
+/// The projection stage answers nearly every pose target of the paper
+/// robot (98.6% of 20,000 in the benchmark; 94.8% before the peeled first
+/// attempts): at most 2% go on to the search and the repair.
+#[test]
+fn projection_answers_nearly_every_paper_pose_target() {
+    let robot = paper_robot();
+    let solver = Solver::new(&robot);
+    let samples = robot.sample_seeded(42, 4000);
+    let mut projection = 0;
+    for q in &samples {
+        let end = robot.fk(q);
+        let target = Target::Pose {
+            position: end.translation,
+            phi: end.angle,
+        };
+        match solver.solve(&target) {
+            Outcome::Solved(s) => projection += usize::from(s.stage == IkStage::Projection),
+            other => panic!("{q:?}: {other:?}"),
+        }
+    }
+    assert!(
+        projection * 100 >= 98 * samples.len(),
+        "{projection} of {} by the projection",
+        samples.len()
+    );
 }
