@@ -290,8 +290,8 @@ struct Shared<'j> {
     /// The index of the next chunk to be written.
     written: Mutex<usize>,
     moved: Condvar,
-    /// Cleared once the held text passes [`BUFFER`]: later chunks are only
-    /// checked.
+    /// Cleared once the held text passes `buffer` bytes: the chunks taken
+    /// later are only checked.
     solve: AtomicBool,
     stop: AtomicBool,
     window: usize,
