@@ -27,7 +27,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import tomllib
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
@@ -64,16 +63,9 @@ def describe(robot_file, out):
 
 
 def planar_rows_per_second(robot_file, target_file, out, rows, repeats):
-    command = [str(PLANAR), "ik", str(robot_file), "--targets", str(target_file),
-               "--out", str(out)]
-    if shutil.which("taskset"):
-        command = ["taskset", "-c", "0"] + command
-    env = {"RAYON_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"}
-    best = float("inf")
-    for _ in range(repeats):
-        started = time.perf_counter()
-        subprocess.run(command, check=True, env=env)
-        best = min(best, time.perf_counter() - started)
+    """Rows per second of `planar ik` on one core (ik_throughput's run) and
+    how many rows it answered `ok`."""
+    best = ik_throughput.best_time(robot_file, target_file, out, 1, repeats)
     text = out.read_text().splitlines()[1:]
     ok = sum(1 for row in text if row.startswith("ok,"))
     return rows / best, ok

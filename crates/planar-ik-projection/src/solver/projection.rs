@@ -20,9 +20,10 @@ impl Solver {
     /// before that.
     fn second_peel_applies(&self) -> bool {
         let joints = self.robot.joints();
+        // `reach_peeled` exists exactly when o >= 3.
         self.pose
             .as_ref()
-            .is_some_and(|p| p.o >= 3 && joints[p.o - 1].is_revolute() && p.reach_peeled.is_some())
+            .is_some_and(|p| p.reach_peeled.is_some() && joints[p.o - 1].is_revolute())
     }
 
     /// The projection stage: the first attempt with the best strategy for
