@@ -16,7 +16,7 @@ use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
 use crate::space::{Space, simplify};
-use crate::timing::{Timing, Waypoint};
+use crate::timing::{PathError, Timing, Waypoint};
 use crate::trajectory::{Trajectory, TrajectoryOptions, smooth_trajectory};
 
 /// The planner keeps every link at least k + PLANNING_MARGIN x (the
@@ -321,6 +321,18 @@ pub enum NoPath {
         /// The node limit.
         nodes: usize,
     },
+    /// The motion found takes longer at the joints' limits than a plan may
+    /// last ([`PathError::TooLong`]): at most
+    /// [`max_waypoints`](crate::timing::max_waypoints) waypoints (100,000
+    /// for up to 10 joints), one every [`Timing::dt`] (10 ms).
+    #[error("{0}: raise it, or plan a shorter motion")]
+    MotionTooLong(#[source] PathError),
+    /// A limit of a joint the motion moves is too small for waypoints
+    /// [`Timing::dt`] apart to show (see
+    /// [`check_resolution`](crate::timing::check_resolution)): their
+    /// finite differences would carry the rounding of the joint's values.
+    #[error("{0}: raise it, or keep the joint still")]
+    LimitTooFine(#[source] PathError),
     /// A planned motion failed its final certification (a bug: reported
     /// rather than emitted).
     #[error("internal error: {0}; please report it with the scene")]
@@ -821,8 +833,13 @@ impl Planner {
             &self.options.timing,
             &self.options.trajectory,
         )
-        // The planner's own vertices: one finite value per joint.
-        .map_err(|e| NoPath::Internal(format!("the planned path cannot be timed: {e}")))?;
+        .map_err(|e| match e {
+            e @ PathError::TooLong { .. } => NoPath::MotionTooLong(e),
+            e @ PathError::LimitTooFine { .. } => NoPath::LimitTooFine(e),
+            // The planner's own vertices have one finite value per joint;
+            // a time law that breaks the limits is a bug, reported.
+            e => NoPath::Internal(format!("the planned path cannot be timed: {e}")),
+        })?;
         Ok(Plan {
             path,
             waypoints,

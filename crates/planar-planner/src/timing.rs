@@ -55,8 +55,38 @@ pub const DEFAULT_REVOLUTE_VELOCITY: f64 = 1.0;
 /// Default acceleration limit of a revolute joint, rad/s^2.
 pub const DEFAULT_REVOLUTE_ACCELERATION: f64 = 2.0;
 
-/// The most samples per segment.
+/// The most samples per segment of the rest-to-rest law
+/// ([`parameterise`]), which takes longer (still equal) steps beyond it.
+/// The planner's waypoints keep their step and are bounded by
+/// [`MAX_WAYPOINTS`] and [`MAX_JOINT_VALUES`] instead.
 pub const MAX_STEPS: usize = 20_000;
+
+/// The most waypoints a plan has (docs/formats.md, `planar plan`): at the
+/// 10 ms step, 1000 s of motion. A motion that needs more is
+/// [`PathError::TooLong`].
+pub const MAX_WAYPOINTS: usize = 100_000;
+
+/// The most joint values a plan's waypoints hold in all (waypoints x
+/// joints), so that a plan of a long arm stays readable (`planar render
+/// --plan` reads plan files of up to 64 MiB): with 10 joints or fewer
+/// [`MAX_WAYPOINTS`] binds first.
+pub const MAX_JOINT_VALUES: usize = 1_000_000;
+
+/// How far above the rounding of the waypoints' values every limit of a
+/// moving joint must be: a joint whose values reach m (file units) moves
+/// in steps of the f64 spacing there, at most `f64::EPSILON * m`, and the
+/// finite differences a checker computes carry that rounding, over dt,
+/// dt^2 and dt^3. [`check_resolution`] refuses a velocity, acceleration or
+/// jerk limit below `RESOLUTION * f64::EPSILON * m` over dt, dt^2 or dt^3:
+/// then the rounding is at most 0.3% of the limit, inside the safety
+/// factor, even at steps of half of dt.
+pub const RESOLUTION: f64 = 1e4;
+
+/// The most waypoints a plan of a robot with `dof` joints has: the smaller
+/// of [`MAX_WAYPOINTS`] and [`MAX_JOINT_VALUES`] / `dof` (at least 1).
+pub fn max_waypoints(dof: usize) -> usize {
+    MAX_WAYPOINTS.min(MAX_JOINT_VALUES / dof.max(1)).max(1)
+}
 
 /// Options of the time parameterisation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -214,6 +244,285 @@ pub enum PathError {
         /// The value.
         value: f64,
     },
+    /// The motion at the joints' limits lasts longer than its waypoints,
+    /// one every [`Timing::dt`] at most, may cover ([`max_waypoints`]).
+    #[error(
+        "the motion takes at least {} s at the joints' limits, longer than a plan may last ({} s: at most {waypoints} waypoints, {dt} s apart); joint {joint}'s {field} sets the pace",
+        seconds_text(.duration),
+        seconds_text(.longest)
+    )]
+    TooLong {
+        /// The motion's duration at the limits, seconds (at least: where a
+        /// jerk limit slows it down, as far as it was slowed when it passed
+        /// the bound).
+        duration: f64,
+        /// The longest motion the waypoints cover, seconds.
+        longest: f64,
+        /// The most waypoints ([`max_waypoints`] of the robot).
+        waypoints: usize,
+        /// The step between waypoints, seconds.
+        dt: f64,
+        /// The 1-based joint whose limits make the motion slowest
+        /// ([`pacing`]).
+        joint: usize,
+        /// Its limit that does: `max_velocity`, `max_acceleration` or
+        /// `max_jerk`.
+        field: &'static str,
+    },
+    /// A limit of a joint that moves is too small for waypoints `dt` apart
+    /// to show: the rounding of the joint's values would pass it
+    /// ([`check_resolution`]).
+    #[error(
+        "joint {joint}'s {field}, {} {unit}, is too small for waypoints {dt} s apart to show: at its values (up to {} {value_unit}) the rounding of a double alone comes near it; give at least {} {unit}",
+        significant(.limit),
+        significant(.largest),
+        significant(.least)
+    )]
+    LimitTooFine {
+        /// The 1-based joint.
+        joint: usize,
+        /// The robot file's field: `max_velocity`, `max_acceleration` or
+        /// `max_jerk`.
+        field: &'static str,
+        /// The limit, file units (deg/s, deg/s^2, deg/s^3 for a revolute
+        /// joint; length units per second ... for a prismatic one).
+        limit: f64,
+        /// The least limit the waypoints can show, file units.
+        least: f64,
+        /// The limit's unit, as `deg/s^2` or `/s^2` (length units per
+        /// second squared).
+        unit: &'static str,
+        /// The largest |value| of the joint along the path, file units.
+        largest: f64,
+        /// `deg` or `length units`.
+        value_unit: &'static str,
+        /// The step between waypoints, seconds.
+        dt: f64,
+    },
+    /// The time law could not be made to keep the limits (a bug, reported
+    /// rather than emitted as a trajectory that breaks them).
+    #[error("the time law could not keep the joint limits: {0}")]
+    Untimed(String),
+}
+
+/// Checks that every joint that moves along `path` (internal units) has
+/// limits the waypoints, `dt` seconds apart, can show (see
+/// [`RESOLUTION`]): each of its velocity, acceleration and jerk limits (the
+/// defaults of [`limits`] where the file gives none) at least
+/// `RESOLUTION * f64::EPSILON * m` over dt, dt^2 and dt^3, m the largest
+/// |value| of the joint on the path.
+///
+/// # Errors
+/// [`PathError::LimitTooFine`] for the first joint and limit below that.
+pub fn check_resolution(robot: &Robot, path: &[Vec<f64>], dt: f64) -> Result<(), PathError> {
+    let JointRates {
+        velocity,
+        acceleration,
+    } = limits(robot);
+    let Some(first) = path.first() else {
+        return Ok(());
+    };
+    for (i, joint) in robot.joints().iter().enumerate() {
+        if path.iter().all(|q| q[i] == first[i]) {
+            continue;
+        }
+        let largest = path.iter().map(|q| q[i].abs()).fold(0.0, f64::max);
+        let rounding = RESOLUTION * f64::EPSILON * largest;
+        let limits = [
+            ("max_velocity", Some(velocity[i]), 1),
+            ("max_acceleration", Some(acceleration[i]), 2),
+            ("max_jerk", joint.max_jerk(), 3),
+        ];
+        for (field, limit, power) in limits {
+            let Some(limit) = limit else { continue };
+            let least = rounding / dt.powi(power);
+            if limit < least {
+                let revolute = joint.is_revolute();
+                let file = |v: f64| if revolute { v.to_degrees() } else { v };
+                return Err(PathError::LimitTooFine {
+                    joint: i + 1,
+                    field,
+                    limit: file(limit),
+                    least: file(least),
+                    unit: match (revolute, power) {
+                        (true, 1) => "deg/s",
+                        (true, 2) => "deg/s^2",
+                        (true, _) => "deg/s^3",
+                        (false, 1) => "/s",
+                        (false, 2) => "/s^2",
+                        (false, _) => "/s^3",
+                    },
+                    largest: file(largest),
+                    value_unit: if revolute { "deg" } else { "length units" },
+                    dt,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A number for a message, to four significant digits, in its shortest
+/// form, with an exponent below 1e-3 and from 1e15 on (`170`, `0.25`,
+/// `3.801e-6`).
+pub(crate) fn significant(value: &f64) -> String {
+    let rounded: f64 = format!("{value:.3e}").parse().unwrap_or(*value);
+    if rounded != 0.0 && !(1e-3..1e15).contains(&rounded.abs()) {
+        format!("{rounded:e}")
+    } else {
+        format!("{rounded}")
+    }
+}
+
+/// A duration for a message: to 0.1 s below a million seconds, else to
+/// four significant digits (`2.900e10`).
+pub(crate) fn seconds_text(seconds: &f64) -> String {
+    if seconds.abs() < 1e6 {
+        format!("{seconds:.1}")
+    } else {
+        format!("{seconds:.3e}")
+    }
+}
+
+/// The joint whose own travel along `path` (internal units) takes longest
+/// at its limits, and the limit that makes it so: each joint's total
+/// variation d over the path, timed by its velocity limit alone (d / v), its
+/// acceleration limit alone (2 sqrt(d / a), from rest to rest) and, where
+/// given, its jerk limit alone ((32 d / j)^(1/3)); the largest of these
+/// over all joints. (1-based joint, the robot file's field.)
+pub fn pacing(robot: &Robot, path: &[Vec<f64>]) -> (usize, &'static str) {
+    let JointRates {
+        velocity,
+        acceleration,
+    } = limits(robot);
+    let mut slowest = (1, "max_velocity");
+    let mut longest = f64::NEG_INFINITY;
+    for (i, joint) in robot.joints().iter().enumerate() {
+        let d: f64 = path.windows(2).map(|w| (w[1][i] - w[0][i]).abs()).sum();
+        let mut times = vec![
+            (d / velocity[i], "max_velocity"),
+            (2.0 * (d / acceleration[i]).sqrt(), "max_acceleration"),
+        ];
+        if let Some(j) = joint.max_jerk() {
+            times.push(((32.0 * d / j).cbrt(), "max_jerk"));
+        }
+        for (t, field) in times {
+            if t > longest {
+                longest = t;
+                slowest = (i + 1, field);
+            }
+        }
+    }
+    slowest
+}
+
+/// Checks timed waypoints (internal units) as docs/formats.md tells a
+/// checker to, against the robot's limits ([`limits`], and `max_jerk`
+/// where given), with no tolerance: `t` from 0, finite and non-decreasing
+/// (equal only where q is), the velocity of each interval, the difference
+/// of consecutive interval velocities over the earlier, the later and the
+/// mean interval, the first and last intervals from and to rest (at most
+/// half the acceleration limit), and the third difference over four
+/// waypoints at equal steps (to 1e-9 relative).
+///
+/// # Errors
+/// A sentence naming the first waypoint and joint at fault.
+pub fn check_waypoints(robot: &Robot, waypoints: &[Waypoint]) -> Result<(), String> {
+    let JointRates {
+        velocity: vmax,
+        acceleration: amax,
+    } = limits(robot);
+    let n = robot.dof();
+    if waypoints.first().is_some_and(|w| w.t != 0.0) {
+        return Err("the first waypoint is not at t = 0".into());
+    }
+    let mut intervals: Vec<(f64, Vec<f64>)> = Vec::with_capacity(waypoints.len());
+    for (k, p) in waypoints.windows(2).enumerate() {
+        let dt = p[1].t - p[0].t;
+        if !(p[1].t.is_finite() && dt >= 0.0) {
+            return Err(format!(
+                "t goes from {} to {} at waypoint {k}",
+                p[0].t, p[1].t
+            ));
+        }
+        if dt == 0.0 {
+            if p[0].q != p[1].q {
+                return Err(format!("waypoint {} moves in no time", k + 1));
+            }
+            continue;
+        }
+        let v: Vec<f64> = (0..n).map(|i| (p[1].q[i] - p[0].q[i]) / dt).collect();
+        if let Some(i) = (0..n).find(|&i| exceeds(v[i].abs(), vmax[i])) {
+            return Err(format!(
+                "joint {}: velocity {} over {} at waypoint {k}",
+                i + 1,
+                v[i],
+                vmax[i]
+            ));
+        }
+        intervals.push((dt, v));
+    }
+    for (dt, v) in [intervals.first(), intervals.last()].into_iter().flatten() {
+        if let Some(i) = (0..n).find(|&i| exceeds(v[i].abs() / dt, 0.5 * amax[i])) {
+            return Err(format!(
+                "joint {}: {} from or to rest, over half of {}",
+                i + 1,
+                v[i].abs() / dt,
+                amax[i]
+            ));
+        }
+    }
+    for (k, p) in intervals.windows(2).enumerate() {
+        let ((dt0, v0), (dt1, v1)) = (&p[0], &p[1]);
+        let shortest = dt0.min(*dt1);
+        if let Some(i) = (0..n).find(|&i| exceeds((v1[i] - v0[i]).abs() / shortest, amax[i])) {
+            return Err(format!(
+                "joint {}: acceleration {} over {} at interval {k}",
+                i + 1,
+                (v1[i] - v0[i]).abs() / shortest,
+                amax[i]
+            ));
+        }
+    }
+    let jerk: Vec<(usize, f64)> = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| j.max_jerk().map(|l| (i, l)))
+        .collect();
+    if !jerk.is_empty() {
+        for (k, p) in waypoints.windows(4).enumerate() {
+            let Some(dt) = equal_steps(p) else { continue };
+            for &(i, limit) in &jerk {
+                let j = third_difference(p, i) / (dt * dt * dt);
+                if exceeds(j.abs(), limit) {
+                    return Err(format!(
+                        "joint {}: jerk {j} over {limit} at waypoint {k}",
+                        i + 1
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether `value` passes `limit`, or is not a number.
+pub(crate) fn exceeds(value: f64, limit: f64) -> bool {
+    value.is_nan() || value > limit
+}
+
+/// The step of four waypoints when their three steps are equal (to 1e-9
+/// relative) and positive.
+pub(crate) fn equal_steps(p: &[Waypoint]) -> Option<f64> {
+    let dt = p[1].t - p[0].t;
+    let equal = |a: f64| (a - dt).abs() <= 1e-9 * dt;
+    (dt > 0.0 && equal(p[2].t - p[1].t) && equal(p[3].t - p[2].t)).then_some(dt)
+}
+
+/// q3 - 3 q2 + 3 q1 - q0 of joint `i` over four waypoints.
+pub(crate) fn third_difference(p: &[Waypoint], i: usize) -> f64 {
+    p[3].q[i] - 3.0 * p[2].q[i] + 3.0 * p[1].q[i] - p[0].q[i]
 }
 
 /// Checks that every vertex of `path` has one finite value per joint of

@@ -38,13 +38,34 @@
 //!
 //! The waypoints sample the trajectory at equal steps of at most
 //! [`Timing::dt`] (per section between stops; at a stop the arm rests for
-//! the longer neighbouring step, as the rest-to-rest law did). Equal steps
+//! the longer neighbouring step, as the rest-to-rest law did), the first
+//! at the path's start and the last at its end, exactly. Equal steps
 //! make every finite difference a checker computes an average of the
 //! continuous velocity or acceleration, hence within the limits; the first
 //! and last intervals start and end at rest. Each straight motion between
 //! two waypoints that does not lie on one straight part of the path is
 //! certified by [`CollisionChecker::check_motion`]; where one fails, the
 //! blends it crosses are halved and everything is done again.
+//!
+//! The step is never stretched: a motion that needs more than
+//! [`max_waypoints`] waypoints (100,000, or 1,000,000 joint values, at
+//! 10 ms: 1000 s) is [`PathError::TooLong`], and a moving joint whose
+//! limits are too small for steps of [`Timing::dt`] to show above the
+//! rounding of its values is [`PathError::LimitTooFine`]
+//! ([`check_resolution`]).
+//!
+//! # Scale
+//!
+//! Nothing depends on an absolute size: a path 1e-300 radians long is
+//! timed as one a radian long (its distances computed without squares that
+//! underflow), and TOPP-RA's clipping box follows the acceleration limits
+//! where they bound s_dot^2 far below the speed bound (`BOX_SLACK`).
+//! Every profile is checked against the limits at its grid points
+//! (`keeps_limits`) and the waypoints as a checker computes them
+//! ([`check_waypoints`]); where either fails (not expected), every vertex
+//! becomes a corner and every straight section is timed by the exact
+//! closed form (accelerate, coast, decelerate), or else the path is
+//! [`PathError::Untimed`], never a trajectory that breaks a limit.
 //!
 //! # Jerk
 //!
@@ -53,11 +74,16 @@
 //! (acceleration, and with it the jerk of the steps, falls with the square
 //! of the slow-down). That meets the limit, but it is not jerk-optimal:
 //! TOPP-RA is time-optimal under velocity and acceleration limits only.
+//! The jerk is that of four waypoints at equal steps (to 1e-9 relative); a
+//! motion of fewer than three steps has none.
 
 use planar_collision::{CollisionChecker, MotionOptions};
 use planar_kinematics::Robot;
 
-use crate::timing::{MAX_STEPS, PathError, Timing, Waypoint, check_path, limits};
+use crate::timing::{
+    PathError, Timing, Waypoint, check_path, check_resolution, check_waypoints, equal_steps,
+    limits, max_waypoints, pacing, third_difference,
+};
 
 #[cfg(feature = "serde")]
 mod serde_repr;
@@ -65,6 +91,20 @@ mod serde_repr;
 /// How often a blend (or the blends a failed sample motion crosses) may be
 /// halved before its vertex becomes a stop.
 pub const MAX_HALVINGS: usize = 8;
+
+/// How much larger than the bound the acceleration limits give on x =
+/// s_dot^2 TOPP-RA's clipping box may be (see [`topp`]): loose enough that
+/// the box of an everyday scene is the speed bound as it always was, tight
+/// enough that the clipping keeps 1e-6 of the polygon's size where the
+/// acceleration limits are tiny.
+const BOX_SLACK: f64 = 1e6;
+
+/// The largest velocity or acceleration limit the time law uses (internal
+/// units per second, or per second squared): a robot file's limit may be
+/// any finite number, and beyond this one the squares of TOPP-RA
+/// overflow. Motions are timed at most this fast (faster than any motion
+/// a plan can show: 1e100 length units per second).
+const RATE_CAP: f64 = 1e100;
 
 /// Options of the smooth trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,12 +147,29 @@ enum Piece {
     },
 }
 
+/// The Euclidean distance of two joint vectors, exact in scale: where
+/// the squares underflow (differences below about 1e-154) it is computed
+/// from the differences divided by the largest, so distinct vectors are
+/// never at distance 0.
 fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
+    let sum = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>();
+    if sum.is_normal() {
+        return sum.sqrt();
+    }
+    let largest = a
+        .iter()
         .zip(b)
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum::<f64>()
-        .sqrt()
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    if largest == 0.0 || !largest.is_finite() {
+        return largest;
+    }
+    let scaled = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| ((x - y) / largest).powi(2))
+        .sum::<f64>();
+    largest * scaled.sqrt()
 }
 
 impl Piece {
@@ -137,7 +194,13 @@ impl Piece {
             Piece::Blend { p0, c, p1 } => {
                 let w = 1.0 - u;
                 for i in 0..p0.len() {
-                    q[i] = w * w * p0[i] + 2.0 * u * w * c[i] + u * u * p1[i];
+                    // A joint that stays still stays exactly still (the
+                    // weights sum to 1 only up to rounding).
+                    q[i] = if p0[i] == c[i] && c[i] == p1[i] {
+                        c[i]
+                    } else {
+                        w * w * p0[i] + 2.0 * u * w * c[i] + u * u * p1[i]
+                    };
                     d1[i] = 2.0 * w * (c[i] - p0[i]) + 2.0 * u * (p1[i] - c[i]);
                     d2[i] = 2.0 * (p0[i] - 2.0 * c[i] + p1[i]);
                 }
@@ -164,6 +227,14 @@ impl Section {
             starts.push(last + p.length());
         }
         Section { pieces, starts }
+    }
+
+    /// The section's first configuration, exactly.
+    fn start(&self) -> Option<&[f64]> {
+        match self.pieces.first()? {
+            Piece::Line { a, .. } => Some(a),
+            Piece::Blend { p0, .. } => Some(p0),
+        }
     }
 
     /// The section's last configuration, exactly.
@@ -196,7 +267,13 @@ impl Section {
         let len = self.starts[k + 1] - self.starts[k];
         if len > 0.0 {
             d1.iter_mut().for_each(|x| *x /= len);
-            d2.iter_mut().for_each(|x| *x /= len * len);
+            let len2 = len * len;
+            if len2.is_normal() {
+                d2.iter_mut().for_each(|x| *x /= len2);
+            } else {
+                // A piece shorter than about 1e-154: its square underflows.
+                d2.iter_mut().for_each(|x| *x = *x / len / len);
+            }
         }
     }
 }
@@ -275,8 +352,15 @@ fn x_extent(x_max: f64, u_max: f64, planes: &[HalfPlane]) -> Option<(f64, f64)> 
 }
 
 /// TOPP-RA along `section` under velocity limits `vmax` and acceleration
-/// limits `amax` (internal units, safety included), from rest to rest.
-fn topp(section: &Section, vmax: &[f64], amax: &[f64], options: &TrajectoryOptions) -> Profile {
+/// limits `amax` (internal units, safety included), from rest to rest;
+/// `None` where the profile found does not keep the limits
+/// ([`keeps_limits`]), so that the caller falls back instead of emitting it.
+fn topp(
+    section: &Section,
+    vmax: &[f64],
+    amax: &[f64],
+    options: &TrajectoryOptions,
+) -> Option<Profile> {
     let n = vmax.len();
     // The grid: piece boundaries, and equal steps within each piece.
     let total_line: f64 = section
@@ -359,12 +443,31 @@ fn topp(section: &Section, vmax: &[f64], amax: &[f64], options: &TrajectoryOptio
         out.push((-1.0, -2.0 * ds, 0.0));
         out
     };
-    let x_big = |i: usize| if x_cap[i].is_finite() { x_cap[i] } else { 1e12 };
     // A box around each interval's feasible polygon, as tight as the
-    // constraints make it (a loose one costs precision in the clipping):
-    // any joint that moves bounds u through its acceleration limit.
-    let u_big = |i: usize, ds: f64| {
-        let x = x_big(i);
+    // constraints make it: the clipping counts a point within 1e-12 of the
+    // box's size from a line as on it, so a box much larger than the
+    // polygon loses it (tiny acceleration limits: reachable x far below
+    // the speed bound). x is bounded by the speed bound, and by what the
+    // acceleration allows from the next set: at the interval's start
+    // |q'_j u| <= a_j + |q''_j| x for every joint, and x = x_next - 2 ds u,
+    // so x (1 - r_j) <= hi + 2 ds a_j / |q'_j| with r_j = 2 ds |q''_j| /
+    // |q'_j|. The box is at most BOX_SLACK times that bound, never below.
+    let x_big = |i: usize, ds: f64, hi: f64| {
+        let by_speed = if x_cap[i].is_finite() { x_cap[i] } else { 1e12 };
+        let by_acceleration = (0..n)
+            .filter_map(|j| {
+                let (d1, d2) = (ends[i][0].0[j].abs(), ends[i][0].1[j].abs());
+                if d1 <= 1e-12 {
+                    return None;
+                }
+                let r = 2.0 * ds * d2 / d1;
+                (r < 0.5).then(|| (hi + 2.0 * ds * amax[j] / d1) / (1.0 - r))
+            })
+            .fold(f64::INFINITY, f64::min);
+        by_speed.min(BOX_SLACK * by_acceleration)
+    };
+    // Any joint that moves bounds u through its acceleration limit.
+    let u_big = |i: usize, ds: f64, x: f64| {
         let by_joint = (0..n)
             .filter(|&j| ends[i][0].0[j].abs() > 1e-12)
             .map(|j| (amax[j] + ends[i][0].1[j].abs() * x) / ends[i][0].0[j].abs())
@@ -389,7 +492,8 @@ fn topp(section: &Section, vmax: &[f64], amax: &[f64], options: &TrajectoryOptio
         let (lo, hi) = reach[i + 1];
         planes.push((1.0, 2.0 * ds, hi));
         planes.push((-1.0, -2.0 * ds, -lo));
-        reach[i] = x_extent(x_big(i), u_big(i, ds), &planes).unwrap_or((0.0, 0.0));
+        let x = x_big(i, ds, hi);
+        reach[i] = x_extent(x, u_big(i, ds, x), &planes).unwrap_or((0.0, 0.0));
     }
     // Forward: the largest u that stays controllable.
     let mut x = vec![0.0; points];
@@ -435,7 +539,89 @@ fn topp(section: &Section, vmax: &[f64], amax: &[f64], options: &TrajectoryOptio
         let v = x[i].sqrt() + x[i + 1].sqrt();
         t[i + 1] = t[i] + if v > 0.0 { 2.0 * ds / v } else { 0.0 };
     }
-    Profile { s, x, u, t }
+    let profile = Profile { s, x, u, t };
+    keeps_limits(&profile, &ends, vmax, amax).then_some(profile)
+}
+
+/// Whether a TOPP-RA profile is a motion within the limits: finite, every
+/// interval of positive length passed at a positive speed (not in no
+/// time), and at both ends of every interval each joint's speed and
+/// acceleration within its limit (to 1e-3 of it, well inside the safety
+/// factor; and the rounding of the terms).
+fn keeps_limits(
+    profile: &Profile,
+    ends: &[[(Vec<f64>, Vec<f64>); 2]],
+    vmax: &[f64],
+    amax: &[f64],
+) -> bool {
+    let Profile { s, x, u, t } = profile;
+    if !(x.iter().chain(u).chain(t).all(|v| v.is_finite()) && x.iter().all(|&v| v >= 0.0)) {
+        return false;
+    }
+    ends.iter().enumerate().all(|(i, pair)| {
+        if s[i + 1] > s[i] && x[i] + x[i + 1] <= 0.0 {
+            return false;
+        }
+        pair.iter().zip([x[i], x[i + 1]]).all(|((d1, d2), xe)| {
+            (0..vmax.len()).all(|j| {
+                let speed = d1[j].abs() * xe.sqrt();
+                let (a, b) = (d1[j] * u[i], d2[j] * xe);
+                let slack = 1e-9 * (a.abs() + b.abs());
+                speed <= vmax[j] * (1.0 + 1e-3) && (a + b).abs() <= amax[j] * (1.0 + 1e-3) + slack
+            })
+        })
+    })
+}
+
+/// The exact time-optimal law along a section that is one straight line
+/// of length `length` whose joints move by `delta` (the line's end minus
+/// its start), from rest to rest: accelerate at the largest s_ddot all
+/// joints allow, coast at the largest s_dot, decelerate. A closed form,
+/// exact at every scale: what the planner falls back to where TOPP-RA's
+/// grid fails.
+fn line_profile(length: f64, delta: &[f64], vmax: &[f64], amax: &[f64]) -> Profile {
+    // Per unit of s the joints move by delta / length (a unit vector).
+    let (mut accel, mut speed) = (f64::INFINITY, f64::INFINITY);
+    for (j, &d) in delta.iter().enumerate() {
+        let rate = (d / length).abs();
+        if rate > 0.0 {
+            accel = accel.min(amax[j] / rate);
+            speed = speed.min(vmax[j] / rate);
+        }
+    }
+    let interval = |s: Vec<f64>, x: Vec<f64>, u: Vec<f64>| {
+        let mut t = vec![0.0; s.len()];
+        for i in 0..s.len() - 1 {
+            let v = x[i].sqrt() + x[i + 1].sqrt();
+            t[i + 1] = t[i]
+                + if v > 0.0 {
+                    2.0 * (s[i + 1] - s[i]) / v
+                } else {
+                    0.0
+                };
+        }
+        Profile { s, x, u, t }
+    };
+    if !(accel.is_finite() && speed.is_finite() && length > 0.0) {
+        return interval(vec![0.0, length], vec![0.0, 0.0], vec![0.0]);
+    }
+    // Accelerating to the top speed covers speed^2 / (2 accel) of s.
+    let ramp = 0.5 * (speed / accel) * speed;
+    if 2.0 * ramp >= length {
+        let half = 0.5 * length;
+        interval(
+            vec![0.0, half, length],
+            vec![0.0, 2.0 * accel * half, 0.0],
+            vec![accel, -accel],
+        )
+    } else {
+        let x = speed * speed;
+        interval(
+            vec![0.0, ramp, length - ramp, length],
+            vec![0.0, x, x, 0.0],
+            vec![accel, 0.0, -accel],
+        )
+    }
 }
 
 /// A continuous, time-optimal trajectory along a smoothed path: position,
@@ -724,20 +910,26 @@ impl Trajectory {
     }
 
     /// Fixes the sampling: equal steps of at most `dt_max` per section, and
-    /// at each stop a rest as long as the longer neighbouring step.
-    fn set_sampling(&mut self, dt_max: f64) {
-        self.steps = self
-            .sections
-            .iter()
-            .map(|(_, p)| {
-                let duration = self.scale * p.duration();
-                // At most MAX_STEPS samples per section: a very slow joint
-                // gets longer (still equal) steps.
-                let count = ((duration / dt_max).ceil() as usize).clamp(1, MAX_STEPS);
-                (count, duration / count as f64)
-            })
-            .collect();
+    /// at each stop a rest as long as the longer neighbouring step. `false`,
+    /// with nothing changed, where that takes more waypoints than a plan
+    /// may have ([`max_waypoints`]).
+    fn set_sampling(&mut self, dt_max: f64) -> bool {
+        let limit = max_waypoints(self.dof) as f64;
+        let mut total = 0.0;
+        let mut steps = Vec::with_capacity(self.sections.len());
+        for (_, p) in &self.sections {
+            let duration = self.scale * p.duration();
+            let count = (duration / dt_max).ceil().max(1.0);
+            // A section's samples: its start, then one per step.
+            total += count + 1.0;
+            if crate::timing::exceeds(total, limit) {
+                return false;
+            }
+            steps.push((count as usize, duration / count));
+        }
+        self.steps = steps;
         self.dwells = self.steps.windows(2).map(|w| w[0].1.max(w[1].1)).collect();
+        true
     }
 }
 
@@ -762,11 +954,15 @@ fn sample(trajectory: &Trajectory) -> Vec<(Waypoint, usize, usize)> {
             let (s, sd, _) = profile.at((t / trajectory.scale).min(profile.duration()));
             let (piece, u) = section.locate(s);
             section.eval_at(piece, u, &mut q, &mut d1, &mut d2);
-            if k == count
-                && let Some(end) = section.end()
-            {
+            let exact = match k {
+                // The section's start exactly (the start, or a stop).
+                0 => section.start(),
                 // The section's end exactly (the goal, or a stop).
-                q.copy_from_slice(end);
+                _ if k == count => section.end(),
+                _ => None,
+            };
+            if let Some(exact) = exact {
+                q.copy_from_slice(exact);
             }
             let qd = if k == 0 || k == count {
                 vec![0.0; n]
@@ -790,10 +986,18 @@ fn sample(trajectory: &Trajectory) -> Vec<(Waypoint, usize, usize)> {
 
 /// Builds the smooth, time-optimal trajectory along `path` (vertices,
 /// internal units, every straight motion certified by `checker`) and its
-/// waypoints (see the module documentation).
+/// waypoints (see the module documentation). The first waypoint is
+/// `path`'s first vertex exactly, the last its last vertex exactly; a path
+/// of one configuration (or of copies of it) is one waypoint at t = 0.
 ///
 /// # Errors
-/// [`PathError`] for a vertex without one finite value per joint.
+/// [`PathError::WrongLength`] and [`PathError::NotFinite`] for a vertex
+/// without one finite value per joint; [`PathError::TooLong`] for a motion
+/// that needs more waypoints than [`max_waypoints`] at the step
+/// [`Timing::dt`]; [`PathError::LimitTooFine`] for a moving joint whose
+/// limits are below what waypoints that far apart can show
+/// ([`check_resolution`]); [`PathError::Untimed`] where no time law found
+/// keeps the limits (not expected: a bug, reported rather than emitted).
 pub fn smooth_trajectory(
     checker: &CollisionChecker,
     robot: &Robot,
@@ -812,8 +1016,11 @@ pub fn smooth_trajectory(
     } else {
         0.98
     };
-    let vmax: Vec<f64> = vmax.iter().map(|v| safety * v).collect();
-    let amax: Vec<f64> = amax.iter().map(|a| safety * a).collect();
+    // Limits beyond RATE_CAP (file limits may be any finite number) are
+    // taken as RATE_CAP: a lower limit is kept too, and the squares of
+    // the time law stay finite.
+    let vmax: Vec<f64> = vmax.iter().map(|v| (safety * v).min(RATE_CAP)).collect();
+    let amax: Vec<f64> = amax.iter().map(|a| (safety * a).min(RATE_CAP)).collect();
     let dt_max = if timing.dt > 0.0 { timing.dt } else { 0.01 };
     // Consecutive duplicates removed.
     let mut vertices: Vec<Vec<f64>> = Vec::with_capacity(path.len());
@@ -858,19 +1065,67 @@ pub fn smooth_trajectory(
         }
     }
     let mut halved = vec![0usize; interior];
+    let longest = max_waypoints(n);
+    let too_long = |trajectory: &Trajectory| {
+        let (joint, field) = pacing(robot, &vertices);
+        PathError::TooLong {
+            duration: trajectory.duration(),
+            longest: (longest - 1) as f64 * dt_max,
+            waypoints: longest,
+            dt: dt_max,
+            joint,
+            field,
+        }
+    };
+    // The fallback where TOPP-RA's grid or the samples fail the limits
+    // (not expected): every vertex a corner, every section a line timed by
+    // the exact closed form.
+    let mut exact_lines = false;
     loop {
         let (sections, owners): (Vec<Section>, Vec<Vec<Option<usize>>>) =
             sections_of(&vertices, &d).into_iter().unzip();
-        let profiles: Vec<(Section, Profile)> = sections
+        let profiles: Option<Vec<(Section, Profile)>> = sections
             .into_iter()
             .map(|s| {
-                let p = topp(&s, &vmax, &amax, options);
-                (s, p)
+                let p = match s.pieces.as_slice() {
+                    [Piece::Line { a, b }] if exact_lines => {
+                        let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+                        Some(line_profile(s.starts[1], &delta, &vmax, &amax))
+                    }
+                    _ => topp(&s, &vmax, &amax, options),
+                };
+                p.map(|p| (s, p))
             })
             .collect();
+        let Some(profiles) = profiles else {
+            if exact_lines {
+                return Err(PathError::Untimed(
+                    "TOPP-RA failed on a straight section".into(),
+                ));
+            }
+            d.iter_mut().for_each(|x| *x = 0.0);
+            exact_lines = true;
+            continue;
+        };
         let mut trajectory = Trajectory::new(profiles, n);
-        jerk_scale(robot, &mut trajectory, dt_max, safety);
-        trajectory.set_sampling(dt_max);
+        // Too long at the limits, or limits too small for the steps to
+        // show (after the duration: the more telling reason where both hold).
+        if !trajectory.set_sampling(dt_max) {
+            return Err(too_long(&trajectory));
+        }
+        check_resolution(robot, &vertices, dt_max)?;
+        match jerk_scale(robot, &mut trajectory, dt_max, safety) {
+            Ok(()) => {}
+            Err(JerkFailure::TooLong) => return Err(too_long(&trajectory)),
+            Err(JerkFailure::NotMet) => {
+                return Err(PathError::Untimed(format!(
+                    "the jerk limits are not met after {JERK_ROUNDS} slow-downs"
+                )));
+            }
+        }
+        if !trajectory.set_sampling(dt_max) {
+            return Err(too_long(&trajectory));
+        }
         let samples = sample(&trajectory);
         // Certify the motions between samples that are not on one straight
         // part; halve the blends a failing one touches.
@@ -905,8 +1160,18 @@ pub fn smooth_trajectory(
         failed.sort_unstable();
         failed.dedup();
         if failed.is_empty() {
-            let timed = samples.into_iter().map(|(s, ..)| s).collect();
-            return Ok((trajectory, timed));
+            let timed: Vec<Waypoint> = samples.into_iter().map(|(s, ..)| s).collect();
+            // What a checker computes, against the file's limits (the
+            // profile keeps the safety factor away from them).
+            match check_waypoints(robot, &timed) {
+                Ok(()) => return Ok((trajectory, timed)),
+                Err(e) if exact_lines => return Err(PathError::Untimed(e)),
+                Err(_) => {
+                    d.iter_mut().for_each(|x| *x = 0.0);
+                    exact_lines = true;
+                    continue;
+                }
+            }
         }
         for k in failed {
             halved[k] += 1;
@@ -919,39 +1184,58 @@ pub fn smooth_trajectory(
     }
 }
 
+/// How many times [`jerk_scale`] slows a trajectory down before it gives up.
+const JERK_ROUNDS: usize = 64;
+
+/// Why [`jerk_scale`] could not meet the jerk limits.
+enum JerkFailure {
+    /// Slowed down, the motion needs more waypoints than a plan may have.
+    TooLong,
+    /// Still over a limit after [`JERK_ROUNDS`] slow-downs.
+    NotMet,
+}
+
 /// Slows `trajectory` down uniformly until the finite-difference jerk of
-/// its samples meets every joint's `max_jerk` (scaled by `safety`).
-fn jerk_scale(robot: &Robot, trajectory: &mut Trajectory, dt_max: f64, safety: f64) {
-    let jerk: Vec<Option<f64>> = robot.joints().iter().map(|j| j.max_jerk()).collect();
-    if jerk.iter().all(Option::is_none) {
-        return;
+/// its samples (over four waypoints at equal steps) meets every joint's
+/// `max_jerk` (scaled by `safety`).
+fn jerk_scale(
+    robot: &Robot,
+    trajectory: &mut Trajectory,
+    dt_max: f64,
+    safety: f64,
+) -> Result<(), JerkFailure> {
+    let jerk: Vec<(usize, f64)> = robot
+        .joints()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, j)| j.max_jerk().map(|l| (i, safety * l)))
+        .collect();
+    if jerk.is_empty() {
+        return Ok(());
     }
-    for _ in 0..8 {
-        trajectory.set_sampling(dt_max);
-        let samples = sample(trajectory);
+    for round in 0..JERK_ROUNDS {
+        if !trajectory.set_sampling(dt_max) {
+            return Err(JerkFailure::TooLong);
+        }
+        let samples: Vec<Waypoint> = sample(trajectory).into_iter().map(|s| s.0).collect();
         let mut worst: f64 = 0.0;
         for w in samples.windows(4) {
-            let dt = w[1].0.t - w[0].0.t;
-            if dt <= 0.0
-                || (w[2].0.t - w[1].0.t - dt).abs() > 1e-12
-                || (w[3].0.t - w[2].0.t - dt).abs() > 1e-12
-            {
-                continue;
-            }
-            for (i, limit) in jerk.iter().enumerate() {
-                let Some(limit) = limit else { continue };
-                let q: Vec<f64> = w.iter().map(|s| s.0.q[i]).collect();
-                let j = (q[3] - 3.0 * q[2] + 3.0 * q[1] - q[0]) / (dt * dt * dt);
-                worst = worst.max(j.abs() / (safety * limit));
+            let Some(dt) = equal_steps(w) else { continue };
+            for &(i, limit) in &jerk {
+                let j = third_difference(w, i) / (dt * dt * dt);
+                worst = worst.max(j.abs() / limit);
             }
         }
         if worst <= 1.0 {
-            return;
+            return Ok(());
         }
         // Jerk of the steps falls with the square of the slow-down (the
-        // acceleration jumps shrink, the steps stay near dt_max).
-        trajectory.scale *= worst.sqrt() * 1.01;
+        // acceleration jumps shrink, the steps stay near dt_max); after a
+        // few rounds, as fast as it may fall (with the first power).
+        let factor = if round < 8 { worst.sqrt() } else { worst };
+        trajectory.scale *= factor * 1.01;
     }
+    Err(JerkFailure::NotMet)
 }
 
 #[cfg(test)]

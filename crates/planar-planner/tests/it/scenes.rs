@@ -111,31 +111,121 @@ fn astar_on_the_paper_scene() {
     recheck(&scene, &plan);
 }
 
-#[test]
-fn a_very_slow_joint_gives_a_bounded_number_of_waypoints() {
-    let robot = planar_kinematics::Robot::from_toml_str(
+/// A two-joint arm whose first joint has `limits` (TOML lines), from
+/// `[0, 0]` to `[0.5, 0.5]` radians.
+fn slow_scene(limits: &str) -> Scene {
+    let robot = planar_kinematics::Robot::from_toml_str(&format!(
         r#"
         name = "slow"
         [[joints]]
         type = "revolute"
         link = 1.0
         limits_deg = [-90.0, 90.0]
-        max_velocity = 1e-9
-        max_acceleration = 1e-9
+        {limits}
         [[joints]]
         type = "revolute"
         link = 1.0
         limits_deg = [-90.0, 90.0]
-        "#,
-    )
+        "#
+    ))
     .unwrap();
     let goal = planar_collision::Goal::Q(vec![0.5, 0.5]);
-    let scene = Scene::new(robot, vec![], 0.0, vec![0.0, 0.0], goal).unwrap();
+    Scene::new(robot, vec![], 0.0, vec![0.0, 0.0], goal).unwrap()
+}
+
+#[test]
+fn a_very_slow_joint_is_a_clear_no_path_not_longer_steps() {
+    // 28.6 degrees at 1e-3 deg/s: 28,648 s, beyond the 1000 s (100,000
+    // waypoints at 10 ms) a plan may last. It used to give 20,001
+    // waypoints 1.4 s apart.
+    let scene = slow_scene(
+        "max_velocity = 1e-3
+max_acceleration = 1e-3",
+    );
+    let err = Planner::new(scene, options(Method::Full, 1))
+        .plan()
+        .unwrap_err();
+    let text = err.to_string();
+    let NoPath::MotionTooLong(planar_planner::PathError::TooLong {
+        duration,
+        longest,
+        waypoints,
+        joint,
+        field,
+        ..
+    }) = err
+    else {
+        panic!("{err}");
+    };
+    assert!(duration > 28_000.0, "{duration}");
+    assert_eq!(
+        (waypoints, joint, field),
+        (planar_planner::timing::MAX_WAYPOINTS, 1, "max_velocity")
+    );
+    assert!((longest - 999.99).abs() < 1e-9, "{longest}");
+    assert!(
+        text.contains("joint 1's max_velocity sets the pace: raise it")
+            && text.contains("1000.0 s"),
+        "{text}"
+    );
+    // 1e-9 deg/s: 2.9e10 s, and too small for waypoints 10 ms apart to
+    // show as well; the duration is the reason given.
+    let scene = slow_scene(
+        "max_velocity = 1e-9
+max_acceleration = 1e-9",
+    );
+    let err = Planner::new(scene, options(Method::Full, 1))
+        .plan()
+        .unwrap_err();
+    assert!(matches!(err, NoPath::MotionTooLong { .. }), "{err}");
+    // A motion within the bound keeps the 10 ms step: 1000 s at most.
+    let scene = slow_scene(
+        "max_velocity = 0.1
+max_acceleration = 0.1",
+    );
     let plan = Planner::new(scene.clone(), options(Method::Full, 1))
         .plan()
         .unwrap();
-    assert!(plan.waypoints.len() <= 2 * planar_planner::timing::MAX_STEPS + 2);
+    let duration = plan.waypoints.last().unwrap().t;
+    assert!(duration > 280.0 && duration < 1000.0, "{duration}");
+    assert!(plan.waypoints.len() > 28_000);
+    for w in plan.waypoints.windows(2) {
+        assert!(w[1].t - w[0].t <= 0.01 + 1e-12);
+    }
     recheck(&scene, &plan);
+}
+
+#[test]
+fn limits_too_small_for_the_steps_are_a_clear_no_path() {
+    // 1e-9 deg/s^2 on a joint whose values reach 28.6 degrees: doubles
+    // there are 3.6e-15 degrees apart, which over (10 ms)^2 is 3.6e-11
+    // deg/s^2, too near the limit for second differences to keep it. A
+    // short motion (5.7e-9 degrees in 4.8 s) is refused for that, not
+    // timed wrongly.
+    let robot = planar_kinematics::Robot::from_toml_str(
+        r#"
+        name = "fine"
+        [[joints]]
+        type = "revolute"
+        link = 1.0
+        limits_deg = [-90.0, 90.0]
+        max_acceleration = 1e-9
+        "#,
+    )
+    .unwrap();
+    let start = vec![0.5];
+    let goal = planar_collision::Goal::Q(vec![0.5 + 1e-10]);
+    let scene = Scene::new(robot, vec![], 0.0, start, goal).unwrap();
+    let err = Planner::new(scene, options(Method::Full, 1))
+        .plan()
+        .unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, NoPath::LimitTooFine(_)), "{text}");
+    assert!(
+        text.contains("joint 1's max_acceleration, 1e-9 deg/s^2")
+            && text.contains("give at least 6.361e-7 deg/s^2"),
+        "{text}"
+    );
 }
 
 #[test]
