@@ -281,3 +281,86 @@ fn render_draws_a_plan_and_refuses_bad_ones() {
         assert!(!svg.exists());
     }
 }
+
+/// Plans `scene` (a file), expects exit 0, and renders the plan: `render
+/// --plan` accepts every plan `plan` writes.
+fn plan_and_render(scene: &str, name: &str) -> serde_json::Value {
+    let file = temp(name, "");
+    let out = planar(&["plan", scene, "--out", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let out = planar(&[
+        "render",
+        scene,
+        "--plan",
+        file.to_str().unwrap(),
+        "--svg",
+        "-",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stdout(&out).contains("plan-trace"));
+    plan
+}
+
+#[test]
+fn a_goal_a_hair_from_the_start_is_planned_from_the_start_and_rendered() {
+    // Issue 24, item 1: a goal 1e-300 degrees away printed `"waypoints":
+    // []`, which `render --plan` refused; 1e-12 degrees away, two waypoints
+    // at t = 0, the first of them not the start.
+    for (i, hair) in ["1e-300", "1e-12", "2e-9"].into_iter().enumerate() {
+        let path = scene_with_goal(
+            &format!("hair-{i}.toml"),
+            &format!("q = [0.0, 0.0, 0.0, 0.0, {hair}]"),
+        );
+        let plan = plan_and_render(&path, &format!("hair-{i}.json"));
+        let w = plan["waypoints"].as_array().unwrap();
+        assert!(w.len() >= 2, "{hair}: {plan}");
+        assert_eq!(w[0]["q"], serde_json::json!([0.0, 0.0, 0.0, 0.0, 0.0]));
+        let goal: f64 = hair.parse().unwrap();
+        assert_eq!(
+            w[w.len() - 1]["q"],
+            serde_json::json!([0.0, 0.0, 0.0, 0.0, goal])
+        );
+        assert!(w[1]["t"].as_f64().unwrap() > 0.0, "{hair}: {plan}");
+        recheck(&path, &plan);
+    }
+    // A start at the goal: one waypoint, rendered too.
+    let path = scene_with_goal("at-goal.toml", "q = [0.0, 0.0, 0.0, 0.0, 0.0]");
+    let plan = plan_and_render(&path, "at-goal.json");
+    assert_eq!(
+        plan["waypoints"],
+        serde_json::json!([{"t": 0.0, "q": [0.0, 0.0, 0.0, 0.0, 0.0], "qd": [0.0, 0.0, 0.0, 0.0, 0.0]}])
+    );
+}
+
+#[test]
+fn a_motion_too_slow_for_a_plan_is_no_path_naming_the_joint() {
+    // Issue 24, item 2: one joint at max_acceleration = 1e-8 deg/s^2 from 0
+    // to 10 degrees printed a teleport, [{t: 0, q: [9.95]}, {t: 0, q:
+    // [10]}], with exit 0. It takes 63,888 s at the limit.
+    let robot = temp(
+        "one.toml",
+        "name = \"one\"\n[[joints]]\ntype = \"revolute\"\nlink = 1.0\nlimits_deg = [-170.0, 170.0]\nmax_acceleration = 1e-8\n",
+    );
+    let scene = temp(
+        "one-scene.toml",
+        &format!(
+            "robot = \"{}\"\n[start]\nq = [0.0]\n[goal]\nq = [10.0]\n",
+            robot.display()
+        ),
+    );
+    let out = planar(&["plan", scene.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(3), "{}", stdout(&out));
+    let answer = json(&out);
+    assert_eq!(answer["status"], "no_path");
+    let reason = answer["reason"].as_str().unwrap();
+    for needle in [
+        "at least 63887.7 s",
+        "1000.0 s",
+        "100000 waypoints",
+        "joint 1's max_acceleration sets the pace: raise it",
+    ] {
+        assert!(reason.contains(needle), "{reason} should name {needle}");
+    }
+}
