@@ -79,7 +79,8 @@ pub enum JointError {
         /// The value as given.
         value: f64,
     },
-    /// A length (a revolute `link`, a prismatic limit) is below zero.
+    /// A length (a revolute `link`, a prismatic limit, a `width`) is below
+    /// zero.
     #[error("field `{field}` = {value} is negative (lengths must be >= 0)")]
     NegativeLength {
         /// The field.
@@ -105,7 +106,7 @@ pub enum JointError {
         /// The value in degrees.
         value: f64,
     },
-    /// A length (a revolute `link`, a prismatic upper limit) beyond
+    /// A length (a revolute `link`, a prismatic upper limit, a `width`) beyond
     /// [`MAX_LENGTH`](crate::MAX_LENGTH).
     #[error(
         "field `{field}` = {} is larger than {}, the largest length a robot file may give",
@@ -120,6 +121,17 @@ pub enum JointError {
         /// The limit, [`MAX_LENGTH`](crate::MAX_LENGTH).
         limit: f64,
     },
+    /// `continuous = true` together with `limits_deg`: a continuous joint
+    /// has no limits.
+    #[error(
+        "field `limits_deg` does not apply to a continuous joint (`continuous = true` turns without end; remove one of them)"
+    )]
+    ContinuousWithLimits,
+    /// `continuous` on a prismatic joint: only a revolute joint turns.
+    #[error(
+        "field `continuous` does not apply to a prismatic joint (only a revolute joint turns without end)"
+    )]
+    ContinuousPrismatic,
     /// `max_velocity`, `max_acceleration` or `max_jerk` is not strictly
     /// positive.
     #[error("field `{field}` = {value} must be > 0")]
@@ -193,6 +205,37 @@ pub enum RobotError {
     /// The robot has no joints.
     #[error("`joints` is empty: a robot needs at least one joint")]
     NoJoints,
+    /// A top-level number (`self_distance`) is NaN or infinite.
+    #[error("key `{key}` = {value} is not a finite number")]
+    NotFinite {
+        /// The key.
+        key: &'static str,
+        /// The value as given.
+        value: f64,
+    },
+    /// A top-level length (`self_distance`) is below zero.
+    #[error("key `{key}` = {} is negative (it must be >= 0)", number_text(*.value))]
+    Negative {
+        /// The key.
+        key: &'static str,
+        /// The value as given.
+        value: f64,
+    },
+    /// A top-level length (`self_distance`) beyond
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH).
+    #[error(
+        "key `{key}` = {} is larger than {}, the largest length a robot file may give",
+        number_text(*.value),
+        number_text(*.limit)
+    )]
+    TooLarge {
+        /// The key.
+        key: &'static str,
+        /// The value as given.
+        value: f64,
+        /// The limit, [`MAX_LENGTH`](crate::MAX_LENGTH).
+        limit: f64,
+    },
     /// A problem with one joint.
     #[error("joint {joint}: {error}")]
     Joint {

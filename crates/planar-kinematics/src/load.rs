@@ -14,7 +14,17 @@ use crate::error::{JointError, LoadError, RobotError};
 use crate::robot::{Joint, Robot};
 use crate::toml_util::{ReadError, as_number, number_text, type_name};
 
-const ROBOT_KEYS: &str = "name, length_unit, base, joints";
+const ROBOT_KEYS: &str = "name, length_unit, base, joints, self_collision, self_distance";
+
+/// The top-level keys, which a joint's table may not hold.
+const TOP_LEVEL: [&str; 6] = [
+    "name",
+    "length_unit",
+    "base",
+    "joints",
+    "self_collision",
+    "self_distance",
+];
 
 /// The fields of one joint type, and the other type's fields with their
 /// counterparts (for a helpful "did you mean").
@@ -34,8 +44,10 @@ const REVOLUTE: KindSpec = KindSpec {
         "max_velocity",
         "max_acceleration",
         "max_jerk",
+        "width",
+        "continuous",
     ],
-    expected: "type, link, limits_deg, max_velocity, max_acceleration, max_jerk",
+    expected: "type, link, limits_deg, max_velocity, max_acceleration, max_jerk, width, continuous",
     other_kind: &[("angle_deg", "link"), ("limits", "limits_deg")],
 };
 
@@ -48,8 +60,9 @@ const PRISMATIC: KindSpec = KindSpec {
         "max_velocity",
         "max_acceleration",
         "max_jerk",
+        "width",
     ],
-    expected: "type, angle_deg, limits, max_velocity, max_acceleration, max_jerk",
+    expected: "type, angle_deg, limits, max_velocity, max_acceleration, max_jerk, width",
     other_kind: &[("link", "angle_deg"), ("limits_deg", "limits")],
 };
 
@@ -77,7 +90,7 @@ impl Robot {
     /// [`RobotError`] naming the key, joint and field at fault.
     pub fn from_toml_table(table: &Table) -> Result<Robot, RobotError> {
         for key in table.keys() {
-            if !matches!(key.as_str(), "name" | "length_unit" | "base" | "joints") {
+            if !TOP_LEVEL.contains(&key.as_str()) {
                 return Err(RobotError::UnknownKey {
                     key: key.clone(),
                     expected: ROBOT_KEYS,
@@ -132,7 +145,31 @@ impl Robot {
                 });
             }
         };
-        let robot = Robot::new(name, base, joints)?;
+        let self_collision = match table.get("self_collision") {
+            None => false,
+            Some(Value::Boolean(b)) => *b,
+            Some(other) => {
+                return Err(RobotError::WrongType {
+                    key: "self_collision",
+                    expected: "a boolean (true or false)",
+                    found: type_name(other),
+                });
+            }
+        };
+        let self_distance = match table.get("self_distance") {
+            None => 0.0,
+            Some(value) => as_number(value).ok_or_else(|| RobotError::WrongType {
+                key: "self_distance",
+                expected: "a number",
+                found: type_name(value),
+            })?,
+        };
+        // Validated either way; without `self_collision = true` it has no
+        // effect.
+        let mut robot = Robot::new(name, base, joints)?.with_self_collision(self_distance)?;
+        if !self_collision {
+            robot = robot.without_self_collision();
+        }
         Ok(match length_unit {
             Some(unit) => robot.with_length_unit(unit),
             None => robot,
@@ -282,6 +319,9 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
         if spec.fields.contains(&key.as_str()) {
             continue;
         }
+        if key == "continuous" {
+            return Err(JointError::ContinuousPrismatic);
+        }
         if let Some(&(_, instead)) = spec.other_kind.iter().find(|(f, _)| f == key) {
             return Err(JointError::WrongKindField {
                 field: key.clone(),
@@ -289,7 +329,7 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
                 instead,
             });
         }
-        if matches!(key.as_str(), "name" | "length_unit" | "base" | "joints") {
+        if TOP_LEVEL.contains(&key.as_str()) {
             return Err(JointError::TopLevelKey { field: key.clone() });
         }
         return Err(JointError::UnknownField {
@@ -298,7 +338,23 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
             expected: spec.expected,
         });
     }
-    let mut joint = if spec.name == "revolute" {
+    let continuous = match table.get("continuous") {
+        None => false,
+        Some(Value::Boolean(b)) => *b,
+        Some(other) => {
+            return Err(JointError::WrongType {
+                field: "continuous",
+                expected: "a boolean (true or false)",
+                found: type_name(other),
+            });
+        }
+    };
+    let mut joint = if spec.name == "revolute" && continuous {
+        if table.contains_key("limits_deg") {
+            return Err(JointError::ContinuousWithLimits);
+        }
+        Joint::continuous(required_number(table, "link")?)?
+    } else if spec.name == "revolute" {
         Joint::revolute_deg(
             required_number(table, "link")?,
             required_pair(table, "limits_deg")?,
@@ -317,6 +373,9 @@ fn parse_joint(item: &Value) -> Result<Joint, JointError> {
     }
     if let Some(j) = number_field(table, "max_jerk")? {
         joint = joint.with_max_jerk_deg(j)?;
+    }
+    if let Some(w) = number_field(table, "width")? {
+        joint = joint.with_width(w)?;
     }
     Ok(joint)
 }

@@ -40,19 +40,37 @@ pub enum JointKind {
     },
 }
 
-/// One joint: its kind, limits and optional rate limits, in internal units
-/// (radians, radians/s, radians/s^2 for revolute joints; lengths, length/s,
+/// One joint: its kind, limits, optional rate limits, the width of its link
+/// and whether it turns without end, in internal units (radians,
+/// radians/s, radians/s^2 for revolute joints; lengths, length/s,
 /// length/s^2 for prismatic ones).
+///
+/// **Width.** The joint's link (from this joint's centre to the next one's)
+/// is a capsule of diameter [`Joint::width`] (length units, >= 0, default
+/// 0: a segment). Collision checks keep it `safety_distance + width / 2`
+/// from every obstacle and, with self-collision, apart from the other links
+/// (see [`Robot::self_collision`]).
+///
+/// **Continuous joints.** A revolute joint made by [`Joint::continuous`]
+/// turns without end: every finite value is within its limits
+/// ([`Joint::within_limits`], [`Robot::check_limits`]) and
+/// [`Robot::clamp`] leaves its value alone. It still reports the limits
+/// [-pi, pi] ([`Joint::min`], [`Joint::max`]; [-180, 180] in file units) as
+/// its "one turn": whatever samples or reasons over the limits (IK, the
+/// workspace, [`Robot::sample`]) works over one turn, and an answer in
+/// [-pi, pi] is valid.
 ///
 /// With the `serde` feature a joint serialises as its fields: `kind`,
 /// `min` and `max` (internal units), `file_limits` (file units, exactly as
-/// given) and the optional `max_velocity`, `max_acceleration` and
-/// `max_jerk` (internal units). It deserialises through the constructors
-/// ([`Joint::revolute_deg`] or [`Joint::revolute`], [`Joint::prismatic`] and
-/// the rate setters), so an invalid joint (min > max, a negative link, a
-/// limit beyond 2 pi, limits and `file_limits` that disagree by more than
-/// 1e-12 rad) is a deserialisation error; `file_limits` and the rates may
-/// be left out.
+/// given), the optional `max_velocity`, `max_acceleration` and
+/// `max_jerk` (internal units), `width` and `continuous`. It deserialises
+/// through the constructors ([`Joint::revolute_deg`] or [`Joint::revolute`],
+/// [`Joint::continuous`], [`Joint::prismatic`], the rate setters and
+/// [`Joint::with_width`]), so an invalid joint (min > max, a negative link,
+/// a limit beyond 2 pi, limits and `file_limits` that disagree by more than
+/// 1e-12 rad, a bad width, a continuous prismatic joint or one whose limits
+/// are not [-pi, pi]) is a deserialisation error; `file_limits`, the rates,
+/// `width` and `continuous` may be left out.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -68,6 +86,10 @@ pub struct Joint {
     max_velocity: Option<f64>,
     max_acceleration: Option<f64>,
     max_jerk: Option<f64>,
+    /// The link's width (capsule diameter), length units.
+    width: f64,
+    /// A revolute joint that turns without end.
+    continuous: bool,
 }
 
 fn finite(field: &'static str, value: f64) -> Result<f64, JointError> {
@@ -193,6 +215,8 @@ impl Joint {
             max_velocity: None,
             max_acceleration: None,
             max_jerk: None,
+            width: 0.0,
+            continuous: false,
         })
     }
 
@@ -222,7 +246,55 @@ impl Joint {
             max_velocity: None,
             max_acceleration: None,
             max_jerk: None,
+            width: 0.0,
+            continuous: false,
         })
+    }
+
+    /// A revolute joint with link length `link` that turns without end
+    /// (`continuous = true` in a robot file): any finite value is within its
+    /// limits. Its [`min`](Joint::min) and [`max`](Joint::max) are -pi and
+    /// pi ([-180, 180] in file units), one turn, for whatever samples or
+    /// reasons over the limits.
+    ///
+    /// ```
+    /// let joint = planar_kinematics::Joint::continuous(1.0)?;
+    /// assert!(joint.is_continuous());
+    /// assert!(joint.within_limits(7.5, 0.0));
+    /// assert_eq!(joint.file_limits(), [-180.0, 180.0]);
+    /// # Ok::<(), planar_kinematics::JointError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`JointError`] naming `link` when it is not finite, negative or
+    /// longer than [`MAX_LENGTH`](crate::MAX_LENGTH).
+    pub fn continuous(link: f64) -> Result<Joint, JointError> {
+        let mut joint = Joint::revolute_deg(link, [-180.0, 180.0])?;
+        joint.min = -std::f64::consts::PI;
+        joint.max = std::f64::consts::PI;
+        joint.continuous = true;
+        Ok(joint)
+    }
+
+    /// Sets the width of the joint's link (the diameter of its capsule,
+    /// length units): the link keeps `safety_distance + width / 2` from
+    /// every obstacle and, with self-collision, `(w_i + w_j) / 2 +
+    /// self_distance` from every non-adjacent link.
+    ///
+    /// # Errors
+    /// [`JointError`] naming `width` when it is not finite, negative or
+    /// larger than [`MAX_LENGTH`](crate::MAX_LENGTH).
+    pub fn with_width(mut self, width: f64) -> Result<Joint, JointError> {
+        finite("width", width)?;
+        if width < 0.0 {
+            return Err(JointError::NegativeLength {
+                field: "width",
+                value: width,
+            });
+        }
+        not_too_long("width", width)?;
+        self.width = width;
+        Ok(self)
     }
 
     /// Sets the velocity limit in internal units: rad/s for a revolute
@@ -307,6 +379,18 @@ impl Joint {
         matches!(self.kind, JointKind::Revolute { .. })
     }
 
+    /// Whether the joint is a revolute joint that turns without end
+    /// ([`Joint::continuous`]).
+    pub fn is_continuous(&self) -> bool {
+        self.continuous
+    }
+
+    /// The width of the joint's link, the diameter of its capsule (length
+    /// units; 0, the default, is a segment).
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
     /// Lower limit of the joint variable (radians or length).
     pub fn min(&self) -> f64 {
         self.min
@@ -385,13 +469,17 @@ impl Joint {
     /// Converts a joint value from internal units to file units (degrees
     /// for a revolute joint). A value within the limits stays within the
     /// limits as written in the file (70 degrees, not 70.00000000000001
-    /// after the radian round trip).
+    /// after the radian round trip); a continuous joint's value is only
+    /// converted (it has no limits to stay within).
     pub fn value_to_file_units(&self, value: f64) -> f64 {
         let out = if self.is_revolute() {
             value.to_degrees()
         } else {
             value
         };
+        if self.continuous {
+            return out;
+        }
         if self.within_limits(value, 0.0) {
             out.clamp(self.file_limits[0], self.file_limits[1])
         } else {
@@ -399,9 +487,23 @@ impl Joint {
         }
     }
 
-    /// Whether `q` lies within the limits, widened by `tol` on each side.
+    /// Whether `q` lies within the limits, widened by `tol` on each side;
+    /// for a continuous joint, whether `q` is finite.
     pub fn within_limits(&self, q: f64, tol: f64) -> bool {
+        if self.continuous {
+            return q.is_finite();
+        }
         q >= self.min - tol && q <= self.max + tol
+    }
+
+    /// `q` clamped into the limits; a continuous joint's value is left
+    /// alone (not wrapped).
+    pub fn clamp(&self, q: f64) -> f64 {
+        if self.continuous {
+            q
+        } else {
+            q.clamp(self.min, self.max)
+        }
     }
 }
 
@@ -453,13 +555,22 @@ impl Jacobian {
     }
 }
 
-/// A planar serial manipulator: a base pose and a chain of joints.
+/// A planar serial manipulator: a base pose and a chain of joints, and
+/// whether its links may touch each other.
+///
+/// **Self-collision.** By default links do not collide with each other
+/// (they move in parallel planes). With [`Robot::with_self_collision`]
+/// they move in one plane: every pair of non-adjacent links must stay
+/// strictly apart by more than `(w_i + w_j) / 2 + self_distance` (see
+/// [`Robot::self_collision`]); the collision crate checks it.
 ///
 /// With the `serde` feature a robot serialises as its `name`,
-/// `length_unit`, `base` (radians) and `joints` (see [`Joint`]): internal
-/// units, not the robot file's format. It deserialises through
-/// [`Robot::new`] (`length_unit` and `base`, the identity, may be left
-/// out), so an invalid robot is a deserialisation error.
+/// `length_unit`, `base` (radians), `joints` (see [`Joint`]),
+/// `self_collision` and `self_distance`: internal units, not the robot
+/// file's format. It deserialises through [`Robot::new`] and
+/// [`Robot::with_self_collision`] (`length_unit`, `base`, the identity,
+/// `self_collision`, false, and `self_distance`, 0, may be left out), so
+/// an invalid robot is a deserialisation error.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -471,6 +582,8 @@ pub struct Robot {
     length_unit: Option<String>,
     base: Transform2,
     joints: Vec<Joint>,
+    self_collision: bool,
+    self_distance: f64,
 }
 
 impl Robot {
@@ -519,7 +632,67 @@ impl Robot {
             length_unit: None,
             base,
             joints,
+            self_collision: false,
+            self_distance: 0.0,
         })
+    }
+
+    /// The same robot with self-collision on: its links move in one plane
+    /// and every pair of non-adjacent links i, j (|i - j| >= 2 base to tip,
+    /// links of length zero at every configuration left out, so that two
+    /// links with only such links between them are adjacent) must stay
+    /// strictly apart, distance > (w_i + w_j) / 2 + `self_distance`.
+    /// `self_distance` is in length units.
+    ///
+    /// # Errors
+    /// [`RobotError::NotFinite`], [`RobotError::Negative`] or
+    /// [`RobotError::TooLarge`] naming `self_distance` unless it is finite,
+    /// >= 0 and at most [`MAX_LENGTH`](crate::MAX_LENGTH).
+    pub fn with_self_collision(mut self, self_distance: f64) -> Result<Robot, RobotError> {
+        let key = "self_distance";
+        if !self_distance.is_finite() {
+            return Err(RobotError::NotFinite {
+                key,
+                value: self_distance,
+            });
+        }
+        if self_distance < 0.0 {
+            return Err(RobotError::Negative {
+                key,
+                value: self_distance,
+            });
+        }
+        if self_distance > crate::MAX_LENGTH {
+            return Err(RobotError::TooLarge {
+                key,
+                value: self_distance,
+                limit: crate::MAX_LENGTH,
+            });
+        }
+        self.self_collision = true;
+        self.self_distance = self_distance;
+        Ok(self)
+    }
+
+    /// The same robot with self-collision off (links in parallel planes);
+    /// [`Robot::self_distance`] is kept, without effect.
+    #[must_use]
+    pub fn without_self_collision(mut self) -> Robot {
+        self.self_collision = false;
+        self
+    }
+
+    /// Whether the links may not touch each other (they move in one plane);
+    /// see [`Robot::with_self_collision`].
+    pub fn self_collision(&self) -> bool {
+        self.self_collision
+    }
+
+    /// The extra gap kept between non-adjacent links with self-collision
+    /// (length units; 0 by default). Without effect when
+    /// [`Robot::self_collision`] is false.
+    pub fn self_distance(&self) -> f64 {
+        self.self_distance
     }
 
     /// Sets the informative length unit (e.g. `cm`).
@@ -654,7 +827,8 @@ impl Robot {
         Jacobian { columns }
     }
 
-    /// The first joint value outside its limits widened by `tol`, if any.
+    /// The first joint value outside its limits widened by `tol`, if any
+    /// (a continuous joint's value is outside only when it is not finite).
     ///
     /// # Panics
     /// If `q.len() != self.dof()`.
@@ -678,7 +852,8 @@ impl Robot {
         q.len() == self.dof() && self.check_limits(q, tol).is_ok()
     }
 
-    /// `q` with every value clamped into its limits.
+    /// `q` with every value clamped into its limits ([`Joint::clamp`]: a
+    /// continuous joint's value is left alone).
     ///
     /// # Panics
     /// If `q.len() != self.dof()`.
@@ -687,11 +862,12 @@ impl Robot {
         self.joints
             .iter()
             .zip(q)
-            .map(|(j, &v)| v.clamp(j.min, j.max))
+            .map(|(j, &v)| j.clamp(v))
             .collect()
     }
 
-    /// A joint vector drawn uniformly within the limits.
+    /// A joint vector drawn uniformly within the limits (a continuous
+    /// joint: within one turn, [-pi, pi]).
     pub fn sample<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Vec<f64> {
         self.joints
             .iter()

@@ -27,6 +27,12 @@ pub(crate) struct JointRepr {
     max_acceleration: Option<f64>,
     #[serde(default)]
     max_jerk: Option<f64>,
+    /// The link's width; 0 when absent.
+    #[serde(default)]
+    width: f64,
+    /// A continuous revolute joint (limits -pi, pi); false when absent.
+    #[serde(default)]
+    continuous: bool,
 }
 
 /// Why a [`JointRepr`] is not a valid joint.
@@ -42,6 +48,9 @@ pub(crate) enum JointReprError {
         .file[1]
     )]
     Disagree { min: f64, max: f64, file: [f64; 2] },
+    /// A continuous joint with other limits than one turn, [-pi, pi].
+    #[error("a continuous joint has the limits [-pi, pi] (one turn), not [{min}, {max}]")]
+    ContinuousLimits { min: f64, max: f64 },
 }
 
 /// How far apart (radians) a revolute joint's `min` and `max` and its
@@ -62,9 +71,24 @@ impl TryFrom<JointRepr> for Joint {
             max_velocity,
             max_acceleration,
             max_jerk,
+            width,
+            continuous,
         } = repr;
         let disagree = |file| JointReprError::Disagree { min, max, file };
         let mut joint = match kind {
+            JointKind::Revolute { link } if continuous => {
+                let joint = Joint::continuous(link)?;
+                if (joint.min() - min).abs() > AGREEMENT || (joint.max() - max).abs() > AGREEMENT {
+                    return Err(JointReprError::ContinuousLimits { min, max });
+                }
+                match file_limits {
+                    Some(file) if file != joint.file_limits() => return Err(disagree(file)),
+                    _ => joint,
+                }
+            }
+            JointKind::Prismatic { .. } if continuous => {
+                return Err(JointError::ContinuousPrismatic.into());
+            }
             JointKind::Revolute { link } => {
                 let joint = Joint::revolute(link, [min, max])?;
                 match file_limits {
@@ -98,6 +122,7 @@ impl TryFrom<JointRepr> for Joint {
         if let Some(value) = max_jerk {
             joint = joint.with_max_jerk(value)?;
         }
+        joint = joint.with_width(width)?;
         Ok(joint)
     }
 }
@@ -113,13 +138,23 @@ pub(crate) struct RobotRepr {
     #[serde(default)]
     base: Transform2,
     joints: Vec<Joint>,
+    /// False when absent.
+    #[serde(default)]
+    self_collision: bool,
+    /// 0 when absent; validated either way.
+    #[serde(default)]
+    self_distance: f64,
 }
 
 impl TryFrom<RobotRepr> for Robot {
     type Error = RobotError;
 
     fn try_from(repr: RobotRepr) -> Result<Robot, RobotError> {
-        let robot = Robot::new(repr.name, repr.base, repr.joints)?;
+        let mut robot = Robot::new(repr.name, repr.base, repr.joints)?
+            .with_self_collision(repr.self_distance)?;
+        if !repr.self_collision {
+            robot = robot.without_self_collision();
+        }
         Ok(match repr.length_unit {
             Some(unit) => robot.with_length_unit(unit),
             None => robot,

@@ -504,3 +504,209 @@ fn endless_inputs_are_refused_quickly() {
     assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A robot file with widths, a continuous joint and self-collision, as
+/// docs/formats.md describes them.
+const ARM: &str = r#"
+name = "arm"
+self_collision = true
+self_distance = 0.5
+
+[[joints]]
+type = "revolute"
+link = 10.0
+width = 2.0
+continuous = true
+
+[[joints]]
+type = "revolute"
+link = 8.0
+limits_deg = [-90.0, 90.0]
+width = 1.5
+
+[[joints]]
+type = "prismatic"
+angle_deg = 0.0
+limits = [1.0, 4.0]
+width = 1
+"#;
+
+#[test]
+fn widths_continuous_joints_and_self_collision_load() {
+    let robot = Robot::from_toml_str(ARM).unwrap();
+    assert!(robot.self_collision());
+    assert_eq!(robot.self_distance(), 0.5);
+    let j = robot.joints();
+    assert_eq!([j[0].width(), j[1].width(), j[2].width()], [2.0, 1.5, 1.0]);
+    assert!(j[0].is_continuous() && !j[1].is_continuous() && !j[2].is_continuous());
+    assert_eq!(
+        (j[0].min(), j[0].max()),
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    );
+    assert_eq!(j[0].file_limits(), [-180.0, 180.0]);
+    // Any finite value of the continuous joint is within its limits, and it
+    // is neither clamped nor wrapped; the limited joints are as before.
+    let q = robot.q_from_file_units(&[540.0, 10.0, 2.0]).unwrap();
+    assert!(robot.within_limits(&q, 0.0));
+    assert_eq!(
+        robot
+            .check_limits(&[f64::NAN, 0.0, 2.0], 0.0)
+            .unwrap_err()
+            .index,
+        0
+    );
+    assert_eq!(
+        robot.check_limits(&[1e6, 2.0, 2.0], 0.0).unwrap_err().index,
+        1
+    );
+    assert_eq!(
+        robot.clamp(&[-20.0, 3.0, 9.0]),
+        vec![-20.0, std::f64::consts::FRAC_PI_2, 4.0]
+    );
+    // File units: 540 degrees stays 540 (no clamp into [-180, 180]).
+    let back = robot.q_to_file_units(&q);
+    assert!((back[0] - 540.0).abs() < 1e-9, "{back:?}");
+    // Defaults: no widths, no self-collision.
+    let plain = Robot::from_toml_str(GOOD).unwrap();
+    assert!(!plain.self_collision());
+    assert_eq!(plain.self_distance(), 0.0);
+    assert!(
+        plain
+            .joints()
+            .iter()
+            .all(|j| j.width() == 0.0 && !j.is_continuous())
+    );
+    // self_distance without self_collision: validated, kept, no effect.
+    let off = Robot::from_toml_str(&ARM.replace("self_collision = true", "self_collision = false"))
+        .unwrap();
+    assert!(!off.self_collision());
+    assert_eq!(off.self_distance(), 0.5);
+}
+
+#[test]
+fn bad_widths_name_the_field() {
+    for (width, needle) in [
+        ("-1.0", "`width` = -1 is negative"),
+        ("nan", "`width` = NaN is not a finite number"),
+        ("inf", "`width` = inf is not a finite number"),
+        ("1e101", "`width` = 1e101 is larger than 1e100"),
+        ("\"wide\"", "field `width` must be a number, found a string"),
+    ] {
+        let (joint, e) = joint_err(&ARM.replace("width = 1.5", &format!("width = {width}")));
+        assert_eq!(joint, 2, "{width}");
+        assert!(e.to_string().contains(needle), "{width}: {e}");
+    }
+    let (joint, e) = joint_err(&ARM.replace("width = 1\n", "width = -0.5\n"));
+    assert_eq!(joint, 3);
+    assert_eq!(
+        e,
+        JointError::NegativeLength {
+            field: "width",
+            value: -0.5
+        }
+    );
+}
+
+#[test]
+fn continuous_joints_are_validated() {
+    // With limits_deg: refused, naming both keys.
+    let (joint, e) = joint_err(&ARM.replace(
+        "continuous = true",
+        "continuous = true\nlimits_deg = [-90.0, 90.0]",
+    ));
+    assert_eq!((joint, e.clone()), (1, JointError::ContinuousWithLimits));
+    assert!(e.to_string().contains("`limits_deg`") && e.to_string().contains("continuous"));
+    // On a prismatic joint.
+    let (joint, e) = joint_err(&ARM.replace(
+        "limits = [1.0, 4.0]",
+        "limits = [1.0, 4.0]\ncontinuous = true",
+    ));
+    assert_eq!((joint, e), (3, JointError::ContinuousPrismatic));
+    // Not a boolean.
+    let (joint, e) = joint_err(&ARM.replace("continuous = true", "continuous = 1"));
+    assert_eq!(joint, 1);
+    assert!(
+        e.to_string()
+            .contains("field `continuous` must be a boolean"),
+        "{e}"
+    );
+    // `continuous = false` needs its limits.
+    let (joint, e) = joint_err(&ARM.replace("continuous = true", "continuous = false"));
+    assert_eq!(
+        (joint, e),
+        (
+            1,
+            JointError::MissingField {
+                field: "limits_deg"
+            }
+        )
+    );
+}
+
+#[test]
+fn bad_self_collision_keys_name_the_key() {
+    for (value, expected) in [
+        (
+            "-0.5",
+            RobotError::Negative {
+                key: "self_distance",
+                value: -0.5,
+            },
+        ),
+        (
+            "1e101",
+            RobotError::TooLarge {
+                key: "self_distance",
+                value: 1e101,
+                limit: 1e100,
+            },
+        ),
+    ] {
+        let e = err(&ARM.replace("self_distance = 0.5", &format!("self_distance = {value}")));
+        assert_eq!(e, expected);
+        assert!(e.to_string().contains("key `self_distance`"), "{e}");
+    }
+    let e = err(&ARM.replace("self_distance = 0.5", "self_distance = nan"));
+    assert!(matches!(e, RobotError::NotFinite { key: "self_distance", value } if value.is_nan()));
+    assert!(
+        e.to_string()
+            .contains("`self_distance` = NaN is not a finite number"),
+        "{e}"
+    );
+    let e = err(&ARM.replace("self_distance = 0.5", "self_distance = \"far\""));
+    assert!(
+        e.to_string()
+            .contains("key `self_distance` must be a number"),
+        "{e}"
+    );
+    let e = err(&ARM.replace("self_collision = true", "self_collision = \"yes\""));
+    assert!(
+        e.to_string()
+            .contains("key `self_collision` must be a boolean"),
+        "{e}"
+    );
+    // Written after a [[joints]] header, it lands in the joint: hinted.
+    let moved = format!("{}\nself_collision = true\n", GOOD);
+    let (joint, e) = joint_err(&moved);
+    assert_eq!(joint, 2);
+    assert!(matches!(e, JointError::TopLevelKey { .. }), "{e}");
+}
+
+#[test]
+fn code_constructors_validate_widths_and_self_distance() {
+    use planar_kinematics::Joint;
+    let j = Joint::revolute(1.0, [-1.0, 1.0]).unwrap();
+    assert_eq!(j.with_width(0.25).unwrap().width(), 0.25);
+    assert!(j.with_width(-1e-9).is_err());
+    assert!(j.with_width(f64::NAN).is_err());
+    assert!(j.with_width(f64::INFINITY).is_err());
+    assert!(Joint::continuous(-1.0).is_err());
+    let robot = Robot::new("r", planar_geometry::Transform2::IDENTITY, vec![j]).unwrap();
+    assert!(!robot.self_collision());
+    let on = robot.clone().with_self_collision(0.1).unwrap();
+    assert!(on.self_collision() && on.self_distance() == 0.1);
+    assert!(!on.clone().without_self_collision().self_collision());
+    for bad in [-0.1, f64::NAN, f64::NEG_INFINITY, 2e100] {
+        assert!(robot.clone().with_self_collision(bad).is_err(), "{bad}");
+    }
+}

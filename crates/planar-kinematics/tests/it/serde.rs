@@ -204,3 +204,78 @@ fn invalid_robots_do_not_deserialise() {
     }));
     assert!(message.contains("exceeds upper limit"), "{message}");
 }
+
+#[test]
+fn widths_continuous_joints_and_self_collision_round_trip() {
+    let joints = vec![
+        Joint::continuous(1.0).unwrap().with_width(0.2).unwrap(),
+        Joint::revolute(0.5, [-1.0, 1.0])
+            .unwrap()
+            .with_width(0.1)
+            .unwrap(),
+        Joint::prismatic(0.0, [0.5, 2.0]).unwrap(),
+    ];
+    let robot = Robot::new("wide", Transform2::IDENTITY, joints)
+        .unwrap()
+        .with_self_collision(0.05)
+        .unwrap();
+    let back = round_trip(&robot);
+    assert_eq!(back, robot);
+    assert!(back.self_collision() && back.self_distance() == 0.05);
+    assert!(back.joints()[0].is_continuous());
+    assert_eq!(back.joints()[1].width(), 0.1);
+    // Off, with a kept self_distance, round-trips too.
+    let off = robot.without_self_collision();
+    assert_eq!(round_trip(&off), off);
+    // Left out: no width, not continuous, no self-collision.
+    let plain: Robot = serde_json::from_value(json!({
+        "name": "p",
+        "joints": [{"kind": {"revolute": {"link": 1.0}}, "min": -1.0, "max": 1.0}]
+    }))
+    .unwrap();
+    assert!(!plain.self_collision());
+    assert_eq!(plain.joints()[0].width(), 0.0);
+}
+
+#[test]
+fn invalid_widths_continuous_joints_and_self_distance_do_not_deserialise() {
+    let revolute = json!({"revolute": {"link": 1.0}});
+    let pi = std::f64::consts::PI;
+    for (value, expected) in [
+        (
+            json!({"kind": revolute, "min": -1.0, "max": 1.0, "width": -0.5}),
+            "`width` = -0.5 is negative",
+        ),
+        (
+            json!({"kind": revolute, "min": -1.0, "max": 1.0, "width": 1e101}),
+            "`width` = 1e101 is larger",
+        ),
+        (
+            json!({"kind": {"prismatic": {"angle": 0.0}}, "min": 0.0, "max": 1.0, "continuous": true}),
+            "does not apply to a prismatic joint",
+        ),
+        (
+            json!({"kind": revolute, "min": -1.0, "max": 1.0, "continuous": true}),
+            "a continuous joint has the limits [-pi, pi]",
+        ),
+    ] {
+        let e = joint_error(value.clone());
+        assert!(e.contains(expected), "{value}: {e}");
+    }
+    let ok = json!({"kind": revolute, "min": -pi, "max": pi, "continuous": true});
+    assert!(
+        serde_json::from_value::<Joint>(ok.clone())
+            .unwrap()
+            .is_continuous()
+    );
+    for (distance, expected) in [
+        (json!(-1.0), "`self_distance` = -1 is negative"),
+        (json!(1e101), "`self_distance` = 1e101 is larger"),
+    ] {
+        let e = robot_error(json!({
+            "name": "r", "self_collision": true, "self_distance": distance,
+            "joints": [ok.clone()]
+        }));
+        assert!(e.contains(expected), "{e}");
+    }
+}
