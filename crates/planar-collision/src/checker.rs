@@ -1,15 +1,19 @@
 //! Arm interference: which links of a configuration come within the safety
-//! distance of which obstacle, judged link by link from the base.
+//! distance of which obstacle, judged link by link from the base, and (with
+//! self-collision) which links come too close to each other.
 //!
 //! The arm is the chain of segments base -> joint 2 centre -> ... -> end
 //! point (the paper's "topological structure line"); link j (index `j - 1`
 //! here) joins joint j's centre to joint j + 1's. A configuration is **free**
-//! when every link keeps a distance of at least k (`safety_distance`) from
-//! every obstacle polygon, where a link lying wholly inside a polygon has
-//! distance 0; touching the expanded zone's boundary (distance exactly k) is
-//! free. With k = 0 a link may touch an obstacle's boundary, or run along
-//! it, but not enter its interior. A zero-length link is a point and is
-//! judged as one.
+//! when every link l keeps a distance of at least k_l = k + w_l / 2 (k the
+//! `safety_distance`, w_l the link's [width](planar_kinematics::Joint::width))
+//! from every obstacle polygon, where a link lying wholly inside a polygon
+//! has distance 0; touching the expanded zone's boundary (distance exactly
+//! k_l) is free. With k_l = 0 a link may touch an obstacle's boundary, or run
+//! along it, but not enter its interior. A zero-length link is a point and
+//! is judged as one. With [`Robot::self_collision`] on, every pair of
+//! non-adjacent links must also stay strictly apart by more than their
+//! required distance (see [`chain`](crate::chain)).
 //!
 //! # Broad phase
 //!
@@ -35,8 +39,30 @@ use planar_geometry::parry::partitioning::{Bvh, BvhBuildStrategy, TraversalActio
 use planar_geometry::{DVec2, Polygon, Segment};
 use planar_kinematics::{Joint, MAX_LENGTH, Robot};
 
+use crate::chain::{
+    AllCollisions, AnyCollision, ChainTree, FirstCollision, LinkPair, NearestPair, Rect,
+};
 use crate::distance::{aabb_gap2, penetrates, polygon_distance, segment_distance};
 use crate::error::{ObstacleError, SceneError};
+
+thread_local! {
+    /// Buffers of the configuration checks with self-collision: every
+    /// link's segment and the hierarchy's boxes.
+    static SCRATCH: std::cell::RefCell<(Vec<Segment>, Vec<Rect>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
+/// Runs `f` with this thread's buffers (fresh ones if they are in use, as
+/// from a check called inside a check's callback).
+fn with_scratch<R>(f: impl FnOnce(&mut Vec<Segment>, &mut Vec<Rect>) -> R) -> R {
+    SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut buffers) => {
+            let (segments, boxes) = &mut *buffers;
+            f(segments, boxes)
+        }
+        Err(_) => f(&mut Vec::new(), &mut Vec::new()),
+    })
+}
 
 /// The first vertex (numbered from 1) with a finite coordinate beyond
 /// [`MAX_LENGTH`], and that coordinate.
@@ -77,9 +103,12 @@ pub struct Proximity {
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Violation {
-    /// A link comes closer than the safety distance to an obstacle (with
-    /// k = 0: enters its interior).
+    /// A link comes closer than the safety distance plus half its width to
+    /// an obstacle (with both 0: enters its interior).
     Obstacle(Proximity),
+    /// Two non-adjacent links are not apart by more than their required
+    /// distance (self-collision on).
+    SelfCollision(LinkPair),
     /// The joint vector has a NaN or infinite value, so link `link` (0-based)
     /// has no position.
     NonFinite {
@@ -99,6 +128,14 @@ impl std::fmt::Display for Violation {
                 p.obstacle + 1,
                 crate::error::num(p.distance)
             ),
+            Violation::SelfCollision(p) => write!(
+                f,
+                "links {} and {} are in self-collision (distance {}, they must be more than {} apart)",
+                p.first + 1,
+                p.second + 1,
+                crate::error::num(p.distance),
+                crate::error::num(p.required)
+            ),
             Violation::NonFinite { link } => {
                 write!(f, "link {} has no finite position", link + 1)
             }
@@ -108,17 +145,27 @@ impl std::fmt::Display for Violation {
 
 impl std::error::Error for Violation {}
 
-/// How close a configuration comes to the obstacles; see
-/// [`CollisionChecker::clearance`].
+/// How close a configuration comes to the obstacles and, with
+/// self-collision, links to each other; see [`CollisionChecker::clearance`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Clearance {
-    /// The nearest link and obstacle (ties go to the link nearer the base,
+    /// The link and obstacle of the smallest margin, distance - k - w_l / 2
+    /// (without widths: the nearest; ties go to the link nearer the base,
     /// then the lower obstacle index); `None` without obstacles or for a
     /// non-finite configuration.
     pub nearest: Option<Proximity>,
     /// The safety distance k it is measured against.
     pub safety_distance: f64,
-    /// The first violation from the base, if the configuration is not free.
+    /// Half the width of the `nearest` link (0 without it): that link must
+    /// keep k plus this from obstacles.
+    pub nearest_half_width: f64,
+    /// With self-collision: the pair of non-adjacent links of the smallest
+    /// margin, distance - required ([`LinkPair`]; ties to the lower
+    /// `second`, then `first`); `None` with self-collision off, fewer than
+    /// three links, or a non-finite configuration.
+    pub nearest_pair: Option<LinkPair>,
+    /// The first violation from the base, if the configuration is not free
+    /// (an obstacle's before a self-collision).
     pub first_violation: Option<Violation>,
 }
 
@@ -134,10 +181,18 @@ impl Clearance {
         }
     }
 
-    /// The clearance proper, `distance() - k`: negative inside a safety zone.
+    /// The clearance proper, `distance() - k - w / 2` (w the nearest link's
+    /// width): negative inside a safety zone.
     #[must_use]
     pub fn margin(&self) -> f64 {
-        self.distance() - self.safety_distance
+        self.distance() - self.safety_distance - self.nearest_half_width
+    }
+
+    /// The nearest pair's margin, distance - required (in self-collision
+    /// when <= 0); infinite without a pair.
+    #[must_use]
+    pub fn self_margin(&self) -> f64 {
+        self.nearest_pair.map_or(f64::INFINITY, |p| p.margin())
     }
 
     /// Whether the configuration is free.
@@ -255,6 +310,10 @@ pub struct CollisionChecker {
     edges: Vec<Edge>,
     bvh: Bvh,
     safety_distance: f64,
+    /// Per link, the distance it keeps from obstacles: k + w_l / 2.
+    link_k: Vec<f64>,
+    /// With self-collision on: the hierarchy over the chain.
+    chain: Option<ChainTree>,
     touch_eps: f64,
     base_clear: bool,
     broad_phase: BroadPhase,
@@ -333,6 +392,12 @@ impl CollisionChecker {
                 m.max(v.abs().max_element())
             })
             .max(1.0);
+        let link_k = robot
+            .joints()
+            .iter()
+            .map(|j| safety_distance + 0.5 * j.width())
+            .collect();
+        let chain = robot.self_collision().then(|| ChainTree::new(&robot));
         Ok(CollisionChecker {
             robot,
             obstacles,
@@ -340,6 +405,8 @@ impl CollisionChecker {
             edges,
             bvh,
             safety_distance,
+            link_k,
+            chain,
             touch_eps: 1e-9 * scale,
             base_clear,
             broad_phase: BroadPhase::Bvh,
@@ -371,6 +438,40 @@ impl CollisionChecker {
     /// The safety distance k.
     pub fn safety_distance(&self) -> f64 {
         self.safety_distance
+    }
+
+    /// The distance link `link` (0-based) keeps from every obstacle:
+    /// k + w / 2, w its width.
+    ///
+    /// # Panics
+    /// If `link >= self.robot().dof()`.
+    pub fn link_safety_distance(&self, link: usize) -> f64 {
+        self.link_k[link]
+    }
+
+    /// Whether pairs of links are checked against each other
+    /// ([`Robot::self_collision`]).
+    pub fn self_collision(&self) -> bool {
+        self.chain.is_some()
+    }
+
+    /// The number of link pairs a self-collision check by brute force
+    /// measures (non-adjacent pairs of links not always of length zero); 0
+    /// with self-collision off.
+    pub fn self_pair_count(&self) -> usize {
+        self.chain.as_ref().map_or(0, ChainTree::pair_count)
+    }
+
+    /// A pair of non-adjacent links in self-collision at **every**
+    /// configuration, if there is one (self-collision on): the links in
+    /// between are together, each at its longest, no longer than the
+    /// pair's required distance, so the two segments are never farther
+    /// apart than that. The pair's `distance` is that length in between.
+    /// No configuration is free then.
+    pub fn always_colliding_pair(&self) -> Option<LinkPair> {
+        self.chain
+            .as_ref()
+            .and_then(|c| c.always_colliding(&self.robot))
     }
 
     /// The total number of obstacle edges.
@@ -492,8 +593,13 @@ impl CollisionChecker {
     /// edges near it (and by containment when `clean` is false). Also
     /// reports whether the link touches any boundary (distance within the
     /// touching tolerance), which makes the next link's start unknown.
-    fn link_violations(&self, s: &Segment, clean: bool, mut report: impl FnMut(usize)) -> bool {
-        let k = self.safety_distance;
+    fn link_violations(
+        &self,
+        s: &Segment,
+        k: f64,
+        clean: bool,
+        mut report: impl FnMut(usize),
+    ) -> bool {
         let eps = self.touch_eps;
         let mut touched = false;
         if k > 0.0 {
@@ -540,8 +646,10 @@ impl CollisionChecker {
     }
 
     /// The first violation from the base: the first link (base to tip) that
-    /// violates the safety distance, against its lowest-index obstacle, with
-    /// their distance. Stops at that link.
+    /// violates its safety distance, against its lowest-index obstacle,
+    /// with their distance; with self-collision and no such link, the pair
+    /// in self-collision with the lowest `second`, then `first` link. Stops
+    /// at the first violating link.
     ///
     /// # Errors
     /// The [`Violation`] when `q` is not free.
@@ -549,13 +657,48 @@ impl CollisionChecker {
     /// # Panics
     /// If `q.len() != self.robot().dof()`.
     pub fn check(&self, q: &[f64]) -> Result<(), Violation> {
+        let Some(chain) = &self.chain else {
+            return self.check_obstacles(Links::new(&self.robot, q));
+        };
+        with_scratch(|segments, boxes| {
+            segments.clear();
+            self.check_obstacles(Links::new(&self.robot, q).inspect(|s| segments.push(*s)))?;
+            let mut visitor = FirstCollision { best: None };
+            self.walk_pairs(chain, segments, boxes, &mut visitor);
+            visitor
+                .best
+                .map_or(Ok(()), |p| Err(Violation::SelfCollision(p)))
+        })
+    }
+
+    /// The pairs `visitor` asks for, through the hierarchy or (with
+    /// [`BroadPhase::BruteForce`]) every pair.
+    pub(crate) fn walk_pairs(
+        &self,
+        chain: &ChainTree,
+        segments: &[Segment],
+        boxes: &mut Vec<Rect>,
+        visitor: &mut impl crate::chain::PairVisitor,
+    ) -> bool {
+        match self.broad_phase {
+            BroadPhase::BruteForce => chain.brute_force(segments, visitor),
+            BroadPhase::Bvh => {
+                chain.fill_boxes(segments, boxes);
+                chain.traverse(segments, boxes, visitor)
+            }
+        }
+    }
+
+    /// [`CollisionChecker::check`] against the obstacles alone, on the arm
+    /// given by its links.
+    fn check_obstacles(&self, links: impl Iterator<Item = Segment>) -> Result<(), Violation> {
         let mut clean = self.base_clear;
-        for (link, s) in Links::new(&self.robot, q).enumerate() {
+        for (link, s) in links.enumerate() {
             if !s.is_finite() {
                 return Err(Violation::NonFinite { link });
             }
             let mut hit: Option<usize> = None;
-            let touched = self.link_violations(&s, clean, |o| {
+            let touched = self.link_violations(&s, self.link_k[link], clean, |o| {
                 hit = Some(hit.map_or(o, |h| h.min(o)));
             });
             if let Some(obstacle) = hit {
@@ -570,26 +713,42 @@ impl CollisionChecker {
         Ok(())
     }
 
-    /// Whether `q` is free: every link keeps a distance of at least k from
-    /// every obstacle (with k = 0: enters none).
+    /// Whether `q` is free: every link keeps a distance of at least k + w / 2
+    /// from every obstacle (with both 0: enters none) and, with
+    /// self-collision, no two non-adjacent links are too close.
     ///
     /// # Panics
     /// If `q.len() != self.robot().dof()`.
     pub fn is_free(&self, q: &[f64]) -> bool {
-        self.check(q).is_ok()
+        self.links_free(Links::new(&self.robot, q))
     }
 
     /// Whether the arm given by its links (base to tip, as [`Links`] makes
     /// them) is free: [`CollisionChecker::is_free`] without the forward
     /// kinematics.
     pub(crate) fn links_free(&self, links: impl Iterator<Item = Segment>) -> bool {
+        let Some(chain) = &self.chain else {
+            return self.obstacles_free(links);
+        };
+        with_scratch(|segments, boxes| {
+            segments.clear();
+            if !self.obstacles_free(links.inspect(|s| segments.push(*s))) {
+                return false;
+            }
+            let mut visitor = AnyCollision { found: false };
+            self.walk_pairs(chain, segments, boxes, &mut visitor);
+            !visitor.found
+        })
+    }
+
+    fn obstacles_free(&self, links: impl Iterator<Item = Segment>) -> bool {
         let mut clean = self.base_clear;
-        for s in links {
+        for (link, s) in links.enumerate() {
             if !s.is_finite() {
                 return false;
             }
             let mut hit = false;
-            let touched = self.link_violations(&s, clean, |_| hit = true);
+            let touched = self.link_violations(&s, self.link_k[link], clean, |_| hit = true);
             if hit {
                 return false;
             }
@@ -598,26 +757,69 @@ impl CollisionChecker {
         true
     }
 
-    /// The nearest link-obstacle pair and the first violation of `q`.
+    /// With self-collision on, every pair of non-adjacent links in
+    /// self-collision at `q`, in the order found; empty with self-collision
+    /// off, or for a non-finite configuration.
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn self_interference(&self, q: &[f64]) -> Vec<LinkPair> {
+        let Some(chain) = &self.chain else {
+            return Vec::new();
+        };
+        let segments = self.links(q);
+        if !segments.iter().all(Segment::is_finite) {
+            return Vec::new();
+        }
+        let mut visitor = AllCollisions { pairs: Vec::new() };
+        self.walk_pairs(chain, &segments, &mut Vec::new(), &mut visitor);
+        visitor.pairs.sort_by_key(|p| (p.second, p.first));
+        visitor.pairs
+    }
+
+    /// With self-collision on, the pair of non-adjacent links of the
+    /// smallest margin (distance - required) at `q`, ties to the lower
+    /// `second`, then `first` link; `None` with self-collision off, fewer
+    /// than three links, or a non-finite configuration.
+    ///
+    /// # Panics
+    /// If `q.len() != self.robot().dof()`.
+    pub fn nearest_pair(&self, q: &[f64]) -> Option<LinkPair> {
+        let chain = self.chain.as_ref()?;
+        let segments = self.links(q);
+        if !segments.iter().all(Segment::is_finite) {
+            return None;
+        }
+        let mut visitor = NearestPair { best: None };
+        self.walk_pairs(chain, &segments, &mut Vec::new(), &mut visitor);
+        visitor.best
+    }
+
+    /// The link-obstacle pair of the smallest margin, the nearest link
+    /// pair (self-collision on) and the first violation of `q`.
     ///
     /// # Panics
     /// If `q.len() != self.robot().dof()`.
     pub fn clearance(&self, q: &[f64]) -> Clearance {
         let first_violation = self.check(q).err();
         let mut nearest: Option<Proximity> = None;
+        let mut half_width = 0.0;
         let mut clean = self.base_clear;
         for (link, s) in Links::new(&self.robot, q).enumerate() {
             if !s.is_finite() {
                 nearest = None;
+                half_width = 0.0;
                 break;
             }
             if let Some((obstacle, distance)) = self.nearest(&s, f64::INFINITY, clean) {
-                if nearest.is_none_or(|n| distance < n.distance) {
+                let margin = distance - self.link_k[link];
+                if nearest.is_none_or(|n| margin < n.distance - self.link_k[n.link]) {
                     nearest = Some(Proximity {
                         link,
                         obstacle,
                         distance,
                     });
+                    half_width = 0.5 * self.robot.joints()[link].width();
                 }
                 clean &= distance > self.touch_eps;
             }
@@ -625,13 +827,17 @@ impl CollisionChecker {
         Clearance {
             nearest,
             safety_distance: self.safety_distance,
+            nearest_half_width: half_width,
+            nearest_pair: self.nearest_pair(q),
             first_violation,
         }
     }
 
-    /// Every link-obstacle pair in violation at `q`, ordered by link (base
-    /// first) then obstacle, with their distances. Empty when `q` is free.
-    /// Links after a non-finite one are not listed.
+    /// Every link-obstacle pair in violation at `q` (each link against its
+    /// k + w / 2), ordered by link (base first) then obstacle, with their
+    /// distances; links in self-collision are listed by
+    /// [`CollisionChecker::self_interference`]. Links after a non-finite one
+    /// are not listed.
     ///
     /// # Panics
     /// If `q.len() != self.robot().dof()`.
@@ -643,7 +849,7 @@ impl CollisionChecker {
             }
             let mut hits: Vec<usize> = Vec::new();
             // Containment is always tested here: earlier links may violate.
-            self.link_violations(&s, false, |o| hits.push(o));
+            self.link_violations(&s, self.link_k[link], false, |o| hits.push(o));
             hits.sort_unstable();
             hits.dedup();
             out.extend(hits.into_iter().map(|obstacle| Proximity {
@@ -679,5 +885,13 @@ impl CollisionChecker {
 
     pub(crate) fn base_clear(&self) -> bool {
         self.base_clear
+    }
+
+    pub(crate) fn chain(&self) -> Option<&ChainTree> {
+        self.chain.as_ref()
+    }
+
+    pub(crate) fn link_k(&self) -> &[f64] {
+        &self.link_k
     }
 }

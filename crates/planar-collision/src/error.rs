@@ -305,11 +305,12 @@ pub enum SceneError {
     },
     /// The start configuration is not collision-free.
     #[error(
-        "key `start.q`: link {link} {} obstacle {obstacle} (distance {}, safety distance {}, clearance {})",
-        if *.safety_distance > 0.0 { "is inside the safety zone of" } else { "enters" },
+        "key `start.q`: link {link} {} obstacle {obstacle} (distance {}, safety distance {}{}, clearance {})",
+        if *.safety_distance + *.half_width > 0.0 { "is inside the safety zone of" } else { "enters" },
         num(*.distance),
         num(*.safety_distance),
-        num(*.distance - *.safety_distance)
+        if *.half_width > 0.0 { format!(" plus half the link's width {}", num(*.half_width)) } else { String::new() },
+        num(*.distance - *.safety_distance - *.half_width)
     )]
     StartInCollision {
         /// Link number, from 1 (link j joins joint j's centre to the next).
@@ -321,7 +322,43 @@ pub enum SceneError {
         distance: f64,
         /// The scene's safety distance k.
         safety_distance: f64,
+        /// Half the link's width: it keeps k plus this from obstacles.
+        half_width: f64,
     },
+    /// The start configuration has two non-adjacent links in
+    /// self-collision (the robot's `self_collision` is on).
+    #[error(
+        "key `start.q`: links {first} and {second} are in self-collision (distance {}, they must be more than {} apart{})",
+        num(*.distance),
+        num(*.required),
+        always_text(*.always)
+    )]
+    StartInSelfCollision {
+        /// The link nearer the base, from 1.
+        first: usize,
+        /// The other link, from 1.
+        second: usize,
+        /// Distance between their segments.
+        distance: f64,
+        /// The distance they must exceed: half their widths' sum plus
+        /// `self_distance`.
+        required: f64,
+        /// When they collide at every configuration: the length of the
+        /// links between them (each at its longest).
+        always: Option<f64>,
+    },
+}
+
+/// The tail of a self-collision message: why it holds at every
+/// configuration, when it does.
+fn always_text(always: Option<f64>) -> String {
+    match always {
+        Some(between) => format!(
+            "; the links between them are only {} long, so they collide at every configuration (make the links narrower or longer)",
+            num(between)
+        ),
+        None => String::new(),
+    }
 }
 
 fn position(index: Option<usize>) -> String {

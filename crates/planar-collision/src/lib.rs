@@ -8,9 +8,12 @@
 //!   joint or link at fault; [`check_scene`] loads one and measures its
 //!   start.
 //! * [`CollisionChecker`]: whether a configuration is free (every link keeps
-//!   at least k from every obstacle), judged link by link from the base with
-//!   an early exit and a bounding-volume broad phase; the nearest
-//!   link-obstacle pair ([`Clearance`]) and the full interference list.
+//!   at least k plus half its width from every obstacle), judged link by
+//!   link from the base with an early exit and a bounding-volume broad
+//!   phase; with self-collision, no two non-adjacent links too close
+//!   ([`chain`]: a hierarchy over the chain, not every pair); the nearest
+//!   link-obstacle pair and link pair ([`Clearance`]) and the full
+//!   interference lists.
 //! * [`CollisionChecker::check_motion`]: whether the straight joint-space
 //!   motion between two configurations is free, **proven** by conservative
 //!   advancement, or the parameter where it first comes within tolerance of
@@ -59,6 +62,7 @@
 // tests may, and see the dev-dependencies).
 #![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
 
+pub mod chain;
 mod checker;
 mod distance;
 mod error;
@@ -69,6 +73,7 @@ mod scene;
 mod serde_repr;
 pub mod zone;
 
+pub use chain::{LinkPair, take_pair_evaluations};
 pub use checker::{BroadPhase, Clearance, CollisionChecker, Proximity, Violation};
 pub use error::{ObstacleError, SceneError, SceneLoadError};
 

@@ -34,7 +34,7 @@
 //! # Advancement
 //!
 //! At t, with d_l the distance from link l to its nearest obstacle and
-//! m_l = d_l - k its clearance, link l is free up to
+//! m_l = d_l - k_l its clearance (k_l = k + w_l / 2, w_l the link's width), link l is free up to
 //! t + (m_l - tol/2) / B_l: it keeps a distance of at least k + tol/2
 //! there. Each link keeps the parameter through which it is proven free,
 //! and the check evaluates, at the smallest of them, only the links whose
@@ -54,14 +54,28 @@
 //! stays positive, and entering an interior means first touching the
 //! boundary.
 //!
+//! # Self-collision
+//!
+//! With [`Robot::self_collision`](planar_kinematics::Robot::self_collision)
+//! on, the pairs of non-adjacent links advance too, on the hierarchy of
+//! [`chain`](crate::chain): the distance between links i < j falls at most
+//! at V_ij, which counts only the joints between them, and the pairs as a
+//! whole are proven apart (by more than their required distance plus
+//! tol/2) up to a parameter found by one traversal; when the motion gets
+//! there the traversal runs again. A pair within `tol` of its required
+//! distance at the current t blocks the motion
+//! ([`Blocking::SelfCollision`]).
+//!
 //! # Joint limits
 //!
 //! Linear interpolation stays within the limits box when both ends are in
 //! it; otherwise the first parameter where a joint leaves its range is
-//! computed exactly, and the motion is checked up to there.
+//! computed exactly, and the motion is checked up to there. A continuous
+//! joint has no limits to leave.
 
 use planar_kinematics::{JointKind, QLengthError};
 
+use crate::chain::{LinkPair, PairAdvance, PairSpeeds};
 use crate::checker::{CollisionChecker, Proximity};
 
 /// Options of [`CollisionChecker::check_motion_with`].
@@ -96,8 +110,11 @@ pub enum Blocking {
         joint: usize,
     },
     /// At `t`, the link is within the tolerance of the obstacle's safety
-    /// zone, or inside it (`distance < k`).
+    /// zone, or inside it (`distance < k + w / 2`).
     Obstacle(Proximity),
+    /// At `t`, two non-adjacent links are within the tolerance of their
+    /// required distance, or closer (self-collision on).
+    SelfCollision(LinkPair),
     /// A joint value is NaN or infinite; the 0-based index of the first
     /// such joint (equivalently, of the first link that has no position).
     NonFinite {
@@ -179,19 +196,26 @@ impl CollisionChecker {
         self.link_bounds(&speed, &largest)
     }
 
-    /// The motion bound B_l of every link for a motion whose joint `i`
-    /// moves at most `speed[i]` per unit of t, with prismatic joint `i`
-    /// never longer than `largest[i]`.
-    fn link_bounds(&self, speed: &[f64], largest: &[f64]) -> Vec<f64> {
-        let joints = self.robot().joints();
-        let h_max: Vec<f64> = joints
+    /// The largest h of every link over a motion whose prismatic joint `i`
+    /// is never longer than `largest[i]`.
+    fn h_max(&self, largest: &[f64]) -> Vec<f64> {
+        self.robot()
+            .joints()
             .iter()
             .zip(largest)
             .map(|(j, &m)| match j.kind() {
                 JointKind::Revolute { link } => link,
                 JointKind::Prismatic { .. } => m,
             })
-            .collect();
+            .collect()
+    }
+
+    /// The motion bound B_l of every link for a motion whose joint `i`
+    /// moves at most `speed[i]` per unit of t, with prismatic joint `i`
+    /// never longer than `largest[i]`.
+    fn link_bounds(&self, speed: &[f64], largest: &[f64]) -> Vec<f64> {
+        let joints = self.robot().joints();
+        let h_max = self.h_max(largest);
         (0..joints.len())
             .map(|l| {
                 (0..=l)
@@ -205,6 +229,35 @@ impl CollisionChecker {
                     .sum()
             })
             .collect()
+    }
+
+    /// The pair bounds V_ij of [`chain`](crate::chain) for the same motion,
+    /// with self-collision on.
+    fn pair_speeds(&self, speed: &[f64], largest: &[f64]) -> Option<PairSpeeds> {
+        self.chain()
+            .map(|_| PairSpeeds::new(self.robot(), speed, &self.h_max(largest)))
+    }
+
+    /// The bound V_ij on how fast the distance between links `i < j` can
+    /// fall per unit of t along the straight motion from `qa` to `qb`
+    /// (length units; see [`chain`](crate::chain)): only the joints between
+    /// the two links count.
+    ///
+    /// # Panics
+    /// If `qa` or `qb` does not have one value per joint, or unless
+    /// `i < j < dof`.
+    pub fn pair_motion_bound(&self, qa: &[f64], qb: &[f64], i: usize, j: usize) -> f64 {
+        let joints = self.robot().joints();
+        assert_eq!(qa.len(), joints.len(), "joint vector length");
+        assert_eq!(qb.len(), joints.len(), "joint vector length");
+        assert!(i < j && j < joints.len(), "links i < j");
+        let speed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
+        let largest: Vec<f64> = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| a.abs().max(b.abs()))
+            .collect();
+        PairSpeeds::new(self.robot(), &speed, &self.h_max(&largest)).bound(i, j)
     }
 
     /// Checks a curved joint-space motion q(t), t in [0, 1], by the same
@@ -230,7 +283,15 @@ impl CollisionChecker {
         assert_eq!(speed.len(), n, "one speed per joint");
         assert_eq!(largest.len(), n, "one length per joint");
         let bounds = self.link_bounds(speed, largest);
-        self.advance(&mut |t, q| at(t, q), &bounds, 1.0, None, options)
+        let pairs = self.pair_speeds(speed, largest);
+        self.advance(
+            &mut |t, q| at(t, q),
+            &bounds,
+            pairs.as_ref(),
+            1.0,
+            None,
+            options,
+        )
     }
 
     /// The configurations of the straight motion from `qa` to `qb` at
@@ -346,7 +407,14 @@ impl CollisionChecker {
             }
         }
 
-        let bounds = self.motion_bounds(qa, qb);
+        let speed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
+        let largest: Vec<f64> = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| a.abs().max(b.abs()))
+            .collect();
+        let bounds = self.link_bounds(&speed, &largest);
+        let pairs = self.pair_speeds(&speed, &largest);
         self.advance(
             &mut |t, q| {
                 for (qi, (&a, &b)) in q.iter_mut().zip(qa.iter().zip(qb)) {
@@ -354,6 +422,7 @@ impl CollisionChecker {
                 }
             },
             &bounds,
+            pairs.as_ref(),
             t_end,
             limit_joint,
             options,
@@ -362,12 +431,15 @@ impl CollisionChecker {
 
     /// Conservative advancement of the motion `at` (q(t) written into its
     /// second argument) over [0, `t_end`], with link motion bounds
-    /// `bounds`; a motion that leaves joint `limit_joint`'s limits at
-    /// `t_end` is blocked there (see the module documentation).
+    /// `bounds` (and, with self-collision, pair bounds `pairs`); a motion
+    /// that leaves joint `limit_joint`'s limits at `t_end` is blocked there
+    /// (see the module documentation).
+    #[allow(clippy::too_many_arguments)]
     fn advance(
         &self,
         at: &mut dyn FnMut(f64, &mut [f64]),
         bounds: &[f64],
+        pairs: Option<&PairSpeeds>,
         t_end: f64,
         limit_joint: Option<usize>,
         options: &MotionOptions,
@@ -376,7 +448,7 @@ impl CollisionChecker {
         let n = joints.len();
         let blocked =
             |t: f64, cause: Blocking, steps: usize| MotionCheck::Blocked { t, cause, steps };
-        let k = self.safety_distance();
+        let link_k = self.link_k();
         let tol = match options.tolerance {
             Some(t) if t > 0.0 => t,
             _ => self.touch_tolerance(),
@@ -390,6 +462,11 @@ impl CollisionChecker {
         let mut seen = vec![(0.0f64, 0.0f64); n];
         let mut q = vec![0.0; n];
         let mut segments = Vec::with_capacity(n);
+        // The parameter through which every pair of links is proven apart
+        // (with self-collision), and the hierarchy's boxes.
+        let chain = self.chain().zip(pairs);
+        let mut pairs_until = if chain.is_some() { 0.0 } else { f64::INFINITY };
+        let mut boxes = Vec::new();
         let mut t = 0.0f64;
         let mut steps = 0;
         loop {
@@ -406,8 +483,14 @@ impl CollisionChecker {
                     return blocked(t, Blocking::Limits { joint: i }, steps);
                 }
             }
-            // The links up to the last one due, at t.
-            let last_due = (0..n).rev().find(|&l| until[l] <= t);
+            // The links up to the last one due, at t (every link when the
+            // pairs are due).
+            let pairs_due = pairs_until <= t;
+            let last_due = if pairs_due {
+                Some(n - 1)
+            } else {
+                (0..n).rev().find(|&l| until[l] <= t)
+            };
             segments.clear();
             segments.extend(self.links_iter(&q).take(last_due.map_or(0, |l| l + 1)));
             for (link, s) in segments.iter().enumerate() {
@@ -428,6 +511,7 @@ impl CollisionChecker {
                     }
                 };
                 let bound = bounds[link];
+                let k = link_k[link];
                 // Obstacles farther than this cannot stop the link before
                 // the end of the motion.
                 let cap = k + tol + bound * (t_end - t);
@@ -454,7 +538,25 @@ impl CollisionChecker {
                     }
                 }
             }
-            t = until.iter().copied().fold(f64::INFINITY, f64::min);
+            if let (true, Some((chain, speeds))) = (pairs_due, chain) {
+                let horizon = t_end - t;
+                let mut visitor = PairAdvance {
+                    speeds,
+                    tol,
+                    step: horizon,
+                    blocked: None,
+                };
+                self.walk_pairs(chain, &segments, &mut boxes, &mut visitor);
+                if let Some(pair) = visitor.blocked {
+                    return blocked(t, Blocking::SelfCollision(pair), steps);
+                }
+                pairs_until = if visitor.step >= horizon {
+                    f64::INFINITY
+                } else {
+                    t + visitor.step
+                };
+            }
+            t = until.iter().copied().fold(pairs_until, f64::min);
             if t >= t_end {
                 return match limit_joint {
                     Some(joint) => blocked(t_end, Blocking::Limits { joint }, steps),

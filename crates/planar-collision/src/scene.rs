@@ -69,7 +69,8 @@ impl Scene {
     /// # Errors
     /// [`SceneError`] for a bad safety distance, a start or goal of the wrong
     /// length or with non-finite values, the base inside a safety zone, a
-    /// start outside the limits or in collision (in that order).
+    /// start outside the limits or in collision, with an obstacle or (with
+    /// self-collision) with itself (in that order).
     pub fn new(
         robot: Robot,
         obstacles: Vec<Polygon>,
@@ -132,6 +133,19 @@ impl Scene {
                     obstacle: p.obstacle + 1,
                     distance: p.distance,
                     safety_distance,
+                    half_width: 0.5 * checker.robot().joints()[p.link].width(),
+                });
+            }
+            Err(Violation::SelfCollision(p)) => {
+                return Err(SceneError::StartInSelfCollision {
+                    first: p.first + 1,
+                    second: p.second + 1,
+                    distance: p.distance,
+                    required: p.required,
+                    always: checker
+                        .always_colliding_pair()
+                        .filter(|a| (a.first, a.second) == (p.first, p.second))
+                        .map(|a| a.distance),
                 });
             }
             Err(Violation::NonFinite { link }) => {

@@ -125,15 +125,95 @@ pub fn deep_inside(polygon: &Polygon, p: DVec2, eps: f64) -> bool {
             > eps
 }
 
+/// The case count of a property test: `default`, or `PROPTEST_CASES` from
+/// the environment for a deeper run.
+pub fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// A random robot whose links have widths and may not touch each other: 3
+/// to 9 joints, mostly revolute (links 0 to 4, one in ten of length zero),
+/// some prismatic (h in [0, 4] or [1, 4]), widths 0 to 0.6 (a third of
+/// them 0), self_distance 0 to 0.3 (a third of them 0); base near the
+/// origin.
+pub fn wide_robot_strategy() -> impl Strategy<Value = Robot> {
+    (
+        proptest::collection::vec((0u8..10, 0.0f64..4.0, 0.0f64..0.6, 0u8..3), 3..10),
+        (-1.0f64..1.0, -1.0f64..1.0, -180.0f64..180.0),
+        prop_oneof![1 => Just(0.0), 2 => 0.0f64..0.3],
+    )
+        .prop_map(|(joints, (bx, by, b), gap)| {
+            let joints = joints
+                .into_iter()
+                .map(|(kind, len, width, wide)| {
+                    let joint = match kind {
+                        0 => Joint::prismatic_deg(len * 90.0 - 180.0, [0.0, 4.0]).unwrap(),
+                        1 => Joint::prismatic_deg(len * 90.0 - 180.0, [1.0, 4.0]).unwrap(),
+                        2 => Joint::revolute_deg(0.0, [-180.0, 180.0]).unwrap(),
+                        _ => Joint::revolute_deg(len.max(0.05), [-180.0, 180.0]).unwrap(),
+                    };
+                    joint
+                        .with_width(if wide == 0 { 0.0 } else { width })
+                        .unwrap()
+                })
+                .collect();
+            Robot::new("wide", Transform2::new(b.to_radians(), v(bx, by)), joints)
+                .unwrap()
+                .with_self_collision(gap)
+                .unwrap()
+        })
+}
+
+/// A random scene for the wide robots: 0 to 4 obstacles around them, k in
+/// [0, 1] (a third of them exactly 0).
+pub fn wide_scene_strategy() -> impl Strategy<Value = CollisionChecker> {
+    (
+        wide_robot_strategy(),
+        proptest::collection::vec(star_polygon(2.0, 9.0), 0..5),
+        prop_oneof![1 => Just(0.0), 2 => 0.0f64..1.0],
+    )
+        .prop_filter_map("base in an obstacle", |(robot, obstacles, k)| {
+            CollisionChecker::new(robot, obstacles, k).ok()
+        })
+}
+
+/// The pairs of links a self-collision check must keep apart, found
+/// independently of the crate: links that are not of length zero at every
+/// configuration, ranked base to tip, two or more ranks apart.
+pub fn non_adjacent_pairs(robot: &Robot) -> Vec<(usize, usize)> {
+    let ranked: Vec<usize> = (0..robot.dof())
+        .filter(|&i| robot.joints()[i].max_h() > 0.0)
+        .collect();
+    let mut out = Vec::new();
+    for (rj, &j) in ranked.iter().enumerate() {
+        for &i in ranked.iter().take(rj.saturating_sub(1)) {
+            out.push((i, j));
+        }
+    }
+    out
+}
+
+/// The distance links `i` and `j` must exceed with self-collision.
+pub fn required(robot: &Robot, i: usize, j: usize) -> f64 {
+    0.5 * (robot.joints()[i].width() + robot.joints()[j].width()) + robot.self_distance()
+}
+
 /// Reference verdict of one configuration by brute force with the geometry
 /// crate's own distances: `Some(true)` free, `Some(false)` not free, `None`
-/// too close to the boundary of the predicate to call (within `eps`).
+/// too close to the boundary of the predicate to call (within `eps`). Each
+/// link keeps k + w / 2 from obstacles and, with self-collision, more than
+/// its required distance from every non-adjacent link.
 pub fn reference_free(checker: &CollisionChecker, q: &[f64], eps: f64) -> Option<bool> {
-    let k = checker.safety_distance();
+    let robot = checker.robot();
     let mut undecided = false;
-    for s in segments(checker.robot(), q) {
+    let segs = segments(robot, q);
+    for (l, s) in segs.iter().enumerate() {
+        let k = checker.safety_distance() + 0.5 * robot.joints()[l].width();
         for p in checker.obstacles() {
-            let d = p.distance_to_segment(&s);
+            let d = p.distance_to_segment(s);
             if k > 0.0 {
                 if d < k - eps {
                     return Some(false);
@@ -148,6 +228,18 @@ pub fn reference_free(checker: &CollisionChecker, q: &[f64], eps: f64) -> Option
                 if inside {
                     return Some(false);
                 }
+                undecided = true;
+            }
+        }
+    }
+    if robot.self_collision() {
+        for (i, j) in non_adjacent_pairs(robot) {
+            let d = segs[i].distance_to_segment(&segs[j]);
+            let r = required(robot, i, j);
+            if d < r - eps {
+                return Some(false);
+            }
+            if d <= r + eps {
                 undecided = true;
             }
         }

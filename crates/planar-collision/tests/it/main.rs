@@ -6,6 +6,7 @@ mod degenerate;
 mod motion;
 mod predicate;
 mod scene_errors;
+mod self_collision;
 mod serde;
 mod snapshots;
 mod zone;

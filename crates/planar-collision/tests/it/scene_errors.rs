@@ -512,7 +512,8 @@ fn start_in_collision_names_link_obstacle_and_clearance() {
             link: 2,
             obstacle: 1,
             distance: 0.0,
-            safety_distance: 2.0
+            safety_distance: 2.0,
+            half_width: 0.0,
         }
     );
 }
@@ -531,7 +532,8 @@ fn start_within_the_zone() {
             link: 2,
             obstacle: 1,
             distance: 1.0,
-            safety_distance: 2.0
+            safety_distance: 2.0,
+            half_width: 0.0,
         }
     );
 }

@@ -1,0 +1,428 @@
+//! Widths and self-collision: configuration checks agree exactly with the
+//! brute-force all-pairs reference and with an independent one; clearances
+//! agree with brute force; the certified motion check never calls a motion
+//! free that a dense sampling finds in self-collision or within a width of
+//! an obstacle; the pair motion bound holds; the rules on adjacency, zero
+//! lengths and robots that always collide.
+
+use planar_collision::{
+    Blocking, BroadPhase, CollisionChecker, Goal, MotionCheck, MotionOptions, Scene, SceneError,
+    Violation,
+};
+use planar_geometry::Transform2;
+use planar_kinematics::{Joint, Robot};
+use proptest::prelude::*;
+
+use crate::common::{
+    cases, non_adjacent_pairs, poly, q_from_fractions, reference_free, required, segments,
+    wide_scene_strategy,
+};
+
+fn lerp(qa: &[f64], qb: &[f64], t: f64) -> Vec<f64> {
+    qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect()
+}
+
+/// A chain of revolute joints (limits +-180) with the given links and
+/// widths, self-collision on with `gap`.
+fn wide_chain(links: &[f64], widths: &[f64], gap: f64) -> Robot {
+    let joints = links
+        .iter()
+        .zip(widths)
+        .map(|(&l, &w)| {
+            Joint::revolute_deg(l, [-180.0, 180.0])
+                .unwrap()
+                .with_width(w)
+                .unwrap()
+        })
+        .collect();
+    Robot::new("chain", Transform2::IDENTITY, joints)
+        .unwrap()
+        .with_self_collision(gap)
+        .unwrap()
+}
+
+fn deg(q: &[f64]) -> Vec<f64> {
+    q.iter().map(|d| d.to_radians()).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    /// The hierarchy and brute force give the same answers, to the bit:
+    /// the same first violation, clearance and interference.
+    #[test]
+    fn checks_agree_with_brute_force_exactly(
+        checker in wide_scene_strategy(),
+        f in proptest::collection::vec(0.0f64..=1.0, 9),
+    ) {
+        let brute = checker.clone().with_broad_phase(BroadPhase::BruteForce);
+        let q = q_from_fractions(checker.robot(), &f);
+        prop_assert_eq!(checker.check(&q), brute.check(&q));
+        prop_assert_eq!(checker.is_free(&q), brute.is_free(&q));
+        prop_assert_eq!(checker.clearance(&q), brute.clearance(&q));
+        prop_assert_eq!(checker.self_interference(&q), brute.self_interference(&q));
+        prop_assert_eq!(checker.nearest_pair(&q), brute.nearest_pair(&q));
+    }
+
+    /// Against an independent reference (the geometry crate's distances,
+    /// every pair): the verdict, the pair reported, and the nearest pair.
+    #[test]
+    fn checks_agree_with_an_independent_reference(
+        checker in wide_scene_strategy(),
+        f in proptest::collection::vec(0.0f64..=1.0, 9),
+    ) {
+        let robot = checker.robot();
+        let q = q_from_fractions(robot, &f);
+        if let Some(free) = reference_free(&checker, &q, 1e-9) {
+            prop_assert_eq!(checker.is_free(&q), free);
+            prop_assert_eq!(checker.check(&q).is_ok(), free);
+        }
+        let segs = segments(robot, &q);
+        let pairs = non_adjacent_pairs(robot);
+        prop_assert_eq!(checker.self_pair_count(), pairs.len());
+        // The nearest pair by margin, to 1e-9.
+        let reference = pairs
+            .iter()
+            .map(|&(i, j)| segs[i].distance_to_segment(&segs[j]) - required(robot, i, j))
+            .fold(f64::INFINITY, f64::min);
+        match checker.nearest_pair(&q) {
+            Some(p) => {
+                prop_assert!((p.margin() - reference).abs() < 1e-9, "{:?} vs {}", p, reference);
+                prop_assert!((p.distance - segs[p.first].distance_to_segment(&segs[p.second])).abs() < 1e-9);
+                prop_assert!(pairs.contains(&(p.first, p.second)));
+            }
+            None => prop_assert!(pairs.is_empty()),
+        }
+        // A reported self-collision is one.
+        if let Err(Violation::SelfCollision(p)) = checker.check(&q) {
+            prop_assert!(pairs.contains(&(p.first, p.second)));
+            let d = segs[p.first].distance_to_segment(&segs[p.second]);
+            prop_assert!(d <= required(robot, p.first, p.second) + 1e-9);
+        }
+    }
+
+}
+
+proptest! {
+    // Each case samples its motion densely: fewer cases by default.
+    #![proptest_config(ProptestConfig::with_cases(cases(128)))]
+
+    #[test]
+    fn never_calls_a_self_colliding_motion_free(
+        checker in wide_scene_strategy(),
+        fa in proptest::collection::vec(0.0f64..=1.0, 9),
+        fb in proptest::collection::vec(0.0f64..=1.0, 9),
+        shrink in 0.02f64..1.0,
+    ) {
+        let qa = q_from_fractions(checker.robot(), &fa);
+        let qb = lerp(&qa, &q_from_fractions(checker.robot(), &fb), shrink);
+        let verdict = checker.check_motion(&qa, &qb);
+        let sampled = (0..=2000)
+            .map(|i| i as f64 / 2000.0)
+            .find(|&t| reference_free(&checker, &lerp(&qa, &qb, t), 1e-9) == Some(false));
+        match verdict {
+            MotionCheck::Free { .. } => {
+                prop_assert!(sampled.is_none(), "free, but collides at t = {:?}", sampled);
+            }
+            MotionCheck::Blocked { t, cause, .. } => {
+                prop_assert!((0.0..=1.0).contains(&t));
+                if let Some(ts) = sampled {
+                    prop_assert!(ts >= t - 1e-9, "collides at {} before the reported {}", ts, t);
+                }
+                if let Blocking::SelfCollision(p) = cause {
+                    prop_assert!(p.margin() <= 2.0 * checker.touch_tolerance());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn never_calls_a_self_colliding_curve_free(
+        checker in wide_scene_strategy(),
+        fa in proptest::collection::vec(0.0f64..=1.0, 9),
+        fc in proptest::collection::vec(0.0f64..=1.0, 9),
+        fb in proptest::collection::vec(0.0f64..=1.0, 9),
+        shrink in 0.02f64..1.0,
+    ) {
+        let robot = checker.robot();
+        let p0 = q_from_fractions(robot, &fa);
+        let c = lerp(&p0, &q_from_fractions(robot, &fc), shrink);
+        let p1 = lerp(&p0, &q_from_fractions(robot, &fb), shrink);
+        let bezier = |t: f64| -> Vec<f64> {
+            (0..p0.len())
+                .map(|i| {
+                    let w = 1.0 - t;
+                    w * w * p0[i] + 2.0 * t * w * c[i] + t * t * p1[i]
+                })
+                .collect()
+        };
+        let speed: Vec<f64> = (0..p0.len())
+            .map(|i| 2.0 * (c[i] - p0[i]).abs().max((p1[i] - c[i]).abs()))
+            .collect();
+        let largest: Vec<f64> = (0..p0.len())
+            .map(|i| p0[i].abs().max(c[i].abs()).max(p1[i].abs()))
+            .collect();
+        let at = |t: f64, q: &mut [f64]| q.copy_from_slice(&bezier(t));
+        let verdict = checker.check_curve(&at, &speed, &largest, &MotionOptions::default());
+        let sampled = (0..=2000)
+            .map(|k| k as f64 / 2000.0)
+            .find(|&t| reference_free(&checker, &bezier(t), 1e-9) == Some(false));
+        match verdict {
+            MotionCheck::Free { .. } => {
+                prop_assert!(sampled.is_none(), "free, but collides at t = {:?}", sampled);
+            }
+            MotionCheck::Blocked { t, .. } => {
+                if let Some(ts) = sampled {
+                    prop_assert!(ts >= t - 1e-9, "collides at {} before the reported {}", ts, t);
+                }
+            }
+        }
+    }
+
+    /// The distance of every non-adjacent pair changes no faster than its
+    /// bound V_ij (which counts only the joints between the two links).
+    #[test]
+    fn pair_motion_bound_holds(
+        checker in wide_scene_strategy(),
+        fa in proptest::collection::vec(0.0f64..=1.0, 9),
+        fb in proptest::collection::vec(0.0f64..=1.0, 9),
+    ) {
+        let robot = checker.robot();
+        let qa = q_from_fractions(robot, &fa);
+        let qb = q_from_fractions(robot, &fb);
+        let pairs = non_adjacent_pairs(robot);
+        let bounds: Vec<f64> = pairs
+            .iter()
+            .map(|&(i, j)| checker.pair_motion_bound(&qa, &qb, i, j))
+            .collect();
+        let steps = 400;
+        let dt = 1.0 / steps as f64;
+        let distances = |q: &[f64]| -> Vec<f64> {
+            let s = segments(robot, q);
+            pairs.iter().map(|&(i, j)| s[i].distance_to_segment(&s[j])).collect()
+        };
+        let mut prev = distances(&qa);
+        for k in 1..=steps {
+            let now = distances(&lerp(&qa, &qb, k as f64 * dt));
+            for (p, ((a, b), v)) in prev.iter().zip(&now).zip(&bounds).enumerate() {
+                prop_assert!((b - a).abs() <= v * dt * (1.0 + 1e-9) + 1e-9,
+                    "pair {:?} changed {} > {}", pairs[p], (b - a).abs(), v * dt);
+            }
+            prev = now;
+        }
+    }
+}
+
+#[test]
+fn adjacent_links_are_never_checked_and_zero_links_join_their_neighbours() {
+    // Link 3 folded flat onto link 2: adjacent, free (link 1 is 0.5 away).
+    let robot = wide_chain(&[1.0, 1.0, 0.5], &[0.2; 3], 0.0);
+    let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+    assert!(checker.is_free(&deg(&[0.0, 90.0, 180.0])));
+    // Folded twice, link 3 lies on link 1: in self-collision.
+    let robot = wide_chain(&[1.0, 1.0, 1.0], &[0.2; 3], 0.0);
+    let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+    let q = deg(&[0.0, 180.0, 180.0]);
+    match checker.check(&q) {
+        Err(Violation::SelfCollision(p)) => {
+            assert_eq!((p.first, p.second), (0, 2));
+            assert_eq!(p.distance, 0.0);
+            assert!((p.required - 0.2).abs() < 1e-15);
+        }
+        other => panic!("{other:?}"),
+    }
+    // A zero-length link between two links makes them adjacent.
+    let robot = wide_chain(&[1.0, 0.0, 1.0], &[0.2; 3], 0.0);
+    let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+    assert_eq!(checker.self_pair_count(), 0);
+    assert!(checker.is_free(&deg(&[0.0, 90.0, 90.0])));
+    // Off: links move in parallel planes.
+    let off = wide_chain(&[1.0, 1.0, 1.0], &[0.2; 3], 0.0).without_self_collision();
+    let checker = CollisionChecker::new(off, vec![], 0.0).unwrap();
+    assert!(checker.is_free(&q));
+    assert_eq!(checker.self_pair_count(), 0);
+    assert!(checker.clearance(&q).nearest_pair.is_none());
+}
+
+#[test]
+fn touching_is_a_self_collision() {
+    let touching = planar_collision::LinkPair {
+        first: 0,
+        second: 2,
+        distance: 1.0,
+        required: 1.0,
+    };
+    assert!(touching.collides());
+    assert!(
+        !planar_collision::LinkPair {
+            distance: 1.0 + 1e-15,
+            ..touching
+        }
+        .collides()
+    );
+}
+
+#[test]
+fn pairs_must_be_strictly_apart_by_the_widths_and_self_distance() {
+    // Link 3 turned back parallel to link 1, 1 apart (link 2 of length 1
+    // at right angles): distance 1.
+    let q = deg(&[0.0, 90.0, 90.0]);
+    for (widths, gap, free) in [
+        ([0.0; 3], 0.0, true),
+        ([0.98, 0.0, 0.98], 0.0, true),
+        ([1.02, 0.0, 1.02], 0.0, false),
+        ([0.9, 0.0, 0.9], 0.12, false),
+        ([0.8, 0.0, 0.9], 0.1, true),
+    ] {
+        let robot = wide_chain(&[1.0, 1.0, 1.0], &widths, gap);
+        let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+        assert_eq!(checker.is_free(&q), free, "{widths:?} {gap}");
+        let c = checker.clearance(&q);
+        let p = c.nearest_pair.unwrap();
+        assert_eq!((p.first, p.second), (0, 2));
+        assert!((p.distance - 1.0).abs() < 1e-12);
+        assert_eq!(c.is_free(), free);
+    }
+}
+
+#[test]
+fn widths_keep_links_from_obstacles() {
+    // A block 1 above a straight arm of width w: free while w / 2 + k <= 1.
+    let block = poly(&[(0.5, 1.0), (1.5, 1.0), (1.5, 2.0), (0.5, 2.0)]);
+    for (w, k, free) in [
+        (1.8, 0.0, true),
+        (2.0, 0.0, true),
+        (2.2, 0.0, false),
+        (1.6, 0.3, false),
+    ] {
+        let robot = wide_chain(&[2.0], &[w], 0.0).without_self_collision();
+        let checker = CollisionChecker::new(robot, vec![block.clone()], k).unwrap();
+        assert_eq!(checker.is_free(&[0.0]), free, "w {w} k {k}");
+        let c = checker.clearance(&[0.0]);
+        assert!((c.margin() - (1.0 - k - w / 2.0)).abs() < 1e-12, "{c:?}");
+        assert_eq!(c.nearest_half_width, w / 2.0);
+        // A sweep into the block stops where the capsule meets it.
+        let sweep = checker.check_motion(&[-0.5], &[0.5]);
+        assert!(!sweep.is_free());
+    }
+    // The sweep from below: the capsule's edge reaches the block first.
+    let robot = wide_chain(&[2.0], &[1.0], 0.0).without_self_collision();
+    let checker = CollisionChecker::new(robot, vec![block], 0.0).unwrap();
+    match checker.check_motion(&[-0.5], &[0.5]) {
+        MotionCheck::Blocked {
+            t,
+            cause: Blocking::Obstacle(p),
+            ..
+        } => {
+            assert!(checker.is_free(&lerp(&[-0.5], &[0.5], t)));
+            assert!((p.distance - 0.5).abs() < 1e-6, "{p:?}");
+            assert!(!checker.is_free(&lerp(&[-0.5], &[0.5], t + 1e-6)));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Link 3 swings down across link 1: the motion stops where the pair
+/// first comes within the tolerance, and not before.
+#[test]
+fn motion_into_a_self_collision_is_blocked_where_it_starts() {
+    let robot = wide_chain(&[1.0, 1.0, 1.5], &[0.02; 3], 0.0);
+    let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+    // Link 2 folded back over link 1; link 3 from pointing down-left past
+    // the base to pointing straight down through link 1.
+    let qa = deg(&[0.0, 150.0, 60.0]);
+    let qb = deg(&[0.0, 150.0, 120.0]);
+    assert!(checker.is_free(&qa) && !checker.is_free(&qb));
+    let MotionCheck::Blocked {
+        t,
+        cause: Blocking::SelfCollision(p),
+        ..
+    } = checker.check_motion(&qa, &qb)
+    else {
+        panic!("link 3 crosses link 1");
+    };
+    assert_eq!((p.first, p.second), (0, 2));
+    assert!(t > 0.0 && t < 1.0);
+    assert!(checker.is_free(&lerp(&qa, &qb, t)));
+    assert!(!checker.is_free(&lerp(&qa, &qb, t + 1e-6)));
+    // Short of it, free.
+    assert!(
+        checker
+            .check_motion(&qa, &lerp(&qa, &qb, 0.9 * t))
+            .is_free()
+    );
+}
+
+#[test]
+fn robots_in_self_collision_everywhere_are_named() {
+    // Links 1 and 3 are 2 wide with a link of 0.5 between them: they
+    // always overlap.
+    let robot = wide_chain(&[1.0, 0.5, 1.0, 1.0], &[2.0, 0.1, 2.0, 0.1], 0.0);
+    let checker = CollisionChecker::new(robot.clone(), vec![], 0.0).unwrap();
+    let p = checker.always_colliding_pair().unwrap();
+    assert_eq!((p.first, p.second), (0, 2));
+    assert_eq!(p.distance, 0.5);
+    for q in robot.sample_seeded(3, 200) {
+        assert!(!checker.is_free(&q));
+    }
+    let e = Scene::new(robot, vec![], 0.0, vec![0.0; 4], Goal::Q(vec![0.1; 4])).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SceneError::StartInSelfCollision {
+                first: 1,
+                second: 3,
+                always: Some(_),
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("links 1 and 3 are in self-collision"),
+        "{text}"
+    );
+    assert!(text.contains("at every configuration"), "{text}");
+    // A pair apart somewhere is not named.
+    let fine = wide_chain(&[1.0, 0.5, 1.0, 1.0], &[0.4, 0.1, 0.4, 0.1], 0.0);
+    let checker = CollisionChecker::new(fine, vec![], 0.0).unwrap();
+    assert!(checker.always_colliding_pair().is_none());
+}
+
+#[test]
+fn start_in_self_collision_is_an_error_naming_the_links() {
+    let robot = wide_chain(&[1.0, 1.0, 1.0, 1.0], &[0.1; 4], 0.0);
+    let start = deg(&[0.0, 180.0, 180.0, 0.0]);
+    let e = Scene::new(robot, vec![], 0.0, start, Goal::Q(vec![0.0; 4])).unwrap_err();
+    assert_eq!(
+        e,
+        SceneError::StartInSelfCollision {
+            first: 1,
+            second: 3,
+            distance: 0.0,
+            required: 0.1,
+            always: None
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "key `start.q`: links 1 and 3 are in self-collision (distance 0, they must be more than 0.1 apart)"
+    );
+}
+
+/// Joints between the base and a pair do not change its distance: a motion
+/// of the first joint alone never stops on the pairs, however close.
+#[test]
+fn joints_before_a_pair_do_not_move_it() {
+    let robot = wide_chain(&[1.0, 0.3, 1.0], &[0.0; 3], 0.0);
+    let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+    // Link 3 folded back 0.3 from link 1, the whole arm turned a full turn.
+    let qa = deg(&[-180.0, 90.0, 90.0]);
+    let qb = deg(&[180.0, 90.0, 90.0]);
+    assert!(checker.pair_motion_bound(&qa, &qb, 0, 2) < 1e-12);
+    match checker.check_motion(&qa, &qb) {
+        MotionCheck::Free { steps } => assert!(steps <= 3, "{steps}"),
+        other => panic!("{other:?}"),
+    }
+}
