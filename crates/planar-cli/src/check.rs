@@ -115,16 +115,25 @@ fn unit_suffix(robot: &Robot) -> String {
 
 fn check_robot(robot: &Robot) -> Result<Outcome, Failure> {
     let revolute = robot.joints().iter().filter(|j| j.is_revolute()).count();
+    let unit = unit_suffix(robot);
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "ok: robot `{}`: {} joints ({} revolute, {} prismatic), maximum reach {}{}",
+        "ok: robot `{}`: {} joints ({} revolute, {} prismatic), maximum reach {}{}{}",
         robot.name(),
         robot.dof(),
         revolute,
         robot.dof() - revolute,
         short(robot.max_reach()),
-        unit_suffix(robot)
+        unit,
+        if robot.self_collision() {
+            format!(
+                ", self-collision on (self distance {}{unit})",
+                short(robot.self_distance())
+            )
+        } else {
+            String::new()
+        }
     );
     for (i, joint) in robot.joints().iter().enumerate() {
         let (what, unit) = match joint.kind() {
@@ -134,20 +143,48 @@ fn check_robot(robot: &Robot) -> Result<Outcome, Failure> {
                 "",
             ),
         };
-        let _ = writeln!(
-            text,
-            "  joint {}: {what}, limits [{}, {}]{}",
-            i + 1,
-            short(joint.value_to_file_units(joint.min())),
-            short(joint.value_to_file_units(joint.max())),
-            if unit.is_empty() {
-                String::new()
-            } else {
-                format!(" {unit}")
-            }
-        );
+        let limits = if joint.is_continuous() {
+            "continuous".to_string()
+        } else {
+            format!(
+                "limits [{}, {}]{}",
+                short(joint.value_to_file_units(joint.min())),
+                short(joint.value_to_file_units(joint.max())),
+                if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {unit}")
+                }
+            )
+        };
+        let width = if joint.width() > 0.0 {
+            format!(", width {}", short(joint.width()))
+        } else {
+            String::new()
+        };
+        let _ = writeln!(text, "  joint {}: {what}, {limits}{width}", i + 1);
+    }
+    if robot.self_collision() {
+        // No obstacles: only the pairs matter here.
+        if let Ok(checker) = planar_collision::CollisionChecker::new(robot.clone(), Vec::new(), 0.0)
+            && let Some(p) = checker.always_colliding_pair()
+        {
+            let _ = writeln!(text, "  note: {}", always_text(robot, &p));
+        }
     }
     Ok(Outcome::ok(text))
+}
+
+/// Why a pair of links collides at every configuration, for people.
+fn always_text(robot: &Robot, p: &planar_collision::LinkPair) -> String {
+    let unit = unit_suffix(robot);
+    format!(
+        "links {} and {} are in self-collision at every configuration: the links between them are only {}{unit} long, and they must be more than {}{unit} apart (no configuration is free)",
+        p.first + 1,
+        p.second + 1,
+        short(p.distance),
+        short(p.required)
+    )
 }
 
 /// `[a, b, c]` in file units, shortest form.
@@ -187,9 +224,17 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
     let clearance = scene.start_clearance();
     match clearance.nearest {
         Some(p) => {
+            let width = if clearance.nearest_half_width > 0.0 {
+                format!(
+                    " plus half the link's width {}{unit}",
+                    short(clearance.nearest_half_width)
+                )
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 text,
-                "  start clearance: {}{unit} (link {} is {}{unit} from obstacle {}; safety distance {}{unit})",
+                "  start clearance: {}{unit} (link {} is {}{unit} from obstacle {}; safety distance {}{unit}{width})",
                 short(clearance.margin()),
                 p.link + 1,
                 short(p.distance),
@@ -199,6 +244,27 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
         }
         None => {
             let _ = writeln!(text, "  start clearance: unbounded (no obstacles)");
+        }
+    }
+    if robot.self_collision() {
+        match clearance.nearest_pair {
+            Some(p) => {
+                let _ = writeln!(
+                    text,
+                    "  start self-clearance: {}{unit} (links {} and {} are {}{unit} apart; they must be more than {}{unit} apart)",
+                    short(p.margin()),
+                    p.first + 1,
+                    p.second + 1,
+                    short(p.distance),
+                    short(p.required)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    text,
+                    "  start self-clearance: unbounded (no pair of non-adjacent links)"
+                );
+            }
         }
     }
     let goal_line = match scene.goal() {

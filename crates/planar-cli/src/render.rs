@@ -180,6 +180,22 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
     let zones: Vec<SafetyZone> = scene.map(Scene::safety_zones).unwrap_or_default();
     let checker: Option<&CollisionChecker> = scene.map(Scene::checker);
     let hits = checker.map(|c| c.interference(q)).unwrap_or_default();
+    // Links in self-collision: the scene's checker, or for a robot file
+    // one without obstacles.
+    let own_checker = match (checker, robot.self_collision()) {
+        (None, true) => CollisionChecker::new(robot.clone(), Vec::new(), 0.0).ok(),
+        _ => None,
+    };
+    let self_hits = checker
+        .or(own_checker.as_ref())
+        .map(|c| c.self_interference(q))
+        .unwrap_or_default();
+    let hit = |link: usize| {
+        hits.iter().any(|h| h.link == link)
+            || self_hits
+                .iter()
+                .any(|p| p.first == link || p.second == link)
+    };
     let goal_q = match scene.map(Scene::goal) {
         Some(Goal::Q(g)) => Some(robot.joint_centres(g)),
         _ => None,
@@ -189,6 +205,13 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
     let mut b = Bounds::new();
     b.add_circle(base, reach);
     centres.iter().for_each(|&c| b.add(c));
+    // Capsules reach half their width beyond their centre lines.
+    for (w, joint) in centres.windows(2).zip(robot.joints()) {
+        if joint.width() > 0.0 {
+            b.add_circle(w[0], 0.5 * joint.width());
+            b.add_circle(w[1], 0.5 * joint.width());
+        }
+    }
     for z in &zones {
         let (lo, hi) = z.bounds();
         b.add(lo);
@@ -350,6 +373,32 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
         None => {}
     }
 
+    // Links with a width: capsules of that width (round caps), under the
+    // centre lines; red where they collide.
+    if robot.joints().iter().any(|j| j.width() > 0.0) {
+        let _ = writeln!(
+            s,
+            r#"<g id="capsules" stroke-linecap="round" stroke-opacity="0.35">"#
+        );
+        for (i, (w, joint)) in centres.windows(2).zip(robot.joints()).enumerate() {
+            if joint.width() <= 0.0 {
+                continue;
+            }
+            let colour = if hit(i) { HIT } else { ARM };
+            let _ = writeln!(
+                s,
+                r#"<line id="capsule-{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{colour}" stroke-width="{}"/>"#,
+                i + 1,
+                n(w[0].x),
+                n(-w[0].y),
+                n(w[1].x),
+                n(-w[1].y),
+                n(joint.width())
+            );
+        }
+        let _ = writeln!(s, "</g>");
+    }
+
     // The arm: links (red where they violate the zone), joints, base, end.
     let _ = writeln!(
         s,
@@ -357,11 +406,7 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
         n(stroke * 3.0)
     );
     for (i, w) in centres.windows(2).enumerate() {
-        let colour = if hits.iter().any(|h| h.link == i) {
-            HIT
-        } else {
-            ARM
-        };
+        let colour = if hit(i) { HIT } else { ARM };
         let _ = writeln!(
             s,
             r#"<line id="link-{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{colour}"/>"#,
@@ -432,7 +477,11 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
             ));
         }
         if let Some(c) = checker.map(|c| c.clearance(q)) {
-            match (c.first_violation, c.nearest) {
+            // Self-collision has a line of its own below.
+            let obstacle_violation = c
+                .first_violation
+                .filter(|v| !matches!(v, Violation::SelfCollision(_)));
+            match (obstacle_violation, c.nearest) {
                 (Some(Violation::Obstacle(p)), _) => lines.push((
                     Some(("line", HIT)),
                     format!(
@@ -454,6 +503,33 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
                 (None, None) => {}
             }
         }
+    }
+    if robot.self_collision() {
+        let nearest = checker
+            .or(own_checker.as_ref())
+            .and_then(|c| c.nearest_pair(q));
+        match (self_hits.first(), nearest) {
+            (Some(p), _) => lines.push((
+                Some(("line", HIT)),
+                format!(
+                    "links {} and {} in self-collision",
+                    p.first + 1,
+                    p.second + 1
+                ),
+            )),
+            (None, Some(p)) => lines.push((
+                None,
+                format!(
+                    "self-clearance {}{unit_text} (links {}, {})",
+                    short(p.margin()),
+                    p.first + 1,
+                    p.second + 1
+                ),
+            )),
+            (None, None) => {}
+        }
+    }
+    if scene.is_some() {
         let goal = match scene.map(Scene::goal) {
             Some(Goal::Target(Target::Pose { position, phi })) => format!(
                 "goal pose ({}, {}, {} deg)",

@@ -323,3 +323,165 @@ fn render_bad_q_is_input_error() {
     let out = planar(&["render", "configs/scenes/paper.toml"]);
     assert_eq!(out.status.code(), Some(2), "--svg is required");
 }
+
+/// A three-link arm in one plane with widths and a continuous first joint.
+const WIDE_ARM: &str = r#"
+name = "wide"
+length_unit = "cm"
+self_collision = true
+self_distance = 0.5
+
+[[joints]]
+type = "revolute"
+link = 10.0
+continuous = true
+width = 2.0
+
+[[joints]]
+type = "revolute"
+link = 10.0
+limits_deg = [-180.0, 180.0]
+width = 1.0
+
+[[joints]]
+type = "revolute"
+link = 10.0
+limits_deg = [-180.0, 180.0]
+width = 2.0
+"#;
+
+/// A scene for WIDE_ARM (written beside it) with `start` as its start.
+fn wide_scene(name: &str, robot: &str, start: &str) -> String {
+    let robot_path = crate::support::temp(&format!("{name}-robot.toml"), robot);
+    let scene = format!(
+        "robot = \"{}\"\nsafety_distance = 1.0\n[[obstacles]]\npolygon = [[0.0, 5.0], [10.0, 5.0], [10.0, 8.0], [0.0, 8.0]]\n[start]\nq = {start}\n[goal]\nq = [0.0, 0.0, 0.0]\n",
+        robot_path.display()
+    );
+    crate::support::temp(&format!("{name}.toml"), &scene)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn check_robot_shows_widths_continuous_joints_and_self_collision() {
+    let path = crate::support::temp("wide-arm.toml", WIDE_ARM);
+    let out = planar(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(
+        text.starts_with(
+            "ok: robot `wide`: 3 joints (3 revolute, 0 prismatic), maximum reach 30 cm, self-collision on (self distance 0.5 cm)"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("  joint 1: revolute, link 10, continuous, width 2\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("  joint 2: revolute, link 10, limits [-180, 180] deg, width 1\n"),
+        "{text}"
+    );
+    assert!(!text.contains("note:"), "{text}");
+}
+
+#[test]
+fn check_robot_in_self_collision_everywhere_says_so() {
+    // Links 1 and 3, 2 and 17.5 wide with 10 between them, always overlap.
+    let robot = WIDE_ARM.replace(
+        "limits_deg = [-180.0, 180.0]\nwidth = 2.0",
+        "limits_deg = [-180.0, 180.0]\nwidth = 17.5",
+    );
+    assert_ne!(robot, WIDE_ARM);
+    let path = crate::support::temp("always.toml", &robot);
+    let out = planar(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains(
+            "note: links 1 and 3 are in self-collision at every configuration: the links between them are only 10 cm long, and they must be more than 10.25 cm apart (no configuration is free)"
+        ),
+        "{}",
+        stdout(&out)
+    );
+    // As a scene's robot: the start is exit 2, naming the links and why.
+    let scene = wide_scene("always-scene", &robot, "[180.0, 90.0, 90.0]");
+    let out = planar(&["check", &scene]);
+    assert_input_error(
+        &out,
+        &[
+            "always-scene.toml",
+            "`start.q`",
+            "links 1 and 3 are in self-collision",
+            "at every configuration",
+        ],
+    );
+}
+
+#[test]
+fn check_scene_with_self_collision_reports_the_nearest_pair() {
+    // Link 2 turned down, link 3 back under link 1: 10 below it.
+    let scene = wide_scene("wide-ok", WIDE_ARM, "[0.0, -90.0, -90.0]");
+    let out = planar(&["check", &scene]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(
+        text.contains(
+            "start clearance: 3 cm (link 1 is 5 cm from obstacle 1; safety distance 1 cm plus half the link's width 1 cm)"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "start self-clearance: 7.5 cm (links 1 and 3 are 10 cm apart; they must be more than 2.5 cm apart)"
+        ),
+        "{text}"
+    );
+    // Folded so that link 3 lies on link 1: exit 2 naming both links.
+    let scene = wide_scene("wide-bad", WIDE_ARM, "[0.0, 180.0, 180.0]");
+    let out = planar(&["check", &scene]);
+    assert_input_error(
+        &out,
+        &[
+            "wide-bad.toml",
+            "key `start.q`: links 1 and 3 are in self-collision (distance 0, they must be more than 2.5 apart)",
+        ],
+    );
+}
+
+#[test]
+fn render_draws_links_as_capsules_of_their_width() {
+    let scene = wide_scene("wide-render", WIDE_ARM, "[0.0, -90.0, -90.0]");
+    let out = planar(&["render", &scene, "--svg", "-"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let svg = stdout(&out);
+    assert!(
+        svg.contains(r#"<g id="capsules" stroke-linecap="round" stroke-opacity="0.35">"#),
+        "{svg}"
+    );
+    assert!(
+        svg.contains(r##"<line id="capsule-1" x1="0" y1="0" x2="10" y2="0" stroke="#1f5fbf" stroke-width="2"/>"##),
+        "{svg}"
+    );
+    assert!(svg.contains(r#"id="capsule-2""#) && svg.contains(r#"stroke-width="1"/>"#));
+    assert!(svg.contains("self-clearance 7.5 cm (links 1, 3)"), "{svg}");
+    // Links in self-collision are red, capsule and line.
+    let out = planar(&["render", &scene, "--q", "0,170,170", "--svg", "-"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let svg = stdout(&out);
+    for id in ["capsule-1", "capsule-3", "link-1", "link-3"] {
+        let line = svg
+            .lines()
+            .find(|l| l.contains(&format!("id=\"{id}\"")))
+            .unwrap();
+        assert!(line.contains("#d62728"), "{line}");
+    }
+    let line = svg
+        .lines()
+        .find(|l| l.contains("id=\"capsule-2\""))
+        .unwrap();
+    assert!(line.contains("#1f5fbf"), "{line}");
+    assert!(svg.contains("links 1 and 3 in self-collision"), "{svg}");
+    // A robot without widths draws no capsules (the pictures so far).
+    let out = planar(&["render", "configs/scenes/paper.toml", "--svg", "-"]);
+    assert!(!stdout(&out).contains("capsule"));
+}
