@@ -251,18 +251,33 @@ fn slack(value: f64) -> f64 {
 
 thread_local! {
     static PAIRS_MEASURED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    static BOXES_TESTED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
-/// The number of link pairs whose distance this thread has measured for
-/// self-collision since the last call (a diagnostic counter, reset by the
-/// call): how much of the n²/2 pairs the hierarchy leaves to measure.
+/// The number of link pairs whose segment distance this thread has
+/// measured for self-collision since the last call (a diagnostic counter,
+/// reset by the call): how much of the n²/2 pairs the hierarchy leaves to
+/// measure.
 pub fn take_pair_evaluations() -> u64 {
     PAIRS_MEASURED.with(|c| c.replace(0))
+}
+
+/// The number of pairs of runs (node pairs of the hierarchy, leaves
+/// included) whose boxes this thread has compared for self-collision since
+/// the last call (a diagnostic counter, reset by the call): the rest of the
+/// hierarchy's work.
+pub fn take_box_tests() -> u64 {
+    BOXES_TESTED.with(|c| c.replace(0))
 }
 
 #[inline]
 fn count_pair() {
     PAIRS_MEASURED.with(|c| c.set(c.get() + 1));
+}
+
+#[inline]
+fn count_box() {
+    BOXES_TESTED.with(|c| c.set(c.get() + 1));
 }
 
 impl ChainTree {
@@ -397,6 +412,7 @@ impl ChainTree {
         if na.is_leaf() && nb.is_leaf() && nb.lo - na.lo < 2 {
             return false; // adjacent links
         }
+        count_box();
         let gap2 = boxes[a as usize].gap2(&boxes[b as usize]);
         let required = 0.5 * (na.wmax + nb.wmax) + self.self_distance;
         let first = self.links[na.lo as usize];

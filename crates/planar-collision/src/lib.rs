@@ -73,7 +73,7 @@ mod scene;
 mod serde_repr;
 pub mod zone;
 
-pub use chain::{LinkPair, take_pair_evaluations};
+pub use chain::{LinkPair, take_box_tests, take_pair_evaluations};
 pub use checker::{BroadPhase, Clearance, CollisionChecker, Proximity, Violation};
 pub use error::{ObstacleError, SceneError, SceneLoadError};
 

@@ -426,3 +426,86 @@ fn joints_before_a_pair_do_not_move_it() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The hierarchy measures far fewer pairs than brute force on the long
+/// self-collision horns: per configuration check at free configurations
+/// near the start, and per step of a motion check. (The figures are
+/// printed: `cargo test -p planar-collision pair_evaluations --
+/// --nocapture`.)
+#[test]
+fn pair_evaluations_on_the_horns_are_far_below_all_pairs() {
+    use planar_collision::{take_box_tests, take_pair_evaluations};
+    // A small deterministic generator (splitmix64) for the perturbations.
+    let mut state = 7u64;
+    let mut uniform = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    for name in ["horn-25-self", "horn-30-self", "horn-30-continuous"] {
+        let scene = Scene::load(crate::common::scenes_dir().join(format!("{name}.toml"))).unwrap();
+        let checker = scene.checker();
+        let n = scene.robot().dof();
+        let all = checker.self_pair_count();
+        assert_eq!(all, (n - 1) * (n - 2) / 2);
+        let start = scene.start().to_vec();
+        let mut near = |spread: f64| -> Vec<f64> {
+            start
+                .iter()
+                .map(|&v| v + spread * (2.0 * uniform() - 1.0))
+                .collect()
+        };
+        // Configuration checks.
+        let mut configs = 0u64;
+        let (mut measured, mut boxes) = (0u64, 0u64);
+        while configs < 200 {
+            let q = near(0.05);
+            take_pair_evaluations();
+            take_box_tests();
+            if checker.is_free(&q) {
+                configs += 1;
+                measured += take_pair_evaluations();
+                boxes += take_box_tests();
+            }
+        }
+        let per_check = measured as f64 / configs as f64;
+        let boxes_per_check = boxes as f64 / configs as f64;
+        // Motion checks between free configurations.
+        let (mut motions, mut steps, mut motion_pairs, mut motion_boxes) = (0u64, 0u64, 0u64, 0u64);
+        while motions < 50 {
+            let (qa, qb) = (near(0.05), near(0.05));
+            if !(checker.is_free(&qa) && checker.is_free(&qb)) {
+                continue;
+            }
+            take_pair_evaluations();
+            take_box_tests();
+            let verdict = checker.check_motion(&qa, &qb);
+            motion_pairs += take_pair_evaluations();
+            motion_boxes += take_box_tests();
+            motions += 1;
+            steps += match verdict {
+                MotionCheck::Free { steps } | MotionCheck::Blocked { steps, .. } => steps as u64,
+            };
+        }
+        let per_motion = motion_pairs as f64 / motions as f64;
+        let per_step = motion_pairs as f64 / steps as f64;
+        let boxes_per_step = motion_boxes as f64 / steps as f64;
+        eprintln!(
+            "{name}: {n} links, {all} pairs (n^2/2 = {}); per configuration check: {per_check:.1} pair distances, {boxes_per_check:.1} box tests; per motion check: {per_motion:.1} pair distances, {:.1} box tests over {:.1} steps ({per_step:.2} and {boxes_per_step:.1} per step)",
+            n * n / 2,
+            motion_boxes as f64 / motions as f64,
+            steps as f64 / motions as f64
+        );
+        // Brute force measures every pair, at every step.
+        assert!(
+            per_check + boxes_per_check < 0.5 * all as f64,
+            "{name}: {per_check} + {boxes_per_check} of {all}"
+        );
+        assert!(
+            per_step + boxes_per_step < 0.5 * all as f64,
+            "{name}: {per_step} + {boxes_per_step} of {all}"
+        );
+    }
+}

@@ -19,6 +19,18 @@ struct Report {
     start_q: Vec<f64>,
     goal: String,
     start_clearance: Option<Nearest>,
+    /// With self-collision: the nearest pair of links at the start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    start_self_clearance: Option<NearestPair>,
+}
+
+#[derive(Serialize)]
+struct NearestPair {
+    /// Numbered from 1, as in messages.
+    links: [usize; 2],
+    distance: f64,
+    required: f64,
+    margin: f64,
 }
 
 #[derive(Serialize)]
@@ -70,6 +82,12 @@ fn start_clearance_of_config_scenes() {
                 obstacle: p.obstacle + 1,
                 distance: round(p.distance),
                 clearance: round(clearance.margin()),
+            }),
+            start_self_clearance: clearance.nearest_pair.map(|p| NearestPair {
+                links: [p.first + 1, p.second + 1],
+                distance: round(p.distance),
+                required: round(p.required),
+                margin: round(p.margin()),
             }),
         };
         insta::assert_yaml_snapshot!(report);

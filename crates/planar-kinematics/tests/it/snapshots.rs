@@ -15,6 +15,15 @@ struct Report {
     name: String,
     dof: usize,
     max_reach: f64,
+    /// The self-collision keys, where the robot turns them on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    self_distance: Option<f64>,
+    /// Per joint, where any joint has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    widths: Option<Vec<f64>>,
+    /// The continuous joints (1-based), where there are any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    continuous: Option<Vec<usize>>,
     configurations: Vec<Configuration>,
 }
 
@@ -62,6 +71,19 @@ fn fk_of_config_robots() {
             name: robot.name().to_string(),
             dof: robot.dof(),
             max_reach: round(robot.max_reach()),
+            self_distance: robot.self_collision().then(|| robot.self_distance()),
+            widths: robot
+                .joints()
+                .iter()
+                .any(|j| j.width() > 0.0)
+                .then(|| robot.joints().iter().map(|j| j.width()).collect()),
+            continuous: {
+                let c: Vec<usize> = (0..robot.dof())
+                    .filter(|&i| robot.joints()[i].is_continuous())
+                    .map(|i| i + 1)
+                    .collect();
+                (!c.is_empty()).then_some(c)
+            },
             configurations,
         };
         insta::assert_yaml_snapshot!(report);

@@ -27,9 +27,32 @@ struct Report {
     final_q: Option<Vec<f64>>,
 }
 
+/// Scenes of `configs/scenes/` left out of the plan snapshots for now:
+/// the self-collision scenes of issue 20 that today's planner does not
+/// plan within a short time (it needs seconds, or runs out of its budget,
+/// so the snapshot would cost the suite up to 30 s each and depend on the
+/// machine). Remove this list when the planner step of issue 20 lands.
+/// The collision crate's start-clearance snapshots and `planar check` still
+/// cover these scenes.
+const NOT_YET_PLANNED: [&str; 9] = [
+    "constricted-10-self", // 1.7 s
+    "constricted-20-self", // no path within 3 s
+    "corridor-20-self",    // no path within 3 s
+    "horn-15-self",        // 1.4 s
+    "horn-20-self",        // 3.8 s
+    "horn-25-self",        // no path within 3 s
+    "horn-30-self",        // no path within 3 s
+    "horn-20-continuous",  // no path within 3 s
+    "horn-30-continuous",  // no path within 3 s
+];
+
 #[test]
 fn plans_of_config_scenes() {
     insta::glob!("../../../../configs/scenes", "*.toml", |path| {
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        if NOT_YET_PLANNED.contains(&stem) {
+            return;
+        }
         let scene = Scene::load(path).unwrap();
         // A generous budget, so a loaded machine does not change the answer.
         let options = PlannerOptions {

@@ -25,10 +25,40 @@ struct Report {
     rays: Vec<Ray>,
 }
 
+/// Whether `robot` has the kinematics of another robot of `configs/robots/`
+/// that does without self-collision and continuous joints (the
+/// self-collision chains of issue 20): the workspace answers the
+/// kinematics alone, so its snapshot would repeat that robot's, at seconds
+/// a chain.
+fn repeats_another(robot: &Robot, path: &std::path::Path) -> bool {
+    let plain = |r: &Robot| !r.self_collision() && r.joints().iter().all(|j| !j.is_continuous());
+    if plain(robot) {
+        return false;
+    }
+    let same = |other: &Robot| {
+        other.base() == robot.base()
+            && other.dof() == robot.dof()
+            && other
+                .joints()
+                .iter()
+                .zip(robot.joints())
+                .all(|(a, b)| a.kind() == b.kind() && a.min() == b.min() && a.max() == b.max())
+    };
+    let dir = path.parent().unwrap();
+    std::fs::read_dir(dir).unwrap().any(|entry| {
+        let other = entry.unwrap().path();
+        other.extension().is_some_and(|e| e == "toml")
+            && Robot::load(&other).is_ok_and(|o| plain(&o) && same(&o))
+    })
+}
+
 #[test]
 fn polar_workspace_of_config_robots() {
     insta::glob!("../../../../configs/robots", "*.toml", |path| {
         let robot = Robot::load(path).unwrap();
+        if repeats_another(&robot, path) {
+            return;
+        }
         let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
         let rays: Vec<Vec<Interval>> = (0..36)
             .map(|k| ws.ray((10.0 * k as f64).to_radians()))
