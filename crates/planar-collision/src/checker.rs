@@ -812,8 +812,10 @@ impl CollisionChecker {
                 break;
             }
             if let Some((obstacle, distance)) = self.nearest(&s, f64::INFINITY, clean) {
-                let margin = distance - self.link_k[link];
-                if nearest.is_none_or(|n| margin < n.distance - self.link_k[n.link]) {
+                // Ordered by distance less half the width (k is common to
+                // all links; without widths this is the distance itself).
+                let half = |l: usize| 0.5 * self.robot.joints()[l].width();
+                if nearest.is_none_or(|n| distance - half(link) < n.distance - half(n.link)) {
                     nearest = Some(Proximity {
                         link,
                         obstacle,
