@@ -155,6 +155,52 @@ fn check_bad_robot_files() {
             &["line 5"],
         ),
         (
+            "negative-width",
+            GOOD.replace("link = 50.0", "link = 50.0\nwidth = -2.0"),
+            &["joint 1", "`width`", "negative"],
+        ),
+        (
+            "nan-width",
+            GOOD.replace("link = 50.0", "link = 50.0\nwidth = nan"),
+            &["joint 1", "`width`", "finite"],
+        ),
+        (
+            "huge-width",
+            GOOD.replace(
+                "limits = [20.0, 45.0]",
+                "limits = [20.0, 45.0]\nwidth = 1e200",
+            ),
+            &["joint 2", "`width`", "1e200", "1e100"],
+        ),
+        (
+            "continuous-with-limits",
+            GOOD.replace("link = 50.0", "link = 50.0\ncontinuous = true"),
+            &["joint 1", "`limits_deg`", "continuous"],
+        ),
+        (
+            "continuous-prismatic",
+            GOOD.replace(
+                "limits = [20.0, 45.0]",
+                "limits = [20.0, 45.0]\ncontinuous = true",
+            ),
+            &["joint 2", "`continuous`", "prismatic"],
+        ),
+        (
+            "negative-self-distance",
+            format!("self_collision = true\nself_distance = -1\n{GOOD}"),
+            &["`self_distance`", "negative"],
+        ),
+        (
+            "huge-self-distance",
+            format!("self_distance = 1e300\n{GOOD}"),
+            &["`self_distance`", "1e300", "1e100"],
+        ),
+        (
+            "nan-self-distance",
+            format!("self_distance = nan\n{GOOD}"),
+            &["`self_distance`", "finite"],
+        ),
+        (
             "zero-velocity",
             GOOD.replace(
                 "limits = [20.0, 45.0]",
