@@ -19,7 +19,7 @@ use std::collections::{BinaryHeap, HashMap};
 
 use planar_collision::CollisionChecker;
 
-use crate::plan::Budget;
+use crate::budget::Budget;
 use crate::space::Space;
 
 /// Options of the grid A*.

@@ -9,8 +9,9 @@ use planar_ik_projection::{Outcome, Solver, Target};
 use planar_kinematics::Robot;
 use rand::rngs::Xoshiro256PlusPlus;
 
+use crate::budget::{Budget, Work};
 use crate::paper::Compensator;
-use crate::plan::{Budget, NoPath};
+use crate::plan::NoPath;
 use crate::space::Space;
 
 /// The position error a goal configuration may have: well inside the 1e-6
@@ -202,7 +203,7 @@ pub(crate) fn configurations(
                     closest = Some((f, v));
                 }
             }
-            match compensator.repair_within(checker, &target, &q, budget) {
+            match compensator.repair_within(checker, &target, &q, budget, &Work::unlimited()) {
                 Some(r) => r,
                 None => {
                     colliding.push(q);

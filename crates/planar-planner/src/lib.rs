@@ -67,6 +67,7 @@ pub mod prelude {
 }
 
 pub mod astar;
+mod budget;
 mod goal;
 pub mod paper;
 mod plan;

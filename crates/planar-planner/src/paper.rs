@@ -46,8 +46,8 @@ use planar_geometry::{DVec2, Segment, Transform2, wrap_angle};
 use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target};
 use planar_kinematics::Robot;
 
+use crate::budget::{Budget, Work};
 use crate::goal::{GoalSpec, ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
-use crate::plan::Budget;
 
 /// IkOptions of the paper's method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,8 +61,16 @@ pub struct PaperOptions {
     pub max_depth: usize,
     /// Via points of the end point tried (full planner only) when the
     /// straight path fails; 0 by default (on the scenes of `configs/` they
-    /// cost more than they found).
+    /// cost more than they found). All of them together get one
+    /// [`max_solves`](PaperOptions::max_solves).
     pub via_attempts: usize,
+    /// The method's work budget: at most this many IK solves (one per point
+    /// of the end point's path, and one per joint turn the improved IK
+    /// tries) before it stops with [`PaperFailure::WorkSpent`]; in the full
+    /// planner the part planned so far then seeds RRT-Connect. A count, not
+    /// a time, so the method stops at the same point on every machine.
+    /// Default 20,000 (the scenes of `configs/` use at most 3,391, corridor-20).
+    pub max_solves: usize,
 }
 
 impl Default for PaperOptions {
@@ -72,6 +80,7 @@ impl Default for PaperOptions {
             angle_step: 6f64.to_radians(),
             max_depth: 5,
             via_attempts: 0,
+            max_solves: 20_000,
         }
     }
 }
@@ -114,6 +123,17 @@ pub enum PaperFailure {
     /// The budget ran out.
     #[error("the time budget ran out")]
     Timeout,
+    /// The method used its [`PaperOptions::max_solves`] IK solves.
+    #[error(
+        "the paper's method used its {solves} IK solves (paper.max_solves) before {:.0}% of the end point's path",
+        100.0 * .s
+    )]
+    WorkSpent {
+        /// The work budget, IK solves.
+        solves: usize,
+        /// Fraction of the end point's path reached.
+        s: f64,
+    },
 }
 
 /// The improved IK: turns joints away from a safety zone and re-solves the
@@ -231,16 +251,18 @@ impl Compensator {
         self.repair_near(checker, target, q, q)
     }
 
-    /// [`Compensator::repair`] within `budget`: past its deadline no further
-    /// joint is tried.
+    /// [`Compensator::repair`] within `budget`: past its deadline (which
+    /// cancels the plan) no further joint is tried, nor once `work` (one
+    /// unit per sub-chain IK solve) is spent.
     pub(crate) fn repair_within(
         &self,
         checker: &CollisionChecker,
         target: &Target,
         q: &[f64],
         budget: &Budget,
+        work: &Work,
     ) -> Option<Vec<f64>> {
-        self.repair_bounded(checker, target, q, q, Some(budget))
+        self.repair_bounded(checker, target, q, q, Some(budget), work)
     }
 
     /// [`Compensator::repair`], choosing among the free configurations
@@ -252,10 +274,11 @@ impl Compensator {
         q: &[f64],
         near: &[f64],
     ) -> Option<Vec<f64>> {
-        self.repair_bounded(checker, target, q, near, None)
+        self.repair_bounded(checker, target, q, near, None, &Work::unlimited())
     }
 
-    /// [`Compensator::repair_near`], stopping at `budget`'s deadline.
+    /// [`Compensator::repair_near`], stopping at `budget`'s deadline or
+    /// when `work` runs out.
     fn repair_bounded(
         &self,
         checker: &CollisionChecker,
@@ -263,6 +286,7 @@ impl Compensator {
         q: &[f64],
         near: &[f64],
         budget: Option<&Budget>,
+        work: &Work,
     ) -> Option<Vec<f64>> {
         let n = self.robot.dof();
         if n < 2 {
@@ -327,6 +351,9 @@ impl Compensator {
                                 Target::Position(frame.transform_point(position))
                             }
                         };
+                        if !work.spend() {
+                            return None;
+                        }
                         let Outcome::Solved(sol) =
                             solver.solve_seeded(&sub_target, &trial[j + 1..])
                         else {
@@ -402,8 +429,11 @@ pub(crate) struct PaperContext<'a> {
     pub(crate) compensator: &'a Compensator,
     /// Steps and depths.
     pub(crate) options: &'a PaperOptions,
-    /// The deadline.
+    /// The deadline (a cancellation).
     pub(crate) budget: &'a Budget,
+    /// The IK solves left ([`PaperOptions::max_solves`] for the paper
+    /// stage).
+    pub(crate) work: &'a Work,
 }
 
 impl PaperContext<'_> {
@@ -470,7 +500,19 @@ impl PaperContext<'_> {
             let mut s0 = 0.0;
             for i in 1..=steps {
                 let s1 = i as f64 / steps as f64;
-                self.advance(&line, path, s0, s1, self.options.max_depth)?;
+                self.advance(&line, path, s0, s1, self.options.max_depth)
+                    .map_err(|failure| {
+                        // Out of work, whatever the last attempt said: the
+                        // method stops here on every machine.
+                        if self.work.exhausted() && failure != PaperFailure::Timeout {
+                            PaperFailure::WorkSpent {
+                                solves: self.options.max_solves,
+                                s: s0,
+                            }
+                        } else {
+                            failure
+                        }
+                    })?;
                 s0 = s1;
             }
         }
@@ -528,6 +570,12 @@ impl PaperContext<'_> {
     /// The configuration for one point of the end point's path: the IK
     /// seeded by `seed`, repaired by the improved IK where it interferes.
     fn solve_point(&self, target: &Target, seed: &[f64], s: f64) -> Result<Vec<f64>, PaperFailure> {
+        if !self.work.spend() {
+            return Err(PaperFailure::WorkSpent {
+                solves: self.options.max_solves,
+                s,
+            });
+        }
         let q = match self.solver.solve_seeded(target, seed) {
             Outcome::Solved(sol) => sol.q,
             _ => return Err(PaperFailure::NoSolution { s }),
@@ -536,7 +584,7 @@ impl PaperContext<'_> {
             Ok(()) => Ok(q),
             Err(v) => self
                 .compensator
-                .repair_within(self.checker, target, &q, self.budget)
+                .repair_within(self.checker, target, &q, self.budget, self.work)
                 .ok_or_else(|| PaperFailure::Interference {
                     s,
                     what: v.to_string(),
@@ -587,6 +635,7 @@ impl PaperContext<'_> {
                     Err(failure)
                 }
             }
+            Err(failure @ PaperFailure::WorkSpent { .. }) => Err(failure),
             Err(failure) => bisect(path, failure),
         }
     }

@@ -11,6 +11,7 @@ use planar_ik_projection::Unreachable;
 use planar_kinematics::seeded_rng;
 
 use crate::astar::{self, AStarFailure, AStarOptions};
+use crate::budget::{Budget, Work};
 use crate::goal::{self, GoalConfigs};
 use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
@@ -66,8 +67,14 @@ impl Method {
 pub struct PlannerOptions {
     /// Seed of every random choice: the same seed gives the same plan.
     pub seed: u64,
-    /// Wall-clock budget; a plan not found within it is
-    /// [`NoPath::Timeout`].
+    /// The wall-clock deadline, a pure cancellation: a plan not complete
+    /// within it is [`NoPath::Timeout`], never a different plan. What is
+    /// computed is bounded by counts of work, never by the clock:
+    /// [`PaperOptions::max_solves`], [`PaperOptions::via_attempts`],
+    /// [`RrtOptions::max_nodes`], [`AStarOptions::max_expansions`],
+    /// [`PlannerOptions::goal_configurations`] and
+    /// [`PlannerOptions::shortcut_attempts`]; so the same scene, seed and
+    /// options give the same plan on any machine and under any load.
     pub timeout: Duration,
     /// Which planner.
     pub method: Method,
@@ -153,12 +160,17 @@ impl PlannerOptions {
                 return Err(OptionsError::Negative { field, value });
             }
         }
-        if self.rrt.max_nodes < 2 {
-            return Err(OptionsError::TooFew {
-                field: "rrt.max_nodes",
-                value: self.rrt.max_nodes,
-                least: 2,
-            });
+        for (field, value, least) in [
+            ("rrt.max_nodes", self.rrt.max_nodes, 2),
+            ("paper.max_solves", self.paper.max_solves, 1),
+        ] {
+            if value < least {
+                return Err(OptionsError::TooFew {
+                    field,
+                    value,
+                    least,
+                });
+            }
         }
         Ok(())
     }
@@ -353,38 +365,6 @@ pub enum NoPath {
     InvalidTask(#[from] SceneError),
 }
 
-/// A deadline.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Budget {
-    deadline: Instant,
-}
-
-impl Budget {
-    pub(crate) fn new(timeout: Duration) -> Budget {
-        let now = Instant::now();
-        Budget {
-            deadline: now
-                .checked_add(timeout)
-                .unwrap_or(now + Duration::from_secs(86_400)),
-        }
-    }
-
-    pub(crate) fn expired(&self) -> bool {
-        Instant::now() >= self.deadline
-    }
-
-    /// A budget ending after `fraction` of what is left, or at this one's
-    /// deadline, whichever comes first.
-    pub(crate) fn share(&self, fraction: f64, cap: Duration) -> Budget {
-        let now = Instant::now();
-        let left = self.deadline.saturating_duration_since(now);
-        let part = left.mul_f64(fraction.clamp(0.0, 1.0)).min(cap);
-        Budget {
-            deadline: now + part,
-        }
-    }
-}
-
 /// Plans motions in one scene. Build once (it prepares the IK solvers and
 /// the checker with the planning margin), plan many times: the scene's own
 /// task with [`Planner::plan`], any other start and goal in the same scene
@@ -443,6 +423,7 @@ impl Planner {
         goal: &goal::GoalSpec,
         path: Vec<Vec<f64>>,
         rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        budget: &Budget,
     ) -> Vec<Vec<f64>> {
         let spacing = self.sample_spacing();
         let retarget = |path: Vec<Vec<f64>>| {
@@ -465,7 +446,7 @@ impl Planner {
                 )?;
                 (goal.met_by(&self.solver, &g) && self.scene.checker().is_free(&g)).then_some(g)
             };
-            smooth::retarget_end(checker, &self.cost, path, spacing, nearest)
+            smooth::retarget_end(checker, &self.cost, path, spacing, nearest, budget)
         };
         let path = retarget(path);
         let path = smooth::shortcut(
@@ -475,8 +456,9 @@ impl Planner {
             self.shortcut_attempts(),
             spacing,
             rng,
+            budget,
         );
-        smooth::greedy(checker, &retarget(path), spacing)
+        smooth::greedy(checker, &retarget(path), spacing, budget)
     }
 
     /// The spacing of the sampled motion checks, workspace units.
@@ -534,10 +516,33 @@ impl Planner {
 
     /// Plans `scene`'s task; `scene` has this planner's robot, obstacles
     /// and safety distance.
+    ///
+    /// The deadline only cancels: every stage stops by its count of work,
+    /// and where any loop saw the deadline passed (its answer may then
+    /// differ from the one it would have computed with more time), or a
+    /// plan is complete only after it, the answer is [`NoPath::Timeout`].
+    /// So a plan returned is the one any machine returns.
     fn plan_in(&self, scene: &Scene) -> Result<Plan, NoPath> {
         self.options.validate()?;
         let started = Instant::now();
         let budget = Budget::new(self.options.timeout);
+        let result = self.search(scene, &budget, started);
+        let late = match &result {
+            Ok(_) => budget.expired(),
+            Err(_) => budget.cancelled(),
+        };
+        if late {
+            return Err(NoPath::Timeout {
+                ms: self.options.timeout.as_millis(),
+            });
+        }
+        result
+    }
+
+    /// [`Planner::plan_in`]'s stages, each bounded by its work budget;
+    /// an answer given after `budget` was seen expired is replaced by
+    /// [`NoPath::Timeout`] by the caller.
+    fn search(&self, scene: &Scene, budget: &Budget, started: Instant) -> Result<Plan, NoPath> {
         let timeout = NoPath::Timeout {
             ms: self.options.timeout.as_millis(),
         };
@@ -560,24 +565,24 @@ impl Planner {
         // the start tree of RRT-Connect.
         let mut start_branch = vec![start.clone()];
         if matches!(self.options.method, Method::Full | Method::Paper) {
-            let paper_budget = match self.options.method {
-                Method::Paper => budget,
-                _ => budget.share(0.5, Duration::from_millis(1000)),
-            };
+            // The stage stops by its count of IK solves (never the clock),
+            // so the prefix that seeds RRT is the same on every machine.
+            let work = Work::new(self.options.paper.max_solves);
             let mut prefix = vec![start.clone()];
             let attempt = PaperContext {
                 checker,
                 solver: &self.solver,
                 compensator: &self.compensator,
                 options: &self.options.paper,
-                budget: &paper_budget,
+                budget,
+                work: &work,
             }
             .plan_into(&mut prefix, &[], &goal);
             start_branch = prefix.clone();
             match attempt.map(|()| prefix) {
                 Ok(path) => {
                     let path = if self.options.method == Method::Full {
-                        smooth::greedy(checker, &path, self.sample_spacing())
+                        smooth::greedy(checker, &path, self.sample_spacing(), budget)
                     } else {
                         path
                     };
@@ -585,10 +590,10 @@ impl Planner {
                 }
                 Err(failure) => {
                     if self.options.method == Method::Full
-                        && let Some(path) = self.paper_via(scene, &goal, &mut rng, &budget)
+                        && let Some(path) = self.paper_via(scene, &goal, &mut rng, budget)
                     {
                         return self.certified(
-                            smooth::greedy(checker, &path, self.sample_spacing()),
+                            smooth::greedy(checker, &path, self.sample_spacing(), budget),
                             Stage::PaperVia,
                             started,
                         );
@@ -612,7 +617,7 @@ impl Planner {
             &goal,
             self.options.goal_configurations,
             &mut rng,
-            &budget,
+            budget,
         ) {
             Ok(g) => g,
             Err(_) if budget.expired() => return Err(timeout),
@@ -620,15 +625,10 @@ impl Planner {
                 if matches!(self.options.method, Method::Full | Method::Rrt) =>
             {
                 // Free goal configurations are rare: look for them from
-                // the start tree's nodes that come near the goal, for the
-                // rest of the budget.
-                return match self.towards_rare_goal(
-                    checker,
-                    &goal,
-                    &start_branch,
-                    &mut rng,
-                    &budget,
-                ) {
+                // the start tree's nodes that come near the goal, up to
+                // `rrt.max_nodes` nodes.
+                return match self.towards_rare_goal(checker, &goal, &start_branch, &mut rng, budget)
+                {
                     Some(path) => self.certified(path, Stage::Rrt, started),
                     None => Err(e),
                 };
@@ -651,7 +651,7 @@ impl Planner {
                 &start,
                 &configs,
                 &self.options.astar,
-                &budget,
+                budget,
             ) {
                 Ok(path) => self.certified(path, Stage::AStar, started),
                 Err(_) if budget.expired() => Err(timeout),
@@ -675,12 +675,15 @@ impl Planner {
         // 4. RRT-Connect from the start to the goal configurations, each
         // with its branch pulled back along the arm's axis; then shortcuts.
         let reach = scene.robot().max_reach();
+        // Each retreat is bounded by its steps and depth.
+        let unlimited = Work::unlimited();
         let retreating = PaperContext {
             checker,
             solver: self.quick(),
             compensator: &self.compensator,
             options: &self.options.paper,
-            budget: &budget,
+            budget,
+            work: &unlimited,
         };
         let branches: Vec<Vec<Vec<f64>>> = configs
             .iter()
@@ -693,10 +696,10 @@ impl Planner {
             &branches,
             &self.options.rrt,
             &mut rng,
-            &budget,
+            budget,
         ) {
             Some(path) => {
-                let path = self.shorten(checker, &goal, path, &mut rng);
+                let path = self.shorten(checker, &goal, path, &mut rng, budget);
                 self.certified(path, Stage::Rrt, started)
             }
             None if budget.expired() => Err(timeout),
@@ -726,7 +729,7 @@ impl Planner {
                 return Some(s.q);
             }
             self.compensator
-                .repair_within(checker, &target, &s.q, budget)
+                .repair_within(checker, &target, &s.q, budget, &Work::unlimited())
                 .filter(|r| checker.is_free(r))
         };
         // Damped least squares from the node: the smallest joint motion
@@ -756,13 +759,13 @@ impl Planner {
             rng,
             budget,
         )?;
-        Some(self.shorten(checker, goal, path, rng))
+        Some(self.shorten(checker, goal, path, rng, budget))
     }
 
     /// The paper's method through one via point of the end point: free
     /// points of the workspace drawn at random (outside every safety zone
-    /// by a margin), each tried as start -> via -> goal, within a share of
-    /// the budget.
+    /// by a margin), each tried as start -> via -> goal, all of them within
+    /// one [`PaperOptions::max_solves`].
     fn paper_via(
         &self,
         scene: &Scene,
@@ -775,9 +778,9 @@ impl Planner {
         let base = robot.base().translation;
         let reach = robot.max_reach();
         let margin = scene.safety_distance() + 0.05 * reach;
-        let share = budget.share(0.3, Duration::from_millis(600));
+        let work = Work::new(self.options.paper.max_solves);
         for _ in 0..self.options.paper.via_attempts {
-            if share.expired() {
+            if work.exhausted() || budget.expired() {
                 break;
             }
             let r = reach * rng.random_range(0.2f64..0.95).sqrt();
@@ -795,7 +798,8 @@ impl Planner {
                 solver: &self.solver,
                 compensator: &self.compensator,
                 options: &self.options.paper,
-                budget: &share,
+                budget,
+                work: &work,
             };
             if let Ok(path) = context.plan_through(scene.start(), &[via], goal) {
                 return Some(path);

@@ -27,7 +27,7 @@
 use planar_collision::CollisionChecker;
 use rand::rngs::Xoshiro256PlusPlus;
 
-use crate::plan::Budget;
+use crate::budget::Budget;
 use crate::space::Space;
 
 /// Options of RRT-Connect.

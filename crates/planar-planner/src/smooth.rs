@@ -16,6 +16,7 @@ use std::collections::HashSet;
 use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 
+use crate::budget::Budget;
 use crate::rrt::free_prefix;
 use crate::space::Space;
 
@@ -65,7 +66,8 @@ impl TimeCost {
 /// linearly, in step with the path, while the others keep theirs), which
 /// straightens paths whose joints are blocked at different places. The
 /// endpoints stay. A quarter of `attempts` in a row without a shortcut
-/// ends the search.
+/// ends the search. The attempts are the only bound on the work; past
+/// `budget`'s deadline the search stops (and the plan is cancelled).
 ///
 /// New motions are accepted on samples `resolution` apart (no point of
 /// the arm moves farther between two), which rejects most blocked ones
@@ -81,6 +83,7 @@ pub(crate) fn shortcut(
     attempts: usize,
     resolution: f64,
     rng: &mut Xoshiro256PlusPlus,
+    budget: &Budget,
 ) -> Vec<Vec<f64>> {
     let dof = path.first().map_or(0, Vec::len);
     let mut certified = Certified::new(checker);
@@ -89,7 +92,7 @@ pub(crate) fn shortcut(
     // Stop early once a quarter of the attempts in a row found nothing.
     let (patience, mut in_vain) = (attempts / 4, 0);
     for _ in 0..attempts {
-        if in_vain > patience {
+        if in_vain > patience || budget.expired() {
             break;
         }
         in_vain += 1;
@@ -226,19 +229,24 @@ fn partial(part: &[Vec<f64>], joint: usize) -> Vec<Vec<f64>> {
 /// goal is met by many configurations): for vertices from the start on
 /// (at most 8, evenly spread), `nearest_goal` gives the goal configuration near it (`None` where
 /// it finds none); the first whose straight motion from that vertex
-/// lowers the cost and is proven free ends the path there.
+/// lowers the cost and is proven free ends the path there. Past `budget`'s
+/// deadline no further vertex is tried (and the plan is cancelled).
 pub(crate) fn retarget_end(
     checker: &CollisionChecker,
     cost: &TimeCost,
     mut path: Vec<Vec<f64>>,
     resolution: f64,
     mut nearest_goal: impl FnMut(&[f64]) -> Option<Vec<f64>>,
+    budget: &Budget,
 ) -> Vec<Vec<f64>> {
     // At most TRIES vertices, evenly spread, on a long path.
     const TRIES: usize = 8;
     let last = path.len().saturating_sub(1);
     let stride = last.div_ceil(TRIES).max(1);
     for k in (0..last).step_by(stride) {
+        if budget.expired() {
+            break;
+        }
         let Some(goal) = nearest_goal(&path[k]) else {
             continue;
         };
@@ -257,11 +265,13 @@ pub(crate) fn retarget_end(
 
 /// Greedy shortcut from the start: the farthest vertex reachable in one
 /// certified straight motion (tried by samples `resolution` apart first),
-/// again and again.
+/// again and again. Past `budget`'s deadline (which cancels the plan) the
+/// rest of the path is kept as it is.
 pub(crate) fn greedy(
     checker: &CollisionChecker,
     path: &[Vec<f64>],
     resolution: f64,
+    budget: &Budget,
 ) -> Vec<Vec<f64>> {
     let Some(first) = path.first() else {
         return Vec::new();
@@ -269,6 +279,10 @@ pub(crate) fn greedy(
     let mut out = vec![first.clone()];
     let mut i = 0;
     while i + 1 < path.len() {
+        if budget.expired() {
+            out.extend_from_slice(&path[i + 1..]);
+            break;
+        }
         let mut next = i + 1;
         for j in (i + 2..path.len()).rev() {
             if free_prefix(checker, &path[i], &path[j], resolution) == 1.0

@@ -5,6 +5,7 @@
 #![allow(clippy::unwrap_used, missing_docs, unreachable_pub)]
 
 mod consumer;
+mod determinism;
 mod limits;
 mod random;
 mod recheck;
