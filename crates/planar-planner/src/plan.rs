@@ -303,7 +303,7 @@ pub enum NoPath {
     GoalInCollision(#[source] Violation),
     /// Configurations meeting the goal were found, but none is free.
     #[error(
-        "every one of the {found} configurations found that meet the goal collides with an obstacle, after the search for free ones had its share of the budget (the closest miss: {closest}): move the goal away from the obstacles"
+        "every one of the {found} configurations found that meet the goal collides with an obstacle, after the search for free ones used its attempts (the closest miss: {closest}): move the goal away from the obstacles"
     )]
     NoFreeGoalConfiguration {
         /// Goal configurations found.

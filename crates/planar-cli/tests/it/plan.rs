@@ -364,3 +364,91 @@ fn a_motion_too_slow_for_a_plan_is_no_path_naming_the_joint() {
         assert!(reason.contains(needle), "{reason} should name {needle}");
     }
 }
+
+/// Spin loops on every core of the test process while alive: the load of
+/// a busy machine on the `planar` child it spawns meanwhile.
+struct Busy {
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    threads: Vec<std::thread::JoinHandle<()>>,
+}
+
+impl Busy {
+    fn start() -> Busy {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        let stop = std::sync::Arc::new(AtomicBool::new(false));
+        let threads = (0..cores)
+            .map(|i| {
+                let stop = std::sync::Arc::clone(&stop);
+                std::thread::spawn(move || {
+                    let mut x = i as u64 + 1;
+                    while !stop.load(Ordering::Relaxed) {
+                        for _ in 0..10_000 {
+                            x = x.wrapping_mul(6364136223846793005).wrapping_add(1);
+                        }
+                        std::hint::black_box(x);
+                    }
+                })
+            })
+            .collect();
+        Busy { stop, threads }
+    }
+}
+
+impl Drop for Busy {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+    }
+}
+
+/// The determinism promise of docs/formats.md: the same scene and seed
+/// give the same bytes idle and with every core busy (the planner's stages
+/// stop by counts of work; the clock only cancels), for the fast configs
+/// scenes and 3 seeds each, with a budget no loaded run exhausts.
+#[test]
+fn plan_output_is_byte_identical_idle_and_under_load() {
+    let scenes = [
+        "paper",
+        "u-trap",
+        "narrow-passage",
+        "cluttered",
+        "goal-in-zone",
+        "horn-10",
+    ];
+    for scene in scenes {
+        let path = format!("configs/scenes/{scene}.toml");
+        for seed in ["1", "2", "3"] {
+            let args = [
+                "plan",
+                path.as_str(),
+                "--seed",
+                seed,
+                "--timeout-ms",
+                "120000",
+            ];
+            let idle = planar(&args);
+            let loaded = {
+                let _busy = Busy::start();
+                planar(&args)
+            };
+            assert_eq!(
+                idle.status.code(),
+                loaded.status.code(),
+                "{scene} seed {seed}"
+            );
+            assert!(
+                matches!(idle.status.code(), Some(0 | 3)),
+                "{scene} seed {seed}: {}",
+                stderr(&idle)
+            );
+            assert!(
+                idle.stdout == loaded.stdout,
+                "{scene} seed {seed}: the output differs under load"
+            );
+            assert!(!stdout(&idle).contains("no path found within"), "{scene}");
+        }
+    }
+}

@@ -343,6 +343,13 @@ fn invalid_options_are_refused_at_once() {
             },
             ..PlannerOptions::default()
         },
+        PlannerOptions {
+            paper: planar_planner::PaperOptions {
+                max_solves: 0,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
     ];
     for options in cases {
         let started = std::time::Instant::now();
