@@ -14,6 +14,15 @@ plan, TOPP-RA (toppra's `TOPPRA` with joint velocity and acceleration
 constraints, a grid with every breakpoint and `--per-piece` points per
 piece, rest at both ends) times the same path. Prints the markdown table of
 docs/benchmarks.md's "Trajectories" section.
+
+Not done yet (issue 20's motion-quality target): OMPL KPIECE1's simplified
+paths on the same problems, written by benches/scripts/ompl_chain_compare.py
+to target/ompl-peer/paths/PROBLEM-N-COLLISION-kpiece.csv (per exactly
+solved run, its states in degrees, straight joint-space motions between
+consecutive rows), timed here by TOPP-RA under the scene robot's limits
+(those `trajectory-export` reports), rest at both ends, beside our duration.
+The paths are polylines (OMPL's B-spline smoothing leaves many short
+segments): a fair timing must say how it treats their corners.
 """
 
 import json
