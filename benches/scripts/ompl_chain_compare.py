@@ -25,6 +25,7 @@ In one run, one after another on this machine:
   nothing subtracted; success is exit 0 with `"status":"ok"`.
 - The floor: `planar check configs/robots/planar-2r.toml`, a command that
   does no work, SEEDS times.
+Problem by problem: OMPL's runs, then ours on the scenes that match.
 
 Writes the tables into docs/benchmarks.md as the section "## OMPL's planar
 chains" (kept by `cargo xtask bench`), replacing it if present, else before
@@ -191,30 +192,30 @@ def main():
         pairs.append((label, scene, key))
     problems = list(dict.fromkeys(key for _, _, key in pairs))
 
+    # Problem by problem, OMPL's runs then ours, so that the two sides of a
+    # row are measured close together on a machine whose load may change.
     ompl = {}
-    if not opts.skip_ompl:
-        for key in problems:
-            for planner in planners:
-                ompl[key + (planner,)] = run_ompl(*key, planner, opts.seeds, opts.ompl_timeout)
-                runs = ompl[key + (planner,)]
-                solved = [r for r in runs if r[0] == "exact"]
-                print(f"ompl {key} {planner}: {len(solved)}/{len(runs)} solved, solve "
-                      f"{ms_range([r[1] for r in solved])} ms", file=sys.stderr, flush=True)
-
     planar = {}
     floor = []
     with tempfile.TemporaryDirectory() as tmp:
         out = pathlib.Path(tmp) / "out"
         for _ in range(opts.seeds):
             floor.append(run_planar(FLOOR, out)[1])
-        for label, scene, key in pairs:
-            if scene is None or label in planar:
-                continue
-            planar[label] = [run_planar(["plan", str(scene), "--seed", str(s)], out)
-                             for s in range(opts.seeds)]
-            ok = [t for good, t in planar[label] if good]
-            print(f"planar {label}: {len(ok)}/{opts.seeds}, {ms_range(ok)} ms", file=sys.stderr,
-                  flush=True)
+        for key in problems:
+            for planner in [] if opts.skip_ompl else planners:
+                runs = run_ompl(*key, planner, opts.seeds, opts.ompl_timeout)
+                ompl[key + (planner,)] = runs
+                solved = [r for r in runs if r[0] == "exact"]
+                print(f"ompl {key} {planner}: {len(solved)}/{len(runs)} solved, solve "
+                      f"{ms_range([r[1] for r in solved])} ms", file=sys.stderr, flush=True)
+            for label, scene, pair_key in pairs:
+                if pair_key != key or scene is None or label in planar:
+                    continue
+                planar[label] = [run_planar(["plan", str(scene), "--seed", str(s)], out)
+                                 for s in range(opts.seeds)]
+                ok = [t for good, t in planar[label] if good]
+                print(f"planar {label}: {len(ok)}/{opts.seeds}, {ms_range(ok)} ms",
+                      file=sys.stderr, flush=True)
 
     section = report(opts, planners, problems, pairs, ompl, planar, floor)
     if opts.print_only:
