@@ -37,7 +37,9 @@ machinery).
 
 Options: --ompl-timeout S (default 5), --planners kpiece,stride,rrtconnect,
 --only SUBSTRING (rows whose OMPL problem or scene contains it), --skip-ompl
-(the planar side alone, for a quick look), --print-only.
+(the planar side alone, for a quick look), --print-only, --resume (reuse
+the results of an interrupted run with the same SEEDS and --ompl-timeout,
+kept in target/ompl-peer/results-SEEDS-TIMEOUT.json as each row is done).
 Development runs: `python3 benches/scripts/ompl_chain_compare.py 3
 --ompl-timeout 2 --print-only`.
 """
@@ -171,6 +173,7 @@ def main():
     parser.add_argument("--only", default="")
     parser.add_argument("--skip-ompl", action="store_true")
     parser.add_argument("--print-only", action="store_true")
+    parser.add_argument("--resume", action="store_true")
     opts = parser.parse_args()
     planners = [p for p in opts.planners.split(",") if p]
     for p in planners:
@@ -196,14 +199,25 @@ def main():
     # row are measured close together on a machine whose load may change.
     ompl = {}
     planar = {}
-    floor = []
+    cache_file = PEER_DIR / f"results-{opts.seeds}-{opts.ompl_timeout:g}.json"
+    cache = {}
+    if opts.resume and cache_file.exists():
+        cache = json.loads(cache_file.read_text())
+
+    def cached(name, compute):
+        if name not in cache:
+            cache[name] = compute()
+            PEER_DIR.mkdir(parents=True, exist_ok=True)
+            cache_file.write_text(json.dumps(cache))
+        return cache[name]
+
     with tempfile.TemporaryDirectory() as tmp:
         out = pathlib.Path(tmp) / "out"
-        for _ in range(opts.seeds):
-            floor.append(run_planar(FLOOR, out)[1])
+        floor = cached("floor", lambda: [run_planar(FLOOR, out)[1] for _ in range(opts.seeds)])
         for key in problems:
             for planner in [] if opts.skip_ompl else planners:
-                runs = run_ompl(*key, planner, opts.seeds, opts.ompl_timeout)
+                runs = cached(f"ompl {key} {planner}",
+                              lambda: run_ompl(*key, planner, opts.seeds, opts.ompl_timeout))
                 ompl[key + (planner,)] = runs
                 solved = [r for r in runs if r[0] == "exact"]
                 print(f"ompl {key} {planner}: {len(solved)}/{len(runs)} solved, solve "
@@ -211,8 +225,9 @@ def main():
             for label, scene, pair_key in pairs:
                 if pair_key != key or scene is None or label in planar:
                     continue
-                planar[label] = [run_planar(["plan", str(scene), "--seed", str(s)], out)
-                                 for s in range(opts.seeds)]
+                planar[label] = cached(f"planar {label}", lambda: [
+                    run_planar(["plan", str(scene), "--seed", str(s)], out)
+                    for s in range(opts.seeds)])
                 ok = [t for good, t in planar[label] if good]
                 print(f"planar {label}: {len(ok)}/{opts.seeds}, {ms_range(ok)} ms",
                       file=sys.stderr, flush=True)
