@@ -10,9 +10,8 @@
 //              self-intersection) | walls (the same checker without the
 //              self-intersection test)
 //   PLANNER:   kpiece | stride | rrtconnect (OMPL's defaults throughout)
-//   RUNS:      how many runs, one after another in this process, as
-//              ompl::tools::Benchmark does them (planner cleared, solution
-//              paths cleared, between runs)
+//   RUNS:      how many runs, one after another in this process (a fresh
+//              planner and no solution paths at the start of each)
 //   TIMEOUT_S: the solve budget of each run, seconds
 //   SEED:      ompl::RNG::setSeed, before anything is built
 //   PATHS:     optional file: every exactly solved run's simplified path,
@@ -52,7 +51,9 @@
 //   checking resolution 0.001 as the demo sets it.
 // What differs from the demos: runs are timed by this file (steady_clock
 // around the two calls) instead of ompl::tools::Benchmark, whose "time" is
-// the same solve call; a corridor/constricted run gets a fresh goal whose
+// the same solve call; each run has a fresh planner (set up before the
+// clock starts; Benchmark clears one planner between runs); the walls-only
+// variant is not in the demos; a corridor/constricted run gets a fresh goal whose
 // sampling thread starts just before its solve (the demo's Benchmark shares
 // one goal, sampling in the background since its construction, across all
 // runs); environment files are not written.
@@ -779,9 +780,7 @@ int main(int argc, char **argv) {
         return usage();
     }
 
-    ob::PlannerPtr planner = makePlanner(plannerName, ss->getSpaceInformation());
-    if (!planner) return usage();
-    ss->setPlanner(planner);
+    if (!makePlanner(plannerName, ss->getSpaceInformation())) return usage();
     const bool lazyGoal = problem != "horn";
 
     for (long run = 0; run < runs; ++run) {
@@ -789,10 +788,14 @@ int main(int argc, char **argv) {
         if (lazyGoal) {
             goal = std::make_shared<PlanarManipulatorIKGoal>(ss->getSpaceInformation(), goalFrame, manipulator.get());
             goal->setThreshold(1e-3);
-            ss->setGoal(goal);  // also clears the planner
+            ss->setGoal(goal);
         }
+        // A fresh planner per run (Benchmark clears one planner between
+        // runs instead; reusing a cleared RRTConnect here ended, after some
+        // ten 5-s runs on horn-25, in a nearest-neighbour query on a state
+        // with garbage values that never returned).
+        ss->setPlanner(makePlanner(plannerName, ss->getSpaceInformation()));
         ss->setup();
-        planner->clear();
         ss->getProblemDefinition()->clearSolutionPaths();
         if (goal) goal->startSampling();
 

@@ -121,17 +121,25 @@ def run_ompl(problem, n, collision, planner, runs, timeout):
     command = [str(BINARY), problem, str(n), collision, planner, str(runs), str(timeout), "1"]
     if paths:
         command.append(str(paths))
-    done = subprocess.run(command, capture_output=True, text=True,
-                          timeout=runs * (timeout + 30) + 60)
-    if done.returncode != 0:
-        sys.exit(f"ompl_chain_compare: {' '.join(command)} failed: {done.stderr.strip()}")
+    try:
+        done = subprocess.run(command, capture_output=True, text=True,
+                              timeout=runs * (timeout + 30) + 60)
+        if done.returncode != 0:
+            sys.exit(f"ompl_chain_compare: {' '.join(command)} failed: {done.stderr.strip()}")
+        stdout = done.stdout
+    except subprocess.TimeoutExpired as hung:
+        # The runs it finished count; the rest are failures.
+        stdout = hung.stdout.decode() if isinstance(hung.stdout, bytes) else (hung.stdout or "")
+        print(f"ompl_chain_compare: {' '.join(command)} hung; its unfinished runs count as "
+              "failures", file=sys.stderr)
     out = []
-    for line in done.stdout.splitlines():
+    for line in stdout.splitlines():
         word = line.split()
         if len(word) != 7 or word[0] != "run":
             sys.exit(f"ompl_chain_compare: unexpected ompl_chain output: {line!r}")
         dense = {"ok": True, "bad": False}.get(word[6])
         out.append((word[2], float(word[3]), float(word[4]), dense))
+    out += [("hung", timeout, 0.0, None)] * (runs - len(out))
     return out
 
 
