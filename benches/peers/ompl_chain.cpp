@@ -22,7 +22,8 @@
 //              them in [-180, 180))
 // Prints one line per run:
 //   run I STATUS SOLVE_S SIMPLIFY_S STATES DENSE
-// STATUS is exact, approximate or none; SOLVE_S the wall time of
+// STATUS is exact, approximate, none or hung (the solve ran 10 s past its
+// budget without returning: the line is the last, the exit code 3); SOLVE_S the wall time of
 // SimpleSetup::solve (the planner's solve: what Benchmark records as
 // "time"), SIMPLIFY_S that of SimpleSetup::simplifySolution() (Benchmark's
 // "simplification time"), STATES the simplified path's state count, DENSE
@@ -72,6 +73,7 @@
 
 #include <Eigen/Dense>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +82,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -783,7 +786,31 @@ int main(int argc, char **argv) {
     if (!makePlanner(plannerName, ss->getSpaceInformation())) return usage();
     const bool lazyGoal = problem != "horn";
 
+    // The watchdog: a solve still running 10 s past its budget does not
+    // check its termination condition any more (RRTConnect on the horn
+    // with self-collision, now and then, in a nearest-neighbour query on a
+    // state of garbage values): report the run as hung and end the process.
+    std::atomic<bool> solving(false);
+    std::atomic<long> current(0);
+    std::thread([&solving, &current, timeout] {
+        long watched = -1;
+        auto since = std::chrono::steady_clock::now();
+        for (;;) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            const auto now = std::chrono::steady_clock::now();
+            if (!solving.load() || current.load() != watched) {
+                watched = solving.load() ? current.load() : -1;
+                since = now;
+            } else if (seconds(now - since) > timeout + 10.0) {
+                std::printf("run %ld hung %.6f 0 0 -\n", watched, seconds(now - since));
+                std::fflush(stdout);
+                std::_Exit(3);
+            }
+        }
+    }).detach();
+
     for (long run = 0; run < runs; ++run) {
+        current.store(run);
         std::shared_ptr<PlanarManipulatorIKGoal> goal;
         if (lazyGoal) {
             goal = std::make_shared<PlanarManipulatorIKGoal>(ss->getSpaceInformation(), goalFrame, manipulator.get());
@@ -800,7 +827,9 @@ int main(int argc, char **argv) {
         if (goal) goal->startSampling();
 
         const auto t0 = std::chrono::steady_clock::now();
+        solving.store(true);
         ob::PlannerStatus status = ss->solve(ob::timedPlannerTerminationCondition(timeout));
+        solving.store(false);
         const auto t1 = std::chrono::steady_clock::now();
         if (goal) goal->stopSampling();
         (void)status;

@@ -113,33 +113,45 @@ def ompl_version():
 
 
 def run_ompl(problem, n, collision, planner, runs, timeout):
-    """Per run: (status, solve s, simplify s, dense-valid or None)."""
+    """Per run: (status, solve s, simplify s, dense-valid or None). A run
+    that hangs (ompl_chain's watchdog ends the process) counts as a failure
+    and the remaining runs go on in a new process, seeded 1 + runs done."""
     paths = None
     if planner == "kpiece":
         (PEER_DIR / "paths").mkdir(parents=True, exist_ok=True)
         paths = PEER_DIR / "paths" / f"{problem}-{n}-{collision}-kpiece.csv"
-    command = [str(BINARY), problem, str(n), collision, planner, str(runs), str(timeout), "1"]
-    if paths:
-        command.append(str(paths))
-    try:
-        done = subprocess.run(command, capture_output=True, text=True,
-                              timeout=runs * (timeout + 30) + 60)
-        if done.returncode != 0:
-            sys.exit(f"ompl_chain_compare: {' '.join(command)} failed: {done.stderr.strip()}")
-        stdout = done.stdout
-    except subprocess.TimeoutExpired as hung:
-        # The runs it finished count; the rest are failures.
-        stdout = hung.stdout.decode() if isinstance(hung.stdout, bytes) else (hung.stdout or "")
-        print(f"ompl_chain_compare: {' '.join(command)} hung; its unfinished runs count as "
-              "failures", file=sys.stderr)
     out = []
-    for line in stdout.splitlines():
-        word = line.split()
-        if len(word) != 7 or word[0] != "run":
-            sys.exit(f"ompl_chain_compare: unexpected ompl_chain output: {line!r}")
-        dense = {"ok": True, "bad": False}.get(word[6])
-        out.append((word[2], float(word[3]), float(word[4]), dense))
-    out += [("hung", timeout, 0.0, None)] * (runs - len(out))
+    while len(out) < runs:
+        command = [str(BINARY), problem, str(n), collision, planner, str(runs - len(out)),
+                   str(timeout), str(1 + len(out))]
+        if paths:
+            part = paths.with_suffix(f".part{len(out)}")
+            command.append(str(part))
+        done = subprocess.run(command, capture_output=True, text=True,
+                              timeout=(runs - len(out)) * (timeout + 30) + 60)
+        if done.returncode not in (0, 3):
+            sys.exit(f"ompl_chain_compare: {' '.join(command)} failed: {done.stderr.strip()}")
+        first = len(out)
+        for line in done.stdout.splitlines():
+            word = line.split()
+            if len(word) != 7 or word[0] != "run":
+                sys.exit(f"ompl_chain_compare: unexpected ompl_chain output: {line!r}")
+            dense = {"ok": True, "bad": False}.get(word[6])
+            out.append((word[2], float(word[3]), float(word[4]), dense))
+        if paths:
+            # Runs renumbered from the whole row's count.
+            rows = part.read_text().splitlines()
+            part.unlink()
+            with open(paths, "w" if first == 0 else "a") as f:
+                if first == 0:
+                    f.write(rows[0] + "\n")
+                for row in rows[1:]:
+                    run, rest = row.split(",", 1)
+                    f.write(f"{int(run) + first},{rest}\n")
+        if done.returncode == 3:
+            print(f"ompl_chain_compare: {' '.join(command)}: a run hung", file=sys.stderr)
+        elif len(out) < runs:
+            sys.exit(f"ompl_chain_compare: {' '.join(command)} ended early")
     return out
 
 
@@ -269,7 +281,11 @@ def report(opts, planners, problems, pairs, ompl, planar, floor):
         "as time and simplification time), medians and ranges over the exactly solved "
         "runs. \"Dense\" counts the simplified paths whose every motion is still valid "
         "for OMPL's own checker at 100 times its motion resolution (OMPL certifies states "
-        "a step apart, not the motion between them).")
+        "a step apart, not the motion between them). \"Hung\": runs whose solve was still "
+        "running 10 s past its budget, not checking its termination condition any more "
+        "(RRT-Connect on the self-collision horns: a nearest-neighbour query on a state of "
+        "garbage values); they count as failures, and the row's remaining runs go on in a new "
+        "process.")
     lines.append("")
     if ompl:
         lines.append("| problem | links | collision | planner | solved | solve ms | simplify ms | "
@@ -280,9 +296,11 @@ def report(opts, planners, problems, pairs, ompl, planar, floor):
                 runs = ompl[key + (planner,)]
                 solved = [r for r in runs if r[0] == "exact"]
                 dense = sum(1 for r in solved if r[3])
+                hung = sum(1 for r in runs if r[0] == "hung")
                 lines.append(
                     f"| {key[0]} | {key[1]} | {key[2]} | {PLANNERS[planner]} | "
-                    f"{len(solved)}/{len(runs)} | {ms_range([r[1] for r in solved])} | "
+                    f"{len(solved)}/{len(runs)}{f' ({hung} hung)' if hung else ''} | "
+                    f"{ms_range([r[1] for r in solved])} | "
                     f"{ms_range([r[2] for r in solved])} | "
                     f"{ms_range([r[1] + r[2] for r in solved])} | "
                     f"{f'{dense}/{len(solved)}' if solved else '-'} |")
