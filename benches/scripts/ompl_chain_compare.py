@@ -227,6 +227,7 @@ def main():
     def cached(name, compute):
         if name not in cache:
             cache[name] = compute()
+            cache.setdefault("load", []).append(os.getloadavg()[0])
             PEER_DIR.mkdir(parents=True, exist_ok=True)
             cache_file.write_text(json.dumps(cache))
         return cache[name]
@@ -252,7 +253,7 @@ def main():
                 print(f"planar {label}: {len(ok)}/{opts.seeds}, {ms_range(ok)} ms",
                       file=sys.stderr, flush=True)
 
-    section = report(opts, planners, problems, pairs, ompl, planar, floor)
+    section = report(opts, planners, problems, pairs, ompl, planar, floor, cache.get("load"))
     if opts.print_only:
         print(section)
     else:
@@ -260,7 +261,7 @@ def main():
         print(section)
 
 
-def report(opts, planners, problems, pairs, ompl, planar, floor):
+def report(opts, planners, problems, pairs, ompl, planar, floor, load):
     k = opts.seeds
     lines = [HEADING, KEPT, ""]
     lines.append(
@@ -268,7 +269,10 @@ def report(opts, planners, problems, pairs, ompl, planar, floor):
         "beside `planar plan` on the matching scenes, in one run of `python3 "
         f"benches/scripts/ompl_chain_compare.py {k}"
         + (f" --ompl-timeout {opts.ompl_timeout:g}" if opts.ompl_timeout != 5.0 else "")
-        + f"` (this machine, {os.cpu_count()} cores, nothing pinned). The OMPL side "
+        + f"` (this machine, {os.cpu_count()} cores, nothing pinned"
+        + (f"; the 1-minute load average {min(load):.1f}–{max(load):.1f} as the rows ended"
+           if load else "")
+        + "). The OMPL side "
         "is `benches/peers/ompl_chain.cpp`: the horn of `demos/KinematicChainBenchmark.cpp` "
         "(`createHornEnvironment(N, ln N / N)`, wrapping joints, the demo's segment checker "
         "with the chain's self-intersection (`self`) or without it (`walls`), OMPL's default "
