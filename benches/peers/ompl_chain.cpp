@@ -818,9 +818,9 @@ int main(int argc, char **argv) {
             ss->setGoal(goal);
         }
         // A fresh planner per run (Benchmark clears one planner between
-        // runs instead; reusing a cleared RRTConnect here ended, after some
-        // ten 5-s runs on horn-25, in a nearest-neighbour query on a state
-        // with garbage values that never returned).
+        // runs instead): no state carried over from an earlier run. (It
+        // was tried against the hang the watchdog catches; that happens
+        // with fresh planners too.)
         ss->setPlanner(makePlanner(plannerName, ss->getSpaceInformation()));
         ss->setup();
         ss->getProblemDefinition()->clearSolutionPaths();
