@@ -98,6 +98,11 @@ pub struct Candidate {
     pub q: Vec<f64>,
 }
 
+/// A crossing of a family with a ray: the sweeping joint's value, the
+/// radius, the end point (world) and the family's unit normal there
+/// (`None` where the end does not move along the family).
+type Crossing = (f64, f64, DVec2, Option<DVec2>);
+
 /// A column of a joint before the sweeping one, at a limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum PrefixColumn {
@@ -135,8 +140,36 @@ fn dir(a: f64) -> DVec2 {
 /// incomplete and the caller falls back to the sampled search.
 pub(crate) const VISIT_BUDGET: usize = 2_000_000;
 
-/// Angular tolerance of the alignment and limit fits, radians.
+/// Angular tolerance of the alignment and limit fits, radians: the least
+/// one; a crossing on an arc of radius rho may also pass a limit by
+/// [`POSITION_EPS`] of the scale along the arc.
 const ANGLE_EPS: f64 = 1e-12;
+
+/// How far, as a fraction of the robot's reach, a crossing may lie beyond
+/// the end of its curve's range and still be taken (clamped to the end):
+/// some thousand times the rounding of a coordinate of that size, and far
+/// below the output's witness tolerance (1e-6 up to a reach of 1e7).
+pub(crate) const POSITION_EPS: f64 = 1e-13;
+
+/// Lengths below this fraction of the reach are zero: a piece of the chain
+/// that short is rounding (a chain of 64 pieces of the reach's length
+/// rounds to some 1e-14 of it), not a link, and is treated as a point
+/// about which the joints at its ends turn together. A real link of
+/// 1e-6 on an arm of reach 1e6 is 1e-12 of it and counts as a link.
+pub(crate) const ZERO_LENGTH: f64 = 1e-14;
+
+/// The angular tolerance, radians, for a crossing on an arc of radius
+/// `rho`: [`ANGLE_EPS`], or the angle that moves the end by `eps` (a
+/// length) where that is larger (small arcs far from the origin, whose
+/// angles are known only to the rounding of the coordinates over rho),
+/// at most a quarter turn.
+fn arc_eps(rho: f64, eps: f64) -> f64 {
+    if rho > 0.0 {
+        (eps / rho).clamp(ANGLE_EPS, FRAC_PI_2)
+    } else {
+        FRAC_PI_2
+    }
+}
 
 /// The piece being accumulated during the suffix enumeration.
 #[derive(Debug, Clone, Copy)]
@@ -231,7 +264,8 @@ impl<'r> Suffix<'r> {
         at_end: bool,
         next: Next<'_, 'r>,
     ) {
-        let eps = 1e-12 * self.scale;
+        let eps = POSITION_EPS * self.scale;
+        let zero = ZERO_LENGTH * self.scale;
         let robot = self.robot;
         let Some(f) = piece.anchor else {
             // The first piece of a revolute sweep sets the line; the piece
@@ -253,13 +287,13 @@ impl<'r> Suffix<'r> {
                 };
                 self.q[j] = t;
                 v = piece.a + t * d;
-                ell = Some(if v.length() > eps {
+                ell = Some(if v.length() > zero {
                     v / v.length()
                 } else {
                     d.perp()
                 });
             } else if !self.prismatic_sweep {
-                if v.length() <= eps {
+                if v.length() <= zero {
                     if at_end {
                         // The end sits on the sweeping centre: a point.
                         next(self, pos, piece.rot, None, 0);
@@ -294,7 +328,7 @@ impl<'r> Suffix<'r> {
                 };
                 self.q[j] = t;
                 let v = rotate(piece.a + t * d, turned);
-                let line = if v.length() > eps {
+                let line = if v.length() > zero {
                     v / v.length()
                 } else {
                     rotate(d.perp(), turned)
@@ -304,7 +338,7 @@ impl<'r> Suffix<'r> {
                 self.sweep_slack &= !(1 << f);
                 return;
             }
-            if piece.a.length() <= eps {
+            if piece.a.length() <= zero {
                 if at_end {
                     // The end sits on the sweeping centre: a point.
                     self.sweep_slack |= 1 << f;
@@ -334,7 +368,7 @@ impl<'r> Suffix<'r> {
             // Turn the slide perpendicular to the line.
             Some((_, d)) => angle_of(ell) + FRAC_PI_2 - angle_of(d) - piece.before,
             None => {
-                if piece.a.length() <= eps {
+                if piece.a.length() <= zero {
                     // A piece of length zero: the anchor's angle does not
                     // move the next point; at the end it moves nothing, in
                     // the middle it merges with the next anchor's.
@@ -494,7 +528,7 @@ impl<'r> Suffix<'r> {
             // frame.
             DVec2::new(0.0, 1.0)
         } else {
-            if end.length() <= 1e-12 * self.scale {
+            if end.length() <= ZERO_LENGTH * self.scale {
                 // The end stays on p_s: the family's image is that point,
                 // which can be the whole workspace of a degenerate chain.
                 self.out.push(SuffixFamily {
@@ -812,7 +846,7 @@ impl BoundaryCurves {
                             start: p + rotate(end, frame),
                             dir: dir(frame),
                         }
-                    } else if end.length() <= 1e-12 * scale {
+                    } else if end.length() <= ZERO_LENGTH * scale {
                         Sweep::Point { at: p }
                     } else {
                         Sweep::Arc {
@@ -870,99 +904,89 @@ impl BoundaryCurves {
     /// unsorted.
     pub fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
         let mut out = Vec::new();
-        let r_eps = 1e-12 * self.scale;
+        let r_eps = POSITION_EPS * self.scale;
         for family in &self.families {
             let joint = robot.joints()[family.s];
-            let mut crossings = [None, None];
+            let mut crossings: [Option<Crossing>; 2] = [None, None];
             match family.sweep {
                 Sweep::Point { at } => {
                     let m = at - origin;
                     if m.perp_dot(u).abs() <= r_eps && m.dot(u) >= -r_eps {
-                        crossings[0] = Some((joint.min(), at));
+                        crossings[0] = Some((joint.min(), m.dot(u), at, None));
                     }
                 }
                 Sweep::Arc { centre, frame, w } => {
-                    let rho2 = w.length_squared();
-                    let m = origin - centre;
-                    let b = m.dot(u);
-                    let disc = b * b - m.length_squared() + rho2;
-                    if disc < 0.0 {
+                    // In the ray's frame: the centre lies `along` the ray
+                    // and `off` to its left, and a crossing at r = along + h
+                    // is h u - off u_perp from the centre, with
+                    // h^2 = rho^2 - off^2. Products of lengths near rho, not
+                    // differences of squares of the distance to the origin:
+                    // an arc of radius 1e-6 a million units out keeps its
+                    // precision (its squares there round to 1e-4).
+                    let rho = w.length();
+                    let m = centre - origin;
+                    let along = m.dot(u);
+                    let off = u.perp_dot(m);
+                    if off.abs() > rho + r_eps {
                         continue;
                     }
-                    let root = disc.sqrt();
-                    for (slot, r) in crossings.iter_mut().zip([-b - root, -b + root]) {
+                    let half = ((rho - off.abs()).max(0.0) * (rho + off.abs())).sqrt();
+                    let hi = joint.max() + width(robot, family.sweep_slack);
+                    let eps = arc_eps(rho, r_eps);
+                    let sides: &[f64] = if half > 0.0 { &[-1.0, 1.0] } else { &[1.0] };
+                    for (slot, side) in crossings.iter_mut().zip(sides) {
+                        let h = side * half;
+                        let r = along + h;
                         if r < -r_eps {
                             continue;
                         }
-                        let r = r.max(0.0);
-                        let x = origin + r * u - centre;
+                        let x = h * u - off * u.perp();
                         let theta = angle_of(x) - frame - angle_of(w);
-                        let hi = joint.max() + width(robot, family.sweep_slack);
-                        if let Some(theta) = fit(theta, joint.min(), hi, ANGLE_EPS) {
-                            *slot = Some((theta, x + centre));
+                        if let Some(theta) = fit(theta, joint.min(), hi, eps) {
+                            // The normal of the configuration reported
+                            // (theta clamped into the range), on which the
+                            // prefix's sign test is taken.
+                            let normal = dir(frame + theta + angle_of(w));
+                            *slot = Some((theta, r, centre + x, Some(normal)));
                         }
-                    }
-                    if disc == 0.0 {
-                        crossings[1] = None;
                     }
                 }
                 Sweep::Segment { start, dir: d } => {
                     // start + h d = origin + r u.
                     let det = d.perp_dot(u);
                     let m = origin - start;
-                    if det.abs() <= 1e-12 {
+                    if det.abs() <= ANGLE_EPS {
                         // Along the ray: its ends are the crossings.
                         if m.perp_dot(u).abs() <= r_eps {
                             for (slot, h) in crossings.iter_mut().zip([joint.min(), joint.max()]) {
                                 let x = start + h * d;
-                                if (x - origin).dot(u) >= -r_eps {
-                                    *slot = Some((h, x));
+                                let r = (x - origin).dot(u);
+                                if r >= -r_eps {
+                                    *slot = Some((h, r, x, Some(d.perp())));
                                 }
                             }
                         }
-                        for (value, x) in crossings.into_iter().flatten() {
-                            self.push(robot, family, value, x, origin, u, &mut out);
+                    } else {
+                        let h = m.perp_dot(u) / det;
+                        let r = m.perp_dot(d) / det;
+                        if r >= -r_eps
+                            && let Some(h) = fit_linear(h, joint.min(), joint.max(), r_eps)
+                        {
+                            crossings[0] = Some((h, r, origin + r * u, Some(d.perp())));
                         }
-                        continue;
-                    }
-                    let h = m.perp_dot(u) / det;
-                    let r = m.perp_dot(d) / det;
-                    if r < -r_eps {
-                        continue;
-                    }
-                    if let Some(h) = fit_linear(h, joint.min(), joint.max(), r_eps) {
-                        crossings[0] = Some((h, origin + r * u));
                     }
                 }
             }
-            for (value, x) in crossings.into_iter().flatten() {
-                self.push(robot, family, value, x, origin, u, &mut out);
+            for (value, r, x, normal) in crossings.into_iter().flatten() {
+                if self.prefix_holds(family, x, normal) {
+                    out.push(Candidate {
+                        r: r.max(0.0),
+                        q: witness(robot, family, value),
+                    });
+                }
             }
         }
         out
-    }
-
-    /// Records the crossing at `x` (sweeping value `value`) if the prefix
-    /// passes its sign test there.
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &self,
-        robot: &Robot,
-        family: &Family,
-        value: f64,
-        x: DVec2,
-        origin: DVec2,
-        u: DVec2,
-        out: &mut Vec<Candidate>,
-    ) {
-        if !self.prefix_holds(family, x) {
-            return;
-        }
-        let r = (x - origin).dot(u).max(0.0);
-        out.push(Candidate {
-            r,
-            q: witness(robot, family, value),
-        });
     }
 
     /// The points of the families where the end moves parallel to `w` (a
@@ -974,11 +998,12 @@ impl BoundaryCurves {
     pub(crate) fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
         let mut out = Vec::new();
         let w = w.normalize();
+        let r_eps = POSITION_EPS * self.scale;
         for family in &self.families {
             let joint = robot.joints()[family.s];
-            let mut found: Vec<(f64, DVec2)> = Vec::new();
+            let mut found: Vec<(f64, DVec2, Option<DVec2>)> = Vec::new();
             match family.sweep {
-                Sweep::Point { at } => found.push((joint.min(), at)),
+                Sweep::Point { at } => found.push((joint.min(), at, None)),
                 Sweep::Arc {
                     centre,
                     frame,
@@ -986,24 +1011,26 @@ impl BoundaryCurves {
                 } => {
                     let rho = v.length();
                     let hi = joint.max() + width(robot, family.sweep_slack);
+                    let eps = arc_eps(rho, r_eps);
                     for side in [1.0, -1.0] {
-                        let x = centre + side * rho * w.perp();
-                        let theta = angle_of(x - centre) - frame - angle_of(v);
-                        if let Some(theta) = fit(theta, joint.min(), hi, ANGLE_EPS) {
-                            found.push((theta, x));
+                        let x = side * rho * w.perp();
+                        let theta = angle_of(x) - frame - angle_of(v);
+                        if let Some(theta) = fit(theta, joint.min(), hi, eps) {
+                            let normal = dir(frame + theta + angle_of(v));
+                            found.push((theta, centre + x, Some(normal)));
                         }
                     }
                 }
                 Sweep::Segment { start, dir: d } => {
                     if d.perp_dot(w).abs() <= ANGLE_EPS {
                         for h in [joint.min(), joint.max()] {
-                            found.push((h, start + h * d));
+                            found.push((h, start + h * d, Some(d.perp())));
                         }
                     }
                 }
             }
-            for (value, x) in found {
-                if self.prefix_holds(family, x) {
+            for (value, x, normal) in found {
+                if self.prefix_holds(family, x, normal) {
                     out.push((x, witness(robot, family, value)));
                 }
             }
@@ -1012,22 +1039,12 @@ impl BoundaryCurves {
     }
 
     /// The sign test of the joints before the sweeping one, with the end
-    /// at `e`.
-    fn prefix_holds(&self, family: &Family, e: DVec2) -> bool {
+    /// at `e` and the family's unit normal `normal` there (`None`: the end
+    /// does not move along the family, and the test holds).
+    fn prefix_holds(&self, family: &Family, e: DVec2, normal: Option<DVec2>) -> bool {
         let prefix = &self.prefixes[family.prefix];
-        if prefix.is_empty() {
+        let Some(normal) = normal.filter(|_| !prefix.is_empty()) else {
             return true;
-        }
-        let normal = match family.sweep {
-            Sweep::Arc { centre, .. } => {
-                let v = e - centre;
-                if v.length() <= 1e-12 * self.scale {
-                    return true;
-                }
-                v / v.length()
-            }
-            Sweep::Segment { dir: d, .. } => d.perp(),
-            Sweep::Point { .. } => return true,
         };
         let tol = 1e-9 * self.scale;
         let mut allowed = family.normals;

@@ -56,7 +56,7 @@ use std::f64::consts::TAU;
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot};
 
-use crate::boundary::{BoundaryCurves, Candidate, VISIT_BUDGET};
+use crate::boundary::{BoundaryCurves, Candidate, POSITION_EPS, VISIT_BUDGET, ZERO_LENGTH};
 
 /// Most corners, tails, points and slides kept in all (memory).
 const ITEM_BUDGET: usize = 1 << 18;
@@ -414,7 +414,7 @@ impl OrientedCurves {
         if let Some((sub, _)) = &level.sub {
             let centres = sub.joint_centres(&q);
             let end = centres[level.t];
-            let eps = 1e-12 * self.scale;
+            let eps = ZERO_LENGTH * self.scale;
             for (j, joint) in sub.joints().iter().enumerate() {
                 if joint.is_revolute()
                     && joint.min() < joint.max()
@@ -456,7 +456,7 @@ impl OrientedCurves {
     /// reaching it at the orientation.
     pub(crate) fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
         let mut out = Vec::new();
-        let eps = 1e-12 * self.scale;
+        let eps = POSITION_EPS * self.scale;
         for level in &self.levels {
             let Some((sub, curves)) = &level.sub else {
                 continue;
@@ -484,7 +484,7 @@ impl OrientedCurves {
             let m = origin - slide.start;
             let det = slide.dir.perp_dot(u);
             let mut hits: [Option<f64>; 2] = [None, None];
-            if det.abs() <= 1e-12 {
+            if det.abs() <= ANGLE_EPS {
                 if m.perp_dot(u).abs() <= eps {
                     hits = [Some(0.0), Some(slide.len)];
                 }
@@ -497,7 +497,7 @@ impl OrientedCurves {
             for s in hits.into_iter().flatten() {
                 let x = slide.start + s * slide.dir;
                 let r = (x - origin).dot(u);
-                if r < -eps || (x - origin).perp_dot(u).abs() > 1e3 * eps {
+                if r < -eps || (x - origin).perp_dot(u).abs() > 1e4 * eps {
                     continue;
                 }
                 let mut q = slide.q.clone();

@@ -552,7 +552,7 @@ impl Workspace {
             });
         }
         candidates.sort_by(|a, b| a.r.total_cmp(&b.r));
-        let same = 1e-12 * self.robot.max_reach();
+        let same = crate::boundary::POSITION_EPS * self.robot.max_reach();
         candidates.dedup_by(|b, a| b.r - a.r <= same);
         let mut intervals: Vec<Interval> = Vec::new();
         let mut last: Option<Candidate> = None;

@@ -5,6 +5,7 @@
 
 mod closed_form;
 mod oriented;
+mod scale;
 mod serde;
 mod snapshots;
 mod validation;
