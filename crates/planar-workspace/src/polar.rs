@@ -1,12 +1,12 @@
 //! Reachable radius intervals along one ray: coarse search, Monte Carlo
 //! seeds, bisection with witnesses.
 
-use planar_geometry::{DVec2, angle_diff};
+use planar_geometry::{DVec2, Transform2, angle_diff};
 
 use crate::boundary::{BoundaryCurves, Candidate};
 use crate::oriented::OrientedCurves;
 use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target, Tolerance};
-use planar_kinematics::Robot;
+use planar_kinematics::{Joint, JointKind, Robot};
 
 /// One reachable interval [r_min, r_max] on a ray, with a witness joint
 /// vector (internal units) for each endpoint: FK of `witness[0]` is the
@@ -165,6 +165,9 @@ impl Default for WorkspaceOptions {
 #[derive(Debug, Clone)]
 pub struct Workspace {
     robot: Robot,
+    /// The IK's view of the robot: see [`IkFrame`].
+    frame: IkFrame,
+    /// The membership solver, on `frame.robot`.
     solver: Solver,
     /// The solver with a larger search budget, for the decisive gap tests.
     decisive: Solver,
@@ -184,6 +187,78 @@ pub struct Workspace {
     /// Exact method: seeded uniform samples as (polar angle, radius, q),
     /// sorted by angle; membership certificates for the gaps.
     samples: Vec<(f64, f64, Vec<f64>)>,
+}
+
+/// The frame the membership tests run in: the robot scaled by a power of
+/// two to a reach near 1, its base moved to the origin (the angle kept).
+/// Scaling by a power of two is exact in floating point, so a joint vector
+/// answers the same target in both frames (prismatic values scaled), and
+/// the IK, whose own thresholds are tuned for arms of everyday size, sees
+/// every robot at the same scale: a membership test does not depend on
+/// the units of the file. The ray's points are base + r u, so the IK's
+/// targets are `scale` r u, with no subtraction.
+#[derive(Debug, Clone)]
+struct IkFrame {
+    robot: Robot,
+    /// Length in the IK's frame per length unit of the robot: 2^k.
+    scale: f64,
+    /// The base point in this frame (the origin).
+    origin: DVec2,
+}
+
+impl IkFrame {
+    fn new(robot: &Robot) -> IkFrame {
+        let reach = robot.max_reach();
+        let k = if reach.is_normal() {
+            (-reach.log2().round()).clamp(-1000.0, 1000.0) as i32
+        } else {
+            0
+        };
+        let scale = 2f64.powi(k);
+        let joints: Option<Vec<Joint>> = robot
+            .joints()
+            .iter()
+            .map(|j| match j.kind() {
+                JointKind::Revolute { link } => Joint::revolute(link * scale, [j.min(), j.max()]),
+                JointKind::Prismatic { angle } => {
+                    Joint::prismatic(angle, [j.min() * scale, j.max() * scale])
+                }
+            })
+            .map(Result::ok)
+            .collect();
+        let base = Transform2::new(robot.base().angle, DVec2::ZERO);
+        match joints.and_then(|joints| Robot::new(robot.name(), base, joints).ok()) {
+            Some(scaled) => IkFrame {
+                robot: scaled,
+                scale,
+                origin: DVec2::ZERO,
+            },
+            // Not expected (the scaled values are as valid as the
+            // originals): the robot as it is.
+            None => IkFrame {
+                robot: robot.clone(),
+                scale: 1.0,
+                origin: robot.base().translation,
+            },
+        }
+    }
+
+    /// A joint vector of the robot in this frame (prismatic values scaled).
+    fn q_in_frame(&self, q: &[f64]) -> Vec<f64> {
+        self.map(q, self.scale)
+    }
+
+    /// A joint vector of this frame for the robot.
+    fn q_of_robot(&self, q: &[f64]) -> Vec<f64> {
+        self.map(q, 1.0 / self.scale)
+    }
+
+    fn map(&self, q: &[f64], factor: f64) -> Vec<f64> {
+        q.iter()
+            .zip(self.robot.joints())
+            .map(|(&v, j)| if j.is_revolute() { v } else { v * factor })
+            .collect()
+    }
 }
 
 /// Polar angles and radii about the base of the end points of `count`
@@ -266,7 +341,12 @@ impl Workspace {
         // The IK's tolerance is the output tolerance, capped relative to the
         // robot's size: a membership test must not call a point reachable
         // because the boundary passes within 1e-6 of a tiny robot's gap.
+        let frame = IkFrame::new(robot);
         let tolerance = Tolerance::OUTPUT.relative_to(robot, 1e-8);
+        let tolerance = Tolerance {
+            position: tolerance.position * frame.scale,
+            ..tolerance
+        };
         let ik = IkOptions {
             tolerance,
             search_attempts: 8,
@@ -309,8 +389,9 @@ impl Workspace {
         seeds.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut ws = Workspace {
             robot: robot.clone(),
-            solver: Solver::with_options(robot, ik),
-            decisive: Solver::with_options(robot, decisive),
+            solver: Solver::with_options(&frame.robot, ik),
+            decisive: Solver::with_options(&frame.robot, decisive),
+            frame,
             orientation,
             options,
             tolerance: options
@@ -423,11 +504,11 @@ impl Workspace {
         &self.robot
     }
 
-    /// The IK target at radius `r` on ray `alpha`: a pose at the fixed
-    /// orientation, or a position.
+    /// The IK target at radius `r` on ray `alpha`, in the IK's frame: a
+    /// pose at the fixed orientation, or a position.
     fn target(&self, alpha: f64, r: f64) -> Target {
-        let base = self.robot.base().translation;
-        let position = base + r * DVec2::new(alpha.cos(), alpha.sin());
+        let u = DVec2::new(alpha.cos(), alpha.sin());
+        let position = self.frame.origin + (self.frame.scale * r) * u;
         match self.orientation {
             Some(phi) => Target::Pose { position, phi },
             None => Target::Position(position),
@@ -439,11 +520,11 @@ impl Workspace {
     fn member(&self, alpha: f64, r: f64, near: Option<&[f64]>) -> Option<Vec<f64>> {
         let target = self.target(alpha, r);
         let outcome = match near {
-            Some(q) => self.solver.solve_seeded(&target, q),
+            Some(q) => self.solver.solve_seeded(&target, &self.frame.q_in_frame(q)),
             None => self.solver.solve(&target),
         };
         match outcome {
-            Outcome::Solved(s) => Some(s.q),
+            Outcome::Solved(s) => Some(self.frame.q_of_robot(&s.q)),
             Outcome::Unreachable(_) | Outcome::Failed => None,
         }
     }

@@ -129,6 +129,53 @@ fn links_1e_6_1_1e6_reach_their_full_length() {
     assert!((last - reach).abs() <= 1e-6, "{last} vs {reach}");
 }
 
+/// The gap tests (the IK) do not depend on the file's units: an R-R-P arm
+/// of links 2.5e-10 and 7.7e-6 and a slide to 7.9e-6, at a fixed
+/// orientation, is a band 2e-11 wide that a ray crosses at a grazing
+/// angle. At this size the IK could not solve the middle of the crossing
+/// and the ray was reported as its two ends; the same arm 1e5 times
+/// larger was right. The IK now runs on the arm scaled to a reach near 1.
+#[test]
+fn gap_tests_do_not_depend_on_the_units() {
+    let rrp = |s: f64| {
+        Robot::new(
+            "rrp",
+            Transform2::IDENTITY,
+            vec![
+                Joint::revolute(
+                    s * 2.458_873_346_235_977e-10,
+                    [1.288_031_966_469_288_3, 1.375_298_429_069_005],
+                )
+                .unwrap(),
+                Joint::revolute(s * 7.655_958_745_015_19e-6, [0.0, 5.141_589_546_490_616]).unwrap(),
+                Joint::prismatic(
+                    0.0,
+                    [s * 2.905_098_616_022_868e-7, s * 7.946_468_606_617_477e-6],
+                )
+                .unwrap(),
+            ],
+        )
+        .unwrap()
+    };
+    let (phi, alpha) = (-2.631_917_231_124_229, -2.631_933_823_409_971_4);
+    for s in [1.0, 1e5, 1e-5, 1e10] {
+        let robot = rrp(s);
+        let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
+        let intervals = ws.ray(alpha);
+        assert_eq!(bad_witnesses(&robot, alpha, &intervals), 0);
+        let got: Vec<[f64; 2]> = intervals.iter().map(|i| [i.r[0] / s, i.r[1] / s]).collect();
+        assert_eq!(got.len(), 1, "scale {s}: {got:?}");
+        assert!(
+            (got[0][0] - 1.040_483_435_75e-5).abs() < 1e-15,
+            "scale {s}: {got:?}"
+        );
+        assert!(
+            (got[0][1] - 1.128_494_392_95e-5).abs() < 1e-15,
+            "scale {s}: {got:?}"
+        );
+    }
+}
+
 mod random_scales {
     use super::*;
     use planar_workspace::monte_carlo_radii;
@@ -195,6 +242,38 @@ mod random_scales {
                     "alpha {} {:?}", alpha, intervals);
                 prop_assert!(
                     covered(&intervals, r, 1e-9 * reach),
+                    "alpha {alpha}: r = {r} outside {:?}",
+                    intervals.iter().map(|i| i.r).collect::<Vec<_>>()
+                );
+            }
+        }
+
+        /// The same at a fixed orientation (the reduction to the
+        /// sub-chains' curves), with the witnesses' orientation checked.
+        /// Samples are covered to 1e-8 of the reach (the default tolerance
+        /// of a robot under 100 units): a workspace at one orientation is
+        /// often a segment nearly radial from the base (a slide, then a link
+        /// 1e-6 of it), which a ray meets at an angle of 1e-6 or so, and
+        /// along such a ray the sample's own rounding across it (1e-16 of
+        /// the reach) moves the crossing by 1e-16 / 1e-6 of the reach.
+        #[test]
+        fn oriented_checks_hold_at_every_scale(
+            robot in robot(),
+            phi in -3.1f64..3.1,
+            seed in 0u64..1000,
+        ) {
+            let ws = Workspace::new(&robot, Some(phi), WorkspaceOptions::default());
+            let reach = robot.max_reach();
+            for (alpha, r) in crate::oriented::oriented_samples(&robot, phi, 16, seed) {
+                let intervals = ws.ray(alpha);
+                prop_assert_eq!(bad_witnesses(&robot, alpha, &intervals), 0,
+                    "alpha {} {:?}", alpha, intervals);
+                for q in intervals.iter().flat_map(|i| &i.witness) {
+                    let turn = planar_geometry::wrap_angle(robot.fk(q).angle - phi);
+                    prop_assert!(turn.abs() <= 1e-6f64.to_radians(), "orientation off by {turn}");
+                }
+                prop_assert!(
+                    covered(&intervals, r, 1e-8 * reach),
                     "alpha {alpha}: r = {r} outside {:?}",
                     intervals.iter().map(|i| i.r).collect::<Vec<_>>()
                 );
