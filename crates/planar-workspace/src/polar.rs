@@ -553,11 +553,12 @@ impl Workspace {
     }
 
     /// Whether the open gap between two reachable radii on a ray (no
-    /// candidate inside) is reachable: one membership test at its middle,
-    /// seeded from either end, then unseeded.
+    /// candidate inside) is reachable: a configuration between the two
+    /// witnesses, a sample, then one membership test at its middle, seeded
+    /// from either end, then unseeded.
     fn gap_reachable(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
         let mid = 0.5 * (a.r + b.r);
-        if self.sample_in_gap(alpha, a.r, b.r) {
+        if self.path_in_gap(alpha, a, b) || self.sample_in_gap(alpha, a.r, b.r) {
             return true;
         }
         if self.member(alpha, mid, Some(&a.q)).is_some()
@@ -574,6 +575,48 @@ impl Workspace {
                 Outcome::Solved(_)
             )
         })
+    }
+
+    /// Whether a configuration on the straight joint-space path between the
+    /// witnesses of the gap's ends certifies a point of its middle half:
+    /// the end's distance from the base runs continuously from `a.r` to
+    /// `b.r` along the path, so bisection finds a configuration at a
+    /// distance in the middle half of the gap, and when joint 1 (revolute,
+    /// its centre the base) can turn it onto the ray within its limits, the
+    /// turned configuration reaches the ray there. Some 60 FK evaluations,
+    /// against an IK solve: the cheapest test, and exact (no tolerance
+    /// beyond the rounding of the FK, far inside the middle half of a gap
+    /// wider than [`crate::boundary::POSITION_EPS`] of the reach). Position
+    /// workspace only (turning joint 1 turns the end).
+    fn path_in_gap(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
+        let n = self.robot.dof();
+        let first = self.robot.joints()[0];
+        if !first.is_revolute() || self.orientation.is_some() || a.q.len() != n || b.q.len() != n {
+            return false;
+        }
+        let base = self.robot.base().translation;
+        let width = b.r - a.r;
+        let (lo, hi, mid) = (a.r + 0.25 * width, a.r + 0.75 * width, a.r + 0.5 * width);
+        let mut q = a.q.clone();
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for _ in 0..64 {
+            let t = 0.5 * (t0 + t1);
+            for ((v, x), y) in q.iter_mut().zip(&a.q).zip(&b.q) {
+                *v = x + t * (y - x);
+            }
+            let e = self.robot.fk(&q).translation - base;
+            let rho = e.length();
+            if rho > lo && rho < hi {
+                let turned = q[0] + angle_diff(alpha, e.y.atan2(e.x));
+                return turned >= first.min() && turned <= first.max();
+            }
+            if rho < mid {
+                t0 = t;
+            } else {
+                t1 = t;
+            }
+        }
+        false
     }
 
     /// Whether a sample of the arm certifies a point of the open gap
@@ -750,4 +793,39 @@ pub fn area(rays: &[Vec<Interval>]) -> f64 {
         .flatten()
         .map(|i| 0.5 * wedge * (i.r[1] * i.r[1] - i.r[0] * i.r[0]))
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_kinematics::Joint;
+
+    /// The gaps of a ratio arm (links 1e6, 1, 1e-6) that the IK once
+    /// decided, at some 5 ms a ray (the 1e-6 link's crossings lie 1e-6
+    /// apart, a million units out, where its solves are slow), are
+    /// certified by configurations between the witnesses of their ends:
+    /// all but a handful of the reachable gaps of 360 rays.
+    #[test]
+    fn witness_paths_certify_the_gaps_of_a_ratio_arm() {
+        let joints = [1e6, 1.0, 1e-6]
+            .iter()
+            .map(|&l| Joint::revolute_deg(l, [-170.0, 170.0]).unwrap())
+            .collect();
+        let robot = Robot::new("ratio", planar_geometry::Transform2::IDENTITY, joints).unwrap();
+        let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
+        let (mut reachable, mut by_path) = (0, 0);
+        for k in 0..360 {
+            let alpha = (k as f64).to_radians();
+            let mut c = ws.candidates(alpha).unwrap();
+            c.sort_by(|a, b| a.r.total_cmp(&b.r));
+            for w in c.windows(2) {
+                if w[1].r - w[0].r > ws.tolerance && ws.gap_reachable(alpha, &w[0], &w[1]) {
+                    reachable += 1;
+                    by_path += usize::from(ws.path_in_gap(alpha, &w[0], &w[1]));
+                }
+            }
+        }
+        assert!(reachable > 900, "{reachable}");
+        assert!(by_path + 5 >= reachable, "{by_path} of {reachable}");
+    }
 }
