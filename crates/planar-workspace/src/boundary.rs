@@ -135,10 +135,23 @@ fn dir(a: f64) -> DVec2 {
     DVec2::new(c, s)
 }
 
-/// Joint visits one robot's enumeration may spend (the count grows like
-/// 3^n): about a second; past it the enumeration reports itself
-/// incomplete and the caller falls back to the sampled search.
-pub(crate) const VISIT_BUDGET: usize = 2_000_000;
+/// Work one robot's enumeration may spend (it grows like 3^n), in units
+/// of about one joint visited: a visit costs 1; the sign tests of a
+/// configuration reached cost the joints after the sweeping one plus the
+/// square of the free ones; a family kept costs its memory, the length of
+/// its joint vector plus [`OVERHEAD`], in 8-byte words. So the
+/// enumeration takes about a second at most and keeps at most some
+/// 130 MB; past the budget it stops and reports itself incomplete, and
+/// the caller falls back to the sampled search.
+pub(crate) const WORK_BUDGET: usize = 16_000_000;
+
+/// The memory of one kept family or prefix beyond its joint values, in
+/// 8-byte words (the vector's header and the allocator's, the struct).
+pub(crate) const OVERHEAD: usize = 16;
+
+/// The joints the enumeration can follow: its masks of merged joints hold
+/// 64. A robot with a movable joint beyond is incomplete at once.
+pub(crate) const MAX_JOINTS: usize = 64;
 
 /// Angular tolerance of the alignment and limit fits, radians: the least
 /// one; a crossing on an arc of radius rho may also pass a limit by
@@ -219,7 +232,7 @@ struct Suffix<'r> {
     complete: bool,
     /// Anchors that turn with the sweep (the first piece had length zero).
     sweep_slack: u64,
-    /// Joint visits left of the enumeration's budget.
+    /// Work left of the enumeration's budget ([`WORK_BUDGET`]).
     budget: usize,
     scale: f64,
 }
@@ -422,11 +435,9 @@ impl<'r> Suffix<'r> {
     /// piece's anchor relative to p_s and the line, if known.
     fn visit(&mut self, j: usize, piece: Piece, pos: DVec2, ell: Option<DVec2>) {
         let n = self.robot.dof();
-        if self.budget == 0 {
-            self.complete = false;
+        if !self.spend(1) {
             return;
         }
-        self.budget -= 1;
         if j == n {
             self.close(piece, pos, ell, true, &mut |me, end, _, ell, _| {
                 me.finish(end, ell);
@@ -439,8 +450,9 @@ impl<'r> Suffix<'r> {
             if fixed && state != State::Min {
                 continue;
             }
-            if state == State::Free && j >= 64 {
-                // The merge masks hold 64 joints.
+            if state == State::Free && j >= MAX_JOINTS {
+                // The merge masks hold 64 joints (checked before the
+                // enumeration starts; kept for the masks' sake).
                 self.complete = false;
                 continue;
             }
@@ -519,10 +531,25 @@ impl<'r> Suffix<'r> {
         self.q[j] = joint.min();
     }
 
+    /// Spends `cost` of the budget: `false`, and the enumeration marked
+    /// incomplete (which stops it), when it is spent or was already.
+    fn spend(&mut self, cost: usize) -> bool {
+        if !self.complete || self.budget < cost {
+            self.budget = 0;
+            self.complete = false;
+            return false;
+        }
+        self.budget -= cost;
+        true
+    }
+
     /// Records a complete suffix after the sign test of its joints at
     /// limits.
     fn finish(&mut self, end: DVec2, _ell: Option<DVec2>) {
         let n = self.robot.dof();
+        if !self.spend(n - self.s) {
+            return;
+        }
         let normal = if self.prismatic_sweep {
             // Left normal of the slide direction, which is +x in the sweeping
             // frame.
@@ -531,6 +558,9 @@ impl<'r> Suffix<'r> {
             if end.length() <= ZERO_LENGTH * self.scale {
                 // The end stays on p_s: the family's image is that point,
                 // which can be the whole workspace of a degenerate chain.
+                if !self.spend(n + OVERHEAD) {
+                    return;
+                }
                 self.out.push(SuffixFamily {
                     q: self.q.clone(),
                     end: DVec2::ZERO,
@@ -590,7 +620,7 @@ impl<'r> Suffix<'r> {
             allowed[0] &= !pos;
             allowed[1] &= !neg;
         }
-        if allowed.iter().any(|&a| a) {
+        if allowed.iter().any(|&a| a) && self.spend(n + OVERHEAD) {
             self.out.push(SuffixFamily {
                 q: self.q.clone(),
                 end,
@@ -607,7 +637,7 @@ impl Suffix<'_> {
     /// and a clearly positive direction: `(negative, positive)`. Centres,
     /// frame angles and e are in the sweeping frame, from joint s on.
     fn curvature_signs(
-        &self,
+        &mut self,
         centres: &[DVec2],
         frames: &[f64],
         e: DVec2,
@@ -618,7 +648,7 @@ impl Suffix<'_> {
             .filter(|&k| self.states[self.s + k] == State::Free)
             .collect();
         let m = free.len();
-        if m < 2 {
+        if m < 2 || !self.spend(m * m) {
             return (false, false);
         }
         let t = n.perp();
@@ -732,22 +762,36 @@ fn fit_linear(t: f64, lo: f64, hi: f64, eps: f64) -> Option<f64> {
 impl BoundaryCurves {
     /// Enumerates the critical families of `robot` (see the module docs).
     /// The count grows like 3^n; a chain of 12 joints takes milliseconds.
-    /// Past 2,000,000 joint visits (about a second) the enumeration
-    /// stops and reports itself incomplete.
+    /// Past a budget of work and memory (about a second, some 130 MB) the
+    /// enumeration stops and reports itself incomplete, as it does at
+    /// once for a robot with a movable joint past the 64th.
     pub fn new(robot: &Robot) -> BoundaryCurves {
-        let mut budget = VISIT_BUDGET;
+        let mut budget = WORK_BUDGET;
         BoundaryCurves::with_budget(robot, &mut budget)
     }
 
-    /// As [`BoundaryCurves::new`], spending at most `budget` joint visits
-    /// (what is left is written back): several enumerations can share one
-    /// budget.
+    /// As [`BoundaryCurves::new`], spending at most `budget` of work
+    /// ([`WORK_BUDGET`]'s units; what is left is written back): several
+    /// enumerations can share one budget.
     pub(crate) fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
         let n = robot.dof();
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
         let mut families = Vec::new();
         let mut prefix_columns = Vec::new();
         let mut complete = true;
+        let beyond = robot
+            .joints()
+            .iter()
+            .skip(MAX_JOINTS)
+            .any(|j| j.min() != j.max());
+        if beyond {
+            return BoundaryCurves {
+                families,
+                prefixes: prefix_columns,
+                complete: false,
+                scale,
+            };
+        }
         if robot.joints().iter().all(|j| j.min() == j.max()) {
             // Every joint fixed: the workspace is one point.
             let q: Vec<f64> = robot.joints().iter().map(|j| j.min()).collect();
@@ -809,7 +853,10 @@ impl BoundaryCurves {
                 .filter(|j| j.min() != j.max())
                 .count();
             let count = 1usize.checked_shl(movable as u32).unwrap_or(usize::MAX);
-            let cost = count.saturating_mul(suffix.out.len());
+            // Each combination keeps its values and columns, and a family
+            // for each suffix.
+            let each = (s + OVERHEAD).saturating_add(suffix.out.len().saturating_mul(n + OVERHEAD));
+            let cost = count.saturating_mul(each);
             if cost > *budget {
                 complete = false;
                 break;
@@ -865,6 +912,11 @@ impl BoundaryCurves {
                     });
                 }
             }
+        }
+        if !complete {
+            // Not a proof, and never used: keep no memory.
+            families = Vec::new();
+            prefix_columns = Vec::new();
         }
         BoundaryCurves {
             families,
@@ -1136,6 +1188,42 @@ mod tests {
             radii.iter().any(|r| (r - 2f64.sqrt()).abs() < 1e-12),
             "{radii:?}"
         );
+    }
+
+    fn chain(n: usize) -> Robot {
+        robot(
+            (0..n)
+                .map(|_| Joint::revolute_deg(1.0, [-180.0, 180.0]).unwrap())
+                .collect(),
+        )
+    }
+
+    /// A chain of 1000 joints ran the enumeration into its budget, 22 s,
+    /// keeping a joint vector per family found on the way (7.9 GB): now
+    /// it is incomplete before the first visit.
+    #[test]
+    fn a_chain_past_64_joints_is_incomplete_at_once() {
+        let mut budget = WORK_BUDGET;
+        let curves = BoundaryCurves::with_budget(&chain(1000), &mut budget);
+        assert!(!curves.is_complete() && curves.is_empty());
+        assert_eq!(budget, WORK_BUDGET);
+    }
+
+    /// Past its budget the enumeration stops at once (it ran on, spending
+    /// nothing but allocating) and keeps nothing; the budget counts the
+    /// memory of what it keeps.
+    #[test]
+    fn the_budget_stops_the_enumeration_and_keeps_nothing() {
+        let mut budget = 100_000;
+        let curves = BoundaryCurves::with_budget(&chain(20), &mut budget);
+        assert!(!curves.is_complete() && curves.is_empty());
+        assert_eq!(budget, 0);
+        // A chain within the budget is complete, and what it keeps was
+        // paid for: one family at least costs its joint vector.
+        let mut budget = WORK_BUDGET;
+        let curves = BoundaryCurves::with_budget(&chain(4), &mut budget);
+        assert!(curves.is_complete());
+        assert!(WORK_BUDGET - budget >= curves.len() * (4 + OVERHEAD));
     }
 
     #[test]

@@ -56,10 +56,13 @@ use std::f64::consts::TAU;
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot};
 
-use crate::boundary::{BoundaryCurves, Candidate, POSITION_EPS, VISIT_BUDGET, ZERO_LENGTH};
+use crate::boundary::{
+    BoundaryCurves, Candidate, MAX_JOINTS, OVERHEAD, POSITION_EPS, WORK_BUDGET, ZERO_LENGTH,
+};
 
-/// Most corners, tails, points and slides kept in all (memory).
-const ITEM_BUDGET: usize = 1 << 18;
+/// Memory the corners, tails, points and slides may take in all, in 8-byte
+/// words: each costs its joint values plus [`OVERHEAD`] (some 64 MB).
+const ITEM_BUDGET: usize = 1 << 23;
 
 /// Most family-crossing tests one ray may cost (time per ray).
 const RAY_WORK_BUDGET: usize = 1 << 21;
@@ -130,7 +133,7 @@ pub(crate) struct OrientedCurves {
 
 /// Every tail of `joints[from..]` at end orientation `phi`: each joint at
 /// a limit (one value when fixed), or at most one prismatic joint free.
-/// `None` past `budget` tails.
+/// `None` past `budget` (words, as [`ITEM_BUDGET`]).
 fn tails(joints: &[Joint], from: usize, phi: f64, budget: &mut usize) -> Option<Vec<Tail>> {
     let mut out = Vec::new();
     let mut q = vec![0.0; joints.len() - from];
@@ -155,10 +158,10 @@ fn walk_tail(
     budget: &mut usize,
 ) -> bool {
     if j == from {
-        if *budget == 0 {
+        let Some(left) = budget.checked_sub(q.len() + OVERHEAD) else {
             return false;
-        }
-        *budget -= 1;
+        };
+        *budget = left;
         out.push(Tail {
             q: q.to_vec(),
             ..state
@@ -203,7 +206,9 @@ fn walk_tail(
 }
 
 /// The corners of the sub-chain grown by `joint`: each corner with the
-/// joint at either limit (once when fixed). `None` past `budget`.
+/// joint at either limit (once when fixed). `None` past `budget` (words;
+/// the corners given were paid for, and their cost is given back, as
+/// these replace them: at most twice the budget is held for a moment).
 fn grow(corners: &[Corner], joint: &Joint, budget: &mut usize) -> Option<Vec<Corner>> {
     let values: &[f64] = if joint.min() == joint.max() {
         &[joint.min()]
@@ -211,10 +216,12 @@ fn grow(corners: &[Corner], joint: &Joint, budget: &mut usize) -> Option<Vec<Cor
         &[joint.min(), joint.max()]
     };
     let count = corners.len() * values.len();
-    if count > *budget {
-        return None;
-    }
-    *budget -= count - corners.len();
+    let len = corners.first().map_or(0, |c| c.q.len()) + 1;
+    // The new corners, less the old ones given back.
+    let cost = count
+        .checked_mul(len + OVERHEAD)?
+        .saturating_sub(corners.len() * (len - 1 + OVERHEAD));
+    *budget = budget.checked_sub(cost)?;
     let mut out = Vec::with_capacity(count);
     for corner in corners {
         for &v in values {
@@ -257,7 +264,11 @@ impl OrientedCurves {
         let joints = robot.joints();
         let n = joints.len();
         let base = robot.base();
-        let mut visits = VISIT_BUDGET;
+        if joints.iter().skip(MAX_JOINTS).any(|j| j.min() != j.max()) {
+            // Past the sub-chains' enumeration (and any budget).
+            return None;
+        }
+        let mut visits = WORK_BUDGET;
         let mut items = ITEM_BUDGET;
         let mut work = 0usize;
         // The corners of joints 0..t, grown level by level.
@@ -327,10 +338,7 @@ impl OrientedCurves {
         slide: Option<(usize, DVec2, f64)>,
         items: &mut usize,
     ) -> Option<()> {
-        if *items == 0 {
-            return None;
-        }
-        *items -= 1;
+        *items = items.checked_sub(q.len() + OVERHEAD)?;
         match slide {
             None => self.points.push((start, q)),
             Some((joint, dir, len)) => {
@@ -383,10 +391,7 @@ impl OrientedCurves {
                 }
             }
         } else {
-            if *items == 0 {
-                return None;
-            }
-            *items -= 1;
+            *items = items.checked_sub(tail.q.len() + OVERHEAD)?;
             level.tails.push(Tail { shift, ..tail });
         }
         Some(())

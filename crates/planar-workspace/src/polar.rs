@@ -30,8 +30,11 @@ pub struct WorkspaceOptions {
     pub tolerance: Option<f64>,
     /// Coarse radii per ray, equally spaced in [0, R_max].
     pub coarse: usize,
-    /// Seeded Monte Carlo samples of the arm whose crossings of a ray add
-    /// candidate radii (position workspace only).
+    /// Seeded Monte Carlo samples of the arm: with the sampled method their
+    /// crossings of a ray add candidate radii (their radii are kept, not
+    /// their joint vectors); with the exact method they certify gaps,
+    /// their joint vectors kept up to 32 MB (fewer samples for chains of
+    /// more than some 200 joints).
     pub samples: usize,
     /// Angular half-width of the band of samples taken for a ray, radians.
     pub band: f64,
@@ -60,6 +63,16 @@ pub enum WorkspaceMethod {
 pub const MAX_COARSE: usize = 1 << 20;
 /// The most Monte Carlo samples [`WorkspaceOptions::samples`] may ask for.
 pub const MAX_SAMPLES: usize = 1 << 24;
+
+/// The memory the IK's span proofs may take (cells of two joint vectors),
+/// in 8-byte words (16 MB): 20,000 cells, the IK's default, up to 50
+/// joints, fewer beyond.
+const SPAN_WORDS: usize = 1 << 21;
+
+/// The memory the exact method's sample certificates may keep, in 8-byte
+/// words (32 MB): each keeps its joint vector, so a chain of more than
+/// some 200 joints keeps fewer than the default 20,000.
+const SAMPLE_WORDS: usize = 1 << 22;
 
 /// An [`WorkspaceOptions`] field out of its domain.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -263,38 +276,49 @@ impl IkFrame {
 
 /// Polar angles and radii about the base of the end points of `count`
 /// seeded uniform joint vectors: the Monte Carlo baseline of the workspace.
+/// The samples are those of `robot.sample_seeded(seed, count)`, drawn one
+/// at a time: the memory is that of the answer, whatever the robot's
+/// length.
 pub fn monte_carlo_radii(robot: &Robot, count: usize, seed: u64) -> Vec<(f64, f64)> {
-    let base = robot.base().translation;
-    robot
-        .sample_seeded(seed, count)
-        .iter()
-        .map(|q| {
-            let v = robot.fk(q).translation - base;
-            (v.y.atan2(v.x), v.length())
-        })
+    uniform_samples(robot, count, seed)
+        .map(|(a, r, _)| (a, r))
         .collect()
+}
+
+/// The samples of `robot.sample_seeded(seed, count)`, one at a time, as
+/// (polar angle, radius, q) of their end points about the base.
+fn uniform_samples(
+    robot: &Robot,
+    count: usize,
+    seed: u64,
+) -> impl Iterator<Item = (f64, f64, Vec<f64>)> + '_ {
+    let base = robot.base().translation;
+    let mut rng = planar_kinematics::seeded_rng(seed);
+    (0..count).map(move |_| {
+        let q = robot.sample(&mut rng);
+        let v = robot.fk(&q).translation - base;
+        (v.y.atan2(v.x), v.length(), q)
+    })
 }
 
 /// Polar angles and radii of end points at orientation `phi` (radians):
 /// uniform samples of joints 1..n-1, the last (revolute) joint turned to
-/// meet `phi` where its limits allow. Empty unless the last joint is
-/// revolute.
+/// meet `phi` where its limits allow (drawn one at a time). None unless
+/// the last joint is revolute.
 fn orientation_samples(
     robot: &Robot,
     phi: f64,
     count: usize,
     seed: u64,
-) -> Vec<(f64, f64, Vec<f64>)> {
+) -> impl Iterator<Item = (f64, f64, Vec<f64>)> + '_ {
     let n = robot.dof();
     let last = robot.joints()[n - 1];
-    if !last.is_revolute() {
-        return Vec::new();
-    }
+    let count = if last.is_revolute() { count } else { 0 };
     let base = robot.base();
-    robot
-        .sample_seeded(seed, count)
-        .into_iter()
-        .filter_map(|mut q| {
+    let mut rng = planar_kinematics::seeded_rng(seed);
+    (0..count)
+        .map(move |_| robot.sample(&mut rng))
+        .filter_map(move |mut q| {
             q[n - 1] = 0.0;
             let c = robot.fk(&q).angle;
             let want = phi - c;
@@ -304,7 +328,6 @@ fn orientation_samples(
                 (v.y.atan2(v.x), v.length(), q)
             })
         })
-        .collect()
 }
 
 impl Workspace {
@@ -347,8 +370,14 @@ impl Workspace {
             position: tolerance.position * frame.scale,
             ..tolerance
         };
+        // The IK's proofs of the spans keep cells of two joint vectors
+        // each: at most SPAN_WORDS of them.
+        let span_cells = IkOptions::default()
+            .span_cells
+            .min(SPAN_WORDS / (2 * robot.dof() + crate::boundary::OVERHEAD));
         let ik = IkOptions {
             tolerance,
+            span_cells,
             search_attempts: 8,
             boundary_polish: 100,
             fallback: DlsOptions {
@@ -359,6 +388,7 @@ impl Workspace {
         };
         let decisive = IkOptions {
             tolerance,
+            span_cells,
             search_attempts: 64,
             boundary_polish: 100,
             fallback: DlsOptions {
@@ -380,17 +410,20 @@ impl Workspace {
             Vec::new()
         } else if let Some(phi) = orientation {
             orientation_samples(robot, phi, options.samples, 0x5eed_0f5a)
-                .into_iter()
                 .map(|(a, r, _)| (a, r))
                 .collect()
         } else {
             monte_carlo_radii(robot, options.samples, 0x5eed_0f5a)
         };
         seeds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // One set-up (the sub-chains' reaches cost O(n^2) for n joints),
+        // two budgets.
+        let solver = Solver::with_options(&frame.robot, ik);
+        let decisive = solver.with_options_of(decisive);
         let mut ws = Workspace {
             robot: robot.clone(),
-            solver: Solver::with_options(&frame.robot, ik),
-            decisive: Solver::with_options(&frame.robot, decisive),
+            solver,
+            decisive,
             frame,
             orientation,
             options,
@@ -404,17 +437,14 @@ impl Workspace {
             samples: Vec::new(),
         };
         if is_exact {
-            let base = robot.base().translation;
+            // The certificates keep their joint vectors: at most
+            // SAMPLE_WORDS of them.
+            let kept = options
+                .samples
+                .min(SAMPLE_WORDS / (robot.dof() + crate::boundary::OVERHEAD));
             ws.samples = match orientation {
-                Some(phi) => orientation_samples(robot, phi, options.samples, 0x5a3f_1e5d),
-                None => robot
-                    .sample_seeded(0x5a3f_1e5d, options.samples)
-                    .into_iter()
-                    .map(|q| {
-                        let v = robot.fk(&q).translation - base;
-                        (v.y.atan2(v.x), v.length(), q)
-                    })
-                    .collect(),
+                Some(phi) => orientation_samples(robot, phi, kept, 0x5a3f_1e5d).collect(),
+                None => uniform_samples(robot, kept, 0x5a3f_1e5d).collect(),
             };
             ws.samples.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
