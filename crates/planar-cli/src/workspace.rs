@@ -2,9 +2,9 @@
 //! [--tolerance T]`: the polar workspace of Section 3 as JSON, rays in
 //! parallel, in order, streamed.
 //!
-//! Rays are computed in parallel in chunks of [`CHUNK`], in order, and each
-//! chunk's JSON is written as it completes, so memory stays bounded
-//! however many rays. With `--rays N` the object's `area` comes before the
+//! Rays are computed in parallel in chunks of [`CHUNK`] (fewer for long
+//! chains, [`chunk_rays`]), in order, and each chunk's JSON is written as it
+//! completes, so memory stays bounded however many rays and joints. With `--rays N` the object's `area` comes before the
 //! rays, but is known only after the last one: the rays' JSON is held in
 //! memory up to [`IN_MEMORY`] bytes, beyond that in a temporary file beside
 //! the output (removed on exit and on SIGINT/SIGTERM), and the area is
@@ -29,8 +29,19 @@ use crate::input::load_robot;
 use crate::output::{Sink, Temporary};
 use crate::{Failure, Outcome};
 
-/// Rays computed in parallel, then written, at a time.
+/// Rays computed in parallel, then written, at a time (at most).
 const CHUNK: usize = 4096;
+
+/// The joint values a chunk's witnesses may hold: 2^21, some 16 MB as
+/// numbers and 50 MB as JSON, for two intervals a ray.
+const CHUNK_VALUES: usize = 1 << 21;
+
+/// Rays per chunk for a robot of `dof` joints: [`CHUNK`] up to 128 joints,
+/// fewer beyond (each interval holds two witnesses of `dof` values), and
+/// at least 16 so that the threads have work.
+fn chunk_rays(dof: usize) -> usize {
+    (CHUNK_VALUES / (4 * dof.max(1))).clamp(16, CHUNK)
+}
 
 /// The most rays one run computes (`--rays`, or lines of `--angles`):
 /// 100 million, some 17 GB of JSON and hours of computing; the angles of
@@ -313,8 +324,9 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     let wedge = std::f64::consts::TAU / total as f64;
     let mut area: f64 = std::iter::empty::<f64>().sum();
     let mut text = Vec::new();
-    for start in (0..total).step_by(CHUNK) {
-        let end = (start + CHUNK).min(total);
+    let chunk = chunk_rays(robot.dof());
+    for start in (0..total).step_by(chunk) {
+        let end = (start + chunk).min(total);
         let rays: Vec<Vec<Interval>> = (start..end)
             .into_par_iter()
             .map(|k| {
@@ -347,4 +359,27 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     sink.put(b"]}\n")?;
     sink.finish()?;
     Ok(Outcome::written())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chunk's witnesses stay within CHUNK_VALUES (two intervals a ray,
+    /// two witnesses each) whatever the robot's length, up to the 15,000
+    /// joints a robot file can hold, with threads kept busy: a chain of
+    /// 15,000 joints held 4,096 rays of 60,000 values, 2 GB, at a time.
+    #[test]
+    fn chunks_hold_a_bounded_number_of_joint_values() {
+        for dof in [1, 5, 255, 256, 1000, 15_000, 100_000] {
+            let rays = chunk_rays(dof);
+            assert!((16..=CHUNK).contains(&rays), "{dof}: {rays}");
+            assert!(
+                rays * 4 * dof <= CHUNK_VALUES.max(16 * 4 * dof),
+                "{dof}: {rays}"
+            );
+        }
+        assert_eq!(chunk_rays(12), CHUNK);
+        assert!(chunk_rays(15_000) * 4 * 15_000 <= CHUNK_VALUES);
+    }
 }

@@ -629,3 +629,46 @@ fn a_killed_ik_leaves_the_old_output_whole() {
     assert_eq!(std::fs::read_to_string(&out_file).unwrap(), "old\n");
     assert_eq!(listing(&d), ["out.csv", "targets.csv"]);
 }
+
+/// Issue 24, item 5: one ray of a long full-rotation chain took some 8 MB
+/// per joint (7.9 GB for 1000 joints): the boundary enumeration ran on
+/// after giving up, keeping a joint vector per family, the
+/// constant-orientation reduction kept one per tail, the IK's span proofs
+/// one per cell. Under a 400 MB address-space limit a 300-joint chain
+/// aborted; now it needs a few MB, with or without a fixed orientation.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_long_chain_takes_bounded_memory() {
+    let d = dir("long-chain");
+    let mut text = String::from("name = \"chain-300\"\n");
+    for _ in 0..300 {
+        text.push_str(
+            "[[joints]]\ntype = \"revolute\"\nlink = 1.0\nlimits_deg = [-180.0, 180.0]\n",
+        );
+    }
+    let robot = write(&d, "chain.toml", &text);
+    let bin = env!("CARGO_BIN_EXE_planar");
+    // Along the ray at 0 the stretched arm reaches 300; with the end at
+    // 30 degrees, the last link points there and the other 299 reach the
+    // rest.
+    let at_30 = 30f64.to_radians().cos() + (299.0f64 * 299.0 - 0.25).sqrt();
+    for (extra, reach) in [("", 300.0), ("--orientation-deg 30", at_30)] {
+        let out = Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v 400000 && exec \"$0\" workspace {} --rays 1 {extra}",
+                s(&robot)
+            ))
+            .arg(bin)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{extra}: {}", stderr(&out));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+        let r = &json["rays"][0]["intervals"][0]["r"];
+        assert_eq!(r[0].as_f64(), Some(0.0), "{extra}: {r}");
+        assert!(
+            (r[1].as_f64().unwrap() - reach).abs() < 1e-6,
+            "{extra}: {r}"
+        );
+    }
+}
