@@ -98,6 +98,11 @@ pub struct Candidate {
     pub q: Vec<f64>,
 }
 
+/// A crossing of a family with a ray: the sweeping joint's value, the
+/// radius, the end point (world) and the family's unit normal there
+/// (`None` where the end does not move along the family).
+type Crossing = (f64, f64, DVec2, Option<DVec2>);
+
 /// A column of a joint before the sweeping one, at a limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum PrefixColumn {
@@ -130,13 +135,54 @@ fn dir(a: f64) -> DVec2 {
     DVec2::new(c, s)
 }
 
-/// Joint visits one robot's enumeration may spend (the count grows like
-/// 3^n): about a second; past it the enumeration reports itself
-/// incomplete and the caller falls back to the sampled search.
-pub(crate) const VISIT_BUDGET: usize = 2_000_000;
+/// Work one robot's enumeration may spend (it grows like 3^n), in units
+/// of about one joint visited: a visit costs 1; the sign tests of a
+/// configuration reached cost the joints after the sweeping one plus the
+/// square of the free ones; a family kept costs its memory, the length of
+/// its joint vector plus [`OVERHEAD`], in 8-byte words. So the
+/// enumeration takes about a second at most and keeps at most some
+/// 130 MB; past the budget it stops and reports itself incomplete, and
+/// the caller falls back to the sampled search.
+pub(crate) const WORK_BUDGET: usize = 16_000_000;
 
-/// Angular tolerance of the alignment and limit fits, radians.
+/// The memory of one kept family or prefix beyond its joint values, in
+/// 8-byte words (the vector's header and the allocator's, the struct).
+pub(crate) const OVERHEAD: usize = 16;
+
+/// The joints the enumeration can follow: its masks of merged joints hold
+/// 64. A robot with a movable joint beyond is incomplete at once.
+pub(crate) const MAX_JOINTS: usize = 64;
+
+/// Angular tolerance of the alignment and limit fits, radians: the least
+/// one; a crossing on an arc of radius rho may also pass a limit by
+/// [`POSITION_EPS`] of the scale along the arc.
 const ANGLE_EPS: f64 = 1e-12;
+
+/// How far, as a fraction of the robot's reach, a crossing may lie beyond
+/// the end of its curve's range and still be taken (clamped to the end):
+/// some thousand times the rounding of a coordinate of that size, and far
+/// below the output's witness tolerance (1e-6 up to a reach of 1e7).
+pub(crate) const POSITION_EPS: f64 = 1e-13;
+
+/// Lengths below this fraction of the reach are zero: a piece of the chain
+/// that short is rounding (a chain of 64 pieces of the reach's length
+/// rounds to some 1e-14 of it), not a link, and is treated as a point
+/// about which the joints at its ends turn together. A real link of
+/// 1e-6 on an arm of reach 1e6 is 1e-12 of it and counts as a link.
+pub(crate) const ZERO_LENGTH: f64 = 1e-14;
+
+/// The angular tolerance, radians, for a crossing on an arc of radius
+/// `rho`: [`ANGLE_EPS`], or the angle that moves the end by `eps` (a
+/// length) where that is larger (small arcs far from the origin, whose
+/// angles are known only to the rounding of the coordinates over rho),
+/// at most a quarter turn.
+fn arc_eps(rho: f64, eps: f64) -> f64 {
+    if rho > 0.0 {
+        (eps / rho).clamp(ANGLE_EPS, FRAC_PI_2)
+    } else {
+        FRAC_PI_2
+    }
+}
 
 /// The piece being accumulated during the suffix enumeration.
 #[derive(Debug, Clone, Copy)]
@@ -186,7 +232,7 @@ struct Suffix<'r> {
     complete: bool,
     /// Anchors that turn with the sweep (the first piece had length zero).
     sweep_slack: u64,
-    /// Joint visits left of the enumeration's budget.
+    /// Work left of the enumeration's budget ([`WORK_BUDGET`]).
     budget: usize,
     scale: f64,
 }
@@ -231,7 +277,8 @@ impl<'r> Suffix<'r> {
         at_end: bool,
         next: Next<'_, 'r>,
     ) {
-        let eps = 1e-12 * self.scale;
+        let eps = POSITION_EPS * self.scale;
+        let zero = ZERO_LENGTH * self.scale;
         let robot = self.robot;
         let Some(f) = piece.anchor else {
             // The first piece of a revolute sweep sets the line; the piece
@@ -253,13 +300,13 @@ impl<'r> Suffix<'r> {
                 };
                 self.q[j] = t;
                 v = piece.a + t * d;
-                ell = Some(if v.length() > eps {
+                ell = Some(if v.length() > zero {
                     v / v.length()
                 } else {
                     d.perp()
                 });
             } else if !self.prismatic_sweep {
-                if v.length() <= eps {
+                if v.length() <= zero {
                     if at_end {
                         // The end sits on the sweeping centre: a point.
                         next(self, pos, piece.rot, None, 0);
@@ -294,7 +341,7 @@ impl<'r> Suffix<'r> {
                 };
                 self.q[j] = t;
                 let v = rotate(piece.a + t * d, turned);
-                let line = if v.length() > eps {
+                let line = if v.length() > zero {
                     v / v.length()
                 } else {
                     rotate(d.perp(), turned)
@@ -304,7 +351,7 @@ impl<'r> Suffix<'r> {
                 self.sweep_slack &= !(1 << f);
                 return;
             }
-            if piece.a.length() <= eps {
+            if piece.a.length() <= zero {
                 if at_end {
                     // The end sits on the sweeping centre: a point.
                     self.sweep_slack |= 1 << f;
@@ -334,7 +381,7 @@ impl<'r> Suffix<'r> {
             // Turn the slide perpendicular to the line.
             Some((_, d)) => angle_of(ell) + FRAC_PI_2 - angle_of(d) - piece.before,
             None => {
-                if piece.a.length() <= eps {
+                if piece.a.length() <= zero {
                     // A piece of length zero: the anchor's angle does not
                     // move the next point; at the end it moves nothing, in
                     // the middle it merges with the next anchor's.
@@ -388,11 +435,9 @@ impl<'r> Suffix<'r> {
     /// piece's anchor relative to p_s and the line, if known.
     fn visit(&mut self, j: usize, piece: Piece, pos: DVec2, ell: Option<DVec2>) {
         let n = self.robot.dof();
-        if self.budget == 0 {
-            self.complete = false;
+        if !self.spend(1) {
             return;
         }
-        self.budget -= 1;
         if j == n {
             self.close(piece, pos, ell, true, &mut |me, end, _, ell, _| {
                 me.finish(end, ell);
@@ -405,8 +450,9 @@ impl<'r> Suffix<'r> {
             if fixed && state != State::Min {
                 continue;
             }
-            if state == State::Free && j >= 64 {
-                // The merge masks hold 64 joints.
+            if state == State::Free && j >= MAX_JOINTS {
+                // The merge masks hold 64 joints (checked before the
+                // enumeration starts; kept for the masks' sake).
                 self.complete = false;
                 continue;
             }
@@ -485,18 +531,36 @@ impl<'r> Suffix<'r> {
         self.q[j] = joint.min();
     }
 
+    /// Spends `cost` of the budget: `false`, and the enumeration marked
+    /// incomplete (which stops it), when it is spent or was already.
+    fn spend(&mut self, cost: usize) -> bool {
+        if !self.complete || self.budget < cost {
+            self.budget = 0;
+            self.complete = false;
+            return false;
+        }
+        self.budget -= cost;
+        true
+    }
+
     /// Records a complete suffix after the sign test of its joints at
     /// limits.
     fn finish(&mut self, end: DVec2, _ell: Option<DVec2>) {
         let n = self.robot.dof();
+        if !self.spend(n - self.s) {
+            return;
+        }
         let normal = if self.prismatic_sweep {
             // Left normal of the slide direction, which is +x in the sweeping
             // frame.
             DVec2::new(0.0, 1.0)
         } else {
-            if end.length() <= 1e-12 * self.scale {
+            if end.length() <= ZERO_LENGTH * self.scale {
                 // The end stays on p_s: the family's image is that point,
                 // which can be the whole workspace of a degenerate chain.
+                if !self.spend(n + OVERHEAD) {
+                    return;
+                }
                 self.out.push(SuffixFamily {
                     q: self.q.clone(),
                     end: DVec2::ZERO,
@@ -556,7 +620,7 @@ impl<'r> Suffix<'r> {
             allowed[0] &= !pos;
             allowed[1] &= !neg;
         }
-        if allowed.iter().any(|&a| a) {
+        if allowed.iter().any(|&a| a) && self.spend(n + OVERHEAD) {
             self.out.push(SuffixFamily {
                 q: self.q.clone(),
                 end,
@@ -573,7 +637,7 @@ impl Suffix<'_> {
     /// and a clearly positive direction: `(negative, positive)`. Centres,
     /// frame angles and e are in the sweeping frame, from joint s on.
     fn curvature_signs(
-        &self,
+        &mut self,
         centres: &[DVec2],
         frames: &[f64],
         e: DVec2,
@@ -584,7 +648,7 @@ impl Suffix<'_> {
             .filter(|&k| self.states[self.s + k] == State::Free)
             .collect();
         let m = free.len();
-        if m < 2 {
+        if m < 2 || !self.spend(m * m) {
             return (false, false);
         }
         let t = n.perp();
@@ -698,22 +762,36 @@ fn fit_linear(t: f64, lo: f64, hi: f64, eps: f64) -> Option<f64> {
 impl BoundaryCurves {
     /// Enumerates the critical families of `robot` (see the module docs).
     /// The count grows like 3^n; a chain of 12 joints takes milliseconds.
-    /// Past 2,000,000 joint visits (about a second) the enumeration
-    /// stops and reports itself incomplete.
+    /// Past a budget of work and memory (about a second, some 130 MB) the
+    /// enumeration stops and reports itself incomplete, as it does at
+    /// once for a robot with a movable joint past the 64th.
     pub fn new(robot: &Robot) -> BoundaryCurves {
-        let mut budget = VISIT_BUDGET;
+        let mut budget = WORK_BUDGET;
         BoundaryCurves::with_budget(robot, &mut budget)
     }
 
-    /// As [`BoundaryCurves::new`], spending at most `budget` joint visits
-    /// (what is left is written back): several enumerations can share one
-    /// budget.
+    /// As [`BoundaryCurves::new`], spending at most `budget` of work
+    /// ([`WORK_BUDGET`]'s units; what is left is written back): several
+    /// enumerations can share one budget.
     pub(crate) fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
         let n = robot.dof();
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
         let mut families = Vec::new();
         let mut prefix_columns = Vec::new();
         let mut complete = true;
+        let beyond = robot
+            .joints()
+            .iter()
+            .skip(MAX_JOINTS)
+            .any(|j| j.min() != j.max());
+        if beyond {
+            return BoundaryCurves {
+                families,
+                prefixes: prefix_columns,
+                complete: false,
+                scale,
+            };
+        }
         if robot.joints().iter().all(|j| j.min() == j.max()) {
             // Every joint fixed: the workspace is one point.
             let q: Vec<f64> = robot.joints().iter().map(|j| j.min()).collect();
@@ -775,7 +853,10 @@ impl BoundaryCurves {
                 .filter(|j| j.min() != j.max())
                 .count();
             let count = 1usize.checked_shl(movable as u32).unwrap_or(usize::MAX);
-            let cost = count.saturating_mul(suffix.out.len());
+            // Each combination keeps its values and columns, and a family
+            // for each suffix.
+            let each = (s + OVERHEAD).saturating_add(suffix.out.len().saturating_mul(n + OVERHEAD));
+            let cost = count.saturating_mul(each);
             if cost > *budget {
                 complete = false;
                 break;
@@ -812,7 +893,7 @@ impl BoundaryCurves {
                             start: p + rotate(end, frame),
                             dir: dir(frame),
                         }
-                    } else if end.length() <= 1e-12 * scale {
+                    } else if end.length() <= ZERO_LENGTH * scale {
                         Sweep::Point { at: p }
                     } else {
                         Sweep::Arc {
@@ -831,6 +912,11 @@ impl BoundaryCurves {
                     });
                 }
             }
+        }
+        if !complete {
+            // Not a proof, and never used: keep no memory.
+            families = Vec::new();
+            prefix_columns = Vec::new();
         }
         BoundaryCurves {
             families,
@@ -870,99 +956,89 @@ impl BoundaryCurves {
     /// unsorted.
     pub fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
         let mut out = Vec::new();
-        let r_eps = 1e-12 * self.scale;
+        let r_eps = POSITION_EPS * self.scale;
         for family in &self.families {
             let joint = robot.joints()[family.s];
-            let mut crossings = [None, None];
+            let mut crossings: [Option<Crossing>; 2] = [None, None];
             match family.sweep {
                 Sweep::Point { at } => {
                     let m = at - origin;
                     if m.perp_dot(u).abs() <= r_eps && m.dot(u) >= -r_eps {
-                        crossings[0] = Some((joint.min(), at));
+                        crossings[0] = Some((joint.min(), m.dot(u), at, None));
                     }
                 }
                 Sweep::Arc { centre, frame, w } => {
-                    let rho2 = w.length_squared();
-                    let m = origin - centre;
-                    let b = m.dot(u);
-                    let disc = b * b - m.length_squared() + rho2;
-                    if disc < 0.0 {
+                    // In the ray's frame: the centre lies `along` the ray
+                    // and `off` to its left, and a crossing at r = along + h
+                    // is h u - off u_perp from the centre, with
+                    // h^2 = rho^2 - off^2. Products of lengths near rho, not
+                    // differences of squares of the distance to the origin:
+                    // an arc of radius 1e-6 a million units out keeps its
+                    // precision (its squares there round to 1e-4).
+                    let rho = w.length();
+                    let m = centre - origin;
+                    let along = m.dot(u);
+                    let off = u.perp_dot(m);
+                    if off.abs() > rho + r_eps {
                         continue;
                     }
-                    let root = disc.sqrt();
-                    for (slot, r) in crossings.iter_mut().zip([-b - root, -b + root]) {
+                    let half = ((rho - off.abs()).max(0.0) * (rho + off.abs())).sqrt();
+                    let hi = joint.max() + width(robot, family.sweep_slack);
+                    let eps = arc_eps(rho, r_eps);
+                    let sides: &[f64] = if half > 0.0 { &[-1.0, 1.0] } else { &[1.0] };
+                    for (slot, side) in crossings.iter_mut().zip(sides) {
+                        let h = side * half;
+                        let r = along + h;
                         if r < -r_eps {
                             continue;
                         }
-                        let r = r.max(0.0);
-                        let x = origin + r * u - centre;
+                        let x = h * u - off * u.perp();
                         let theta = angle_of(x) - frame - angle_of(w);
-                        let hi = joint.max() + width(robot, family.sweep_slack);
-                        if let Some(theta) = fit(theta, joint.min(), hi, ANGLE_EPS) {
-                            *slot = Some((theta, x + centre));
+                        if let Some(theta) = fit(theta, joint.min(), hi, eps) {
+                            // The normal of the configuration reported
+                            // (theta clamped into the range), on which the
+                            // prefix's sign test is taken.
+                            let normal = dir(frame + theta + angle_of(w));
+                            *slot = Some((theta, r, centre + x, Some(normal)));
                         }
-                    }
-                    if disc == 0.0 {
-                        crossings[1] = None;
                     }
                 }
                 Sweep::Segment { start, dir: d } => {
                     // start + h d = origin + r u.
                     let det = d.perp_dot(u);
                     let m = origin - start;
-                    if det.abs() <= 1e-12 {
+                    if det.abs() <= ANGLE_EPS {
                         // Along the ray: its ends are the crossings.
                         if m.perp_dot(u).abs() <= r_eps {
                             for (slot, h) in crossings.iter_mut().zip([joint.min(), joint.max()]) {
                                 let x = start + h * d;
-                                if (x - origin).dot(u) >= -r_eps {
-                                    *slot = Some((h, x));
+                                let r = (x - origin).dot(u);
+                                if r >= -r_eps {
+                                    *slot = Some((h, r, x, Some(d.perp())));
                                 }
                             }
                         }
-                        for (value, x) in crossings.into_iter().flatten() {
-                            self.push(robot, family, value, x, origin, u, &mut out);
+                    } else {
+                        let h = m.perp_dot(u) / det;
+                        let r = m.perp_dot(d) / det;
+                        if r >= -r_eps
+                            && let Some(h) = fit_linear(h, joint.min(), joint.max(), r_eps)
+                        {
+                            crossings[0] = Some((h, r, origin + r * u, Some(d.perp())));
                         }
-                        continue;
-                    }
-                    let h = m.perp_dot(u) / det;
-                    let r = m.perp_dot(d) / det;
-                    if r < -r_eps {
-                        continue;
-                    }
-                    if let Some(h) = fit_linear(h, joint.min(), joint.max(), r_eps) {
-                        crossings[0] = Some((h, origin + r * u));
                     }
                 }
             }
-            for (value, x) in crossings.into_iter().flatten() {
-                self.push(robot, family, value, x, origin, u, &mut out);
+            for (value, r, x, normal) in crossings.into_iter().flatten() {
+                if self.prefix_holds(family, x, normal) {
+                    out.push(Candidate {
+                        r: r.max(0.0),
+                        q: witness(robot, family, value),
+                    });
+                }
             }
         }
         out
-    }
-
-    /// Records the crossing at `x` (sweeping value `value`) if the prefix
-    /// passes its sign test there.
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &self,
-        robot: &Robot,
-        family: &Family,
-        value: f64,
-        x: DVec2,
-        origin: DVec2,
-        u: DVec2,
-        out: &mut Vec<Candidate>,
-    ) {
-        if !self.prefix_holds(family, x) {
-            return;
-        }
-        let r = (x - origin).dot(u).max(0.0);
-        out.push(Candidate {
-            r,
-            q: witness(robot, family, value),
-        });
     }
 
     /// The points of the families where the end moves parallel to `w` (a
@@ -974,11 +1050,12 @@ impl BoundaryCurves {
     pub(crate) fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
         let mut out = Vec::new();
         let w = w.normalize();
+        let r_eps = POSITION_EPS * self.scale;
         for family in &self.families {
             let joint = robot.joints()[family.s];
-            let mut found: Vec<(f64, DVec2)> = Vec::new();
+            let mut found: Vec<(f64, DVec2, Option<DVec2>)> = Vec::new();
             match family.sweep {
-                Sweep::Point { at } => found.push((joint.min(), at)),
+                Sweep::Point { at } => found.push((joint.min(), at, None)),
                 Sweep::Arc {
                     centre,
                     frame,
@@ -986,24 +1063,26 @@ impl BoundaryCurves {
                 } => {
                     let rho = v.length();
                     let hi = joint.max() + width(robot, family.sweep_slack);
+                    let eps = arc_eps(rho, r_eps);
                     for side in [1.0, -1.0] {
-                        let x = centre + side * rho * w.perp();
-                        let theta = angle_of(x - centre) - frame - angle_of(v);
-                        if let Some(theta) = fit(theta, joint.min(), hi, ANGLE_EPS) {
-                            found.push((theta, x));
+                        let x = side * rho * w.perp();
+                        let theta = angle_of(x) - frame - angle_of(v);
+                        if let Some(theta) = fit(theta, joint.min(), hi, eps) {
+                            let normal = dir(frame + theta + angle_of(v));
+                            found.push((theta, centre + x, Some(normal)));
                         }
                     }
                 }
                 Sweep::Segment { start, dir: d } => {
                     if d.perp_dot(w).abs() <= ANGLE_EPS {
                         for h in [joint.min(), joint.max()] {
-                            found.push((h, start + h * d));
+                            found.push((h, start + h * d, Some(d.perp())));
                         }
                     }
                 }
             }
-            for (value, x) in found {
-                if self.prefix_holds(family, x) {
+            for (value, x, normal) in found {
+                if self.prefix_holds(family, x, normal) {
                     out.push((x, witness(robot, family, value)));
                 }
             }
@@ -1012,22 +1091,12 @@ impl BoundaryCurves {
     }
 
     /// The sign test of the joints before the sweeping one, with the end
-    /// at `e`.
-    fn prefix_holds(&self, family: &Family, e: DVec2) -> bool {
+    /// at `e` and the family's unit normal `normal` there (`None`: the end
+    /// does not move along the family, and the test holds).
+    fn prefix_holds(&self, family: &Family, e: DVec2, normal: Option<DVec2>) -> bool {
         let prefix = &self.prefixes[family.prefix];
-        if prefix.is_empty() {
+        let Some(normal) = normal.filter(|_| !prefix.is_empty()) else {
             return true;
-        }
-        let normal = match family.sweep {
-            Sweep::Arc { centre, .. } => {
-                let v = e - centre;
-                if v.length() <= 1e-12 * self.scale {
-                    return true;
-                }
-                v / v.length()
-            }
-            Sweep::Segment { dir: d, .. } => d.perp(),
-            Sweep::Point { .. } => return true,
         };
         let tol = 1e-9 * self.scale;
         let mut allowed = family.normals;
@@ -1119,6 +1188,42 @@ mod tests {
             radii.iter().any(|r| (r - 2f64.sqrt()).abs() < 1e-12),
             "{radii:?}"
         );
+    }
+
+    fn chain(n: usize) -> Robot {
+        robot(
+            (0..n)
+                .map(|_| Joint::revolute_deg(1.0, [-180.0, 180.0]).unwrap())
+                .collect(),
+        )
+    }
+
+    /// A chain of 1000 joints ran the enumeration into its budget, 22 s,
+    /// keeping a joint vector per family found on the way (7.9 GB): now
+    /// it is incomplete before the first visit.
+    #[test]
+    fn a_chain_past_64_joints_is_incomplete_at_once() {
+        let mut budget = WORK_BUDGET;
+        let curves = BoundaryCurves::with_budget(&chain(1000), &mut budget);
+        assert!(!curves.is_complete() && curves.is_empty());
+        assert_eq!(budget, WORK_BUDGET);
+    }
+
+    /// Past its budget the enumeration stops at once (it ran on, spending
+    /// nothing but allocating) and keeps nothing; the budget counts the
+    /// memory of what it keeps.
+    #[test]
+    fn the_budget_stops_the_enumeration_and_keeps_nothing() {
+        let mut budget = 100_000;
+        let curves = BoundaryCurves::with_budget(&chain(20), &mut budget);
+        assert!(!curves.is_complete() && curves.is_empty());
+        assert_eq!(budget, 0);
+        // A chain within the budget is complete, and what it keeps was
+        // paid for: one family at least costs its joint vector.
+        let mut budget = WORK_BUDGET;
+        let curves = BoundaryCurves::with_budget(&chain(4), &mut budget);
+        assert!(curves.is_complete());
+        assert!(WORK_BUDGET - budget >= curves.len() * (4 + OVERHEAD));
     }
 
     #[test]

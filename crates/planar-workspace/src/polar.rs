@@ -1,12 +1,12 @@
 //! Reachable radius intervals along one ray: coarse search, Monte Carlo
 //! seeds, bisection with witnesses.
 
-use planar_geometry::{DVec2, angle_diff};
+use planar_geometry::{DVec2, Transform2, angle_diff};
 
 use crate::boundary::{BoundaryCurves, Candidate};
 use crate::oriented::OrientedCurves;
 use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target, Tolerance};
-use planar_kinematics::Robot;
+use planar_kinematics::{Joint, JointKind, Robot};
 
 /// One reachable interval [r_min, r_max] on a ray, with a witness joint
 /// vector (internal units) for each endpoint: FK of `witness[0]` is the
@@ -30,8 +30,11 @@ pub struct WorkspaceOptions {
     pub tolerance: Option<f64>,
     /// Coarse radii per ray, equally spaced in [0, R_max].
     pub coarse: usize,
-    /// Seeded Monte Carlo samples of the arm whose crossings of a ray add
-    /// candidate radii (position workspace only).
+    /// Seeded Monte Carlo samples of the arm: with the sampled method their
+    /// crossings of a ray add candidate radii (their radii are kept, not
+    /// their joint vectors); with the exact method they certify gaps,
+    /// their joint vectors kept up to 32 MB (fewer samples for chains of
+    /// more than some 200 joints).
     pub samples: usize,
     /// Angular half-width of the band of samples taken for a ray, radians.
     pub band: f64,
@@ -60,6 +63,16 @@ pub enum WorkspaceMethod {
 pub const MAX_COARSE: usize = 1 << 20;
 /// The most Monte Carlo samples [`WorkspaceOptions::samples`] may ask for.
 pub const MAX_SAMPLES: usize = 1 << 24;
+
+/// The memory the IK's span proofs may take (cells of two joint vectors),
+/// in 8-byte words (16 MB): 20,000 cells, the IK's default, up to 50
+/// joints, fewer beyond.
+const SPAN_WORDS: usize = 1 << 21;
+
+/// The memory the exact method's sample certificates may keep, in 8-byte
+/// words (32 MB): each keeps its joint vector, so a chain of more than
+/// some 200 joints keeps fewer than the default 20,000.
+const SAMPLE_WORDS: usize = 1 << 22;
 
 /// An [`WorkspaceOptions`] field out of its domain.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -165,6 +178,9 @@ impl Default for WorkspaceOptions {
 #[derive(Debug, Clone)]
 pub struct Workspace {
     robot: Robot,
+    /// The IK's view of the robot: see [`IkFrame`].
+    frame: IkFrame,
+    /// The membership solver, on `frame.robot`.
     solver: Solver,
     /// The solver with a larger search budget, for the decisive gap tests.
     decisive: Solver,
@@ -186,40 +202,123 @@ pub struct Workspace {
     samples: Vec<(f64, f64, Vec<f64>)>,
 }
 
+/// The frame the membership tests run in: the robot scaled by a power of
+/// two to a reach near 1, its base moved to the origin (the angle kept).
+/// Scaling by a power of two is exact in floating point, so a joint vector
+/// answers the same target in both frames (prismatic values scaled), and
+/// the IK, whose own thresholds are tuned for arms of everyday size, sees
+/// every robot at the same scale: a membership test does not depend on
+/// the units of the file. The ray's points are base + r u, so the IK's
+/// targets are `scale` r u, with no subtraction.
+#[derive(Debug, Clone)]
+struct IkFrame {
+    robot: Robot,
+    /// Length in the IK's frame per length unit of the robot: 2^k.
+    scale: f64,
+    /// The base point in this frame (the origin).
+    origin: DVec2,
+}
+
+impl IkFrame {
+    fn new(robot: &Robot) -> IkFrame {
+        let reach = robot.max_reach();
+        let k = if reach.is_normal() {
+            (-reach.log2().round()).clamp(-1000.0, 1000.0) as i32
+        } else {
+            0
+        };
+        let scale = 2f64.powi(k);
+        let joints: Option<Vec<Joint>> = robot
+            .joints()
+            .iter()
+            .map(|j| match j.kind() {
+                JointKind::Revolute { link } => Joint::revolute(link * scale, [j.min(), j.max()]),
+                JointKind::Prismatic { angle } => {
+                    Joint::prismatic(angle, [j.min() * scale, j.max() * scale])
+                }
+            })
+            .map(Result::ok)
+            .collect();
+        let base = Transform2::new(robot.base().angle, DVec2::ZERO);
+        match joints.and_then(|joints| Robot::new(robot.name(), base, joints).ok()) {
+            Some(scaled) => IkFrame {
+                robot: scaled,
+                scale,
+                origin: DVec2::ZERO,
+            },
+            // Not expected (the scaled values are as valid as the
+            // originals): the robot as it is.
+            None => IkFrame {
+                robot: robot.clone(),
+                scale: 1.0,
+                origin: robot.base().translation,
+            },
+        }
+    }
+
+    /// A joint vector of the robot in this frame (prismatic values scaled).
+    fn q_in_frame(&self, q: &[f64]) -> Vec<f64> {
+        self.map(q, self.scale)
+    }
+
+    /// A joint vector of this frame for the robot.
+    fn q_of_robot(&self, q: &[f64]) -> Vec<f64> {
+        self.map(q, 1.0 / self.scale)
+    }
+
+    fn map(&self, q: &[f64], factor: f64) -> Vec<f64> {
+        q.iter()
+            .zip(self.robot.joints())
+            .map(|(&v, j)| if j.is_revolute() { v } else { v * factor })
+            .collect()
+    }
+}
+
 /// Polar angles and radii about the base of the end points of `count`
 /// seeded uniform joint vectors: the Monte Carlo baseline of the workspace.
+/// The samples are those of `robot.sample_seeded(seed, count)`, drawn one
+/// at a time: the memory is that of the answer, whatever the robot's
+/// length.
 pub fn monte_carlo_radii(robot: &Robot, count: usize, seed: u64) -> Vec<(f64, f64)> {
-    let base = robot.base().translation;
-    robot
-        .sample_seeded(seed, count)
-        .iter()
-        .map(|q| {
-            let v = robot.fk(q).translation - base;
-            (v.y.atan2(v.x), v.length())
-        })
+    uniform_samples(robot, count, seed)
+        .map(|(a, r, _)| (a, r))
         .collect()
+}
+
+/// The samples of `robot.sample_seeded(seed, count)`, one at a time, as
+/// (polar angle, radius, q) of their end points about the base.
+fn uniform_samples(
+    robot: &Robot,
+    count: usize,
+    seed: u64,
+) -> impl Iterator<Item = (f64, f64, Vec<f64>)> + '_ {
+    let base = robot.base().translation;
+    let mut rng = planar_kinematics::seeded_rng(seed);
+    (0..count).map(move |_| {
+        let q = robot.sample(&mut rng);
+        let v = robot.fk(&q).translation - base;
+        (v.y.atan2(v.x), v.length(), q)
+    })
 }
 
 /// Polar angles and radii of end points at orientation `phi` (radians):
 /// uniform samples of joints 1..n-1, the last (revolute) joint turned to
-/// meet `phi` where its limits allow. Empty unless the last joint is
-/// revolute.
+/// meet `phi` where its limits allow (drawn one at a time). None unless
+/// the last joint is revolute.
 fn orientation_samples(
     robot: &Robot,
     phi: f64,
     count: usize,
     seed: u64,
-) -> Vec<(f64, f64, Vec<f64>)> {
+) -> impl Iterator<Item = (f64, f64, Vec<f64>)> + '_ {
     let n = robot.dof();
     let last = robot.joints()[n - 1];
-    if !last.is_revolute() {
-        return Vec::new();
-    }
+    let count = if last.is_revolute() { count } else { 0 };
     let base = robot.base();
-    robot
-        .sample_seeded(seed, count)
-        .into_iter()
-        .filter_map(|mut q| {
+    let mut rng = planar_kinematics::seeded_rng(seed);
+    (0..count)
+        .map(move |_| robot.sample(&mut rng))
+        .filter_map(move |mut q| {
             q[n - 1] = 0.0;
             let c = robot.fk(&q).angle;
             let want = phi - c;
@@ -229,7 +328,6 @@ fn orientation_samples(
                 (v.y.atan2(v.x), v.length(), q)
             })
         })
-        .collect()
 }
 
 impl Workspace {
@@ -266,9 +364,20 @@ impl Workspace {
         // The IK's tolerance is the output tolerance, capped relative to the
         // robot's size: a membership test must not call a point reachable
         // because the boundary passes within 1e-6 of a tiny robot's gap.
+        let frame = IkFrame::new(robot);
         let tolerance = Tolerance::OUTPUT.relative_to(robot, 1e-8);
+        let tolerance = Tolerance {
+            position: tolerance.position * frame.scale,
+            ..tolerance
+        };
+        // The IK's proofs of the spans keep cells of two joint vectors
+        // each: at most SPAN_WORDS of them.
+        let span_cells = IkOptions::default()
+            .span_cells
+            .min(SPAN_WORDS / (2 * robot.dof() + crate::boundary::OVERHEAD));
         let ik = IkOptions {
             tolerance,
+            span_cells,
             search_attempts: 8,
             boundary_polish: 100,
             fallback: DlsOptions {
@@ -279,6 +388,7 @@ impl Workspace {
         };
         let decisive = IkOptions {
             tolerance,
+            span_cells,
             search_attempts: 64,
             boundary_polish: 100,
             fallback: DlsOptions {
@@ -300,17 +410,21 @@ impl Workspace {
             Vec::new()
         } else if let Some(phi) = orientation {
             orientation_samples(robot, phi, options.samples, 0x5eed_0f5a)
-                .into_iter()
                 .map(|(a, r, _)| (a, r))
                 .collect()
         } else {
             monte_carlo_radii(robot, options.samples, 0x5eed_0f5a)
         };
         seeds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // One set-up (the sub-chains' reaches cost O(n^2) for n joints),
+        // two budgets.
+        let solver = Solver::with_options(&frame.robot, ik);
+        let decisive = solver.with_options_of(decisive);
         let mut ws = Workspace {
             robot: robot.clone(),
-            solver: Solver::with_options(robot, ik),
-            decisive: Solver::with_options(robot, decisive),
+            solver,
+            decisive,
+            frame,
             orientation,
             options,
             tolerance: options
@@ -323,17 +437,14 @@ impl Workspace {
             samples: Vec::new(),
         };
         if is_exact {
-            let base = robot.base().translation;
+            // The certificates keep their joint vectors: at most
+            // SAMPLE_WORDS of them.
+            let kept = options
+                .samples
+                .min(SAMPLE_WORDS / (robot.dof() + crate::boundary::OVERHEAD));
             ws.samples = match orientation {
-                Some(phi) => orientation_samples(robot, phi, options.samples, 0x5a3f_1e5d),
-                None => robot
-                    .sample_seeded(0x5a3f_1e5d, options.samples)
-                    .into_iter()
-                    .map(|q| {
-                        let v = robot.fk(&q).translation - base;
-                        (v.y.atan2(v.x), v.length(), q)
-                    })
-                    .collect(),
+                Some(phi) => orientation_samples(robot, phi, kept, 0x5a3f_1e5d).collect(),
+                None => uniform_samples(robot, kept, 0x5a3f_1e5d).collect(),
             };
             ws.samples.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
@@ -423,11 +534,11 @@ impl Workspace {
         &self.robot
     }
 
-    /// The IK target at radius `r` on ray `alpha`: a pose at the fixed
-    /// orientation, or a position.
+    /// The IK target at radius `r` on ray `alpha`, in the IK's frame: a
+    /// pose at the fixed orientation, or a position.
     fn target(&self, alpha: f64, r: f64) -> Target {
-        let base = self.robot.base().translation;
-        let position = base + r * DVec2::new(alpha.cos(), alpha.sin());
+        let u = DVec2::new(alpha.cos(), alpha.sin());
+        let position = self.frame.origin + (self.frame.scale * r) * u;
         match self.orientation {
             Some(phi) => Target::Pose { position, phi },
             None => Target::Position(position),
@@ -439,11 +550,11 @@ impl Workspace {
     fn member(&self, alpha: f64, r: f64, near: Option<&[f64]>) -> Option<Vec<f64>> {
         let target = self.target(alpha, r);
         let outcome = match near {
-            Some(q) => self.solver.solve_seeded(&target, q),
+            Some(q) => self.solver.solve_seeded(&target, &self.frame.q_in_frame(q)),
             None => self.solver.solve(&target),
         };
         match outcome {
-            Outcome::Solved(s) => Some(s.q),
+            Outcome::Solved(s) => Some(self.frame.q_of_robot(&s.q)),
             Outcome::Unreachable(_) | Outcome::Failed => None,
         }
     }
@@ -472,11 +583,12 @@ impl Workspace {
     }
 
     /// Whether the open gap between two reachable radii on a ray (no
-    /// candidate inside) is reachable: one membership test at its middle,
-    /// seeded from either end, then unseeded.
+    /// candidate inside) is reachable: a configuration between the two
+    /// witnesses, a sample, then one membership test at its middle, seeded
+    /// from either end, then unseeded.
     fn gap_reachable(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
         let mid = 0.5 * (a.r + b.r);
-        if self.sample_in_gap(alpha, a.r, b.r) {
+        if self.path_in_gap(alpha, a, b) || self.sample_in_gap(alpha, a.r, b.r) {
             return true;
         }
         if self.member(alpha, mid, Some(&a.q)).is_some()
@@ -493,6 +605,48 @@ impl Workspace {
                 Outcome::Solved(_)
             )
         })
+    }
+
+    /// Whether a configuration on the straight joint-space path between the
+    /// witnesses of the gap's ends certifies a point of its middle half:
+    /// the end's distance from the base runs continuously from `a.r` to
+    /// `b.r` along the path, so bisection finds a configuration at a
+    /// distance in the middle half of the gap, and when joint 1 (revolute,
+    /// its centre the base) can turn it onto the ray within its limits, the
+    /// turned configuration reaches the ray there. Some 60 FK evaluations,
+    /// against an IK solve: the cheapest test, and exact (no tolerance
+    /// beyond the rounding of the FK, far inside the middle half of a gap
+    /// wider than [`crate::boundary::POSITION_EPS`] of the reach). Position
+    /// workspace only (turning joint 1 turns the end).
+    fn path_in_gap(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
+        let n = self.robot.dof();
+        let first = self.robot.joints()[0];
+        if !first.is_revolute() || self.orientation.is_some() || a.q.len() != n || b.q.len() != n {
+            return false;
+        }
+        let base = self.robot.base().translation;
+        let width = b.r - a.r;
+        let (lo, hi, mid) = (a.r + 0.25 * width, a.r + 0.75 * width, a.r + 0.5 * width);
+        let mut q = a.q.clone();
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for _ in 0..64 {
+            let t = 0.5 * (t0 + t1);
+            for ((v, x), y) in q.iter_mut().zip(&a.q).zip(&b.q) {
+                *v = x + t * (y - x);
+            }
+            let e = self.robot.fk(&q).translation - base;
+            let rho = e.length();
+            if rho > lo && rho < hi {
+                let turned = q[0] + angle_diff(alpha, e.y.atan2(e.x));
+                return turned >= first.min() && turned <= first.max();
+            }
+            if rho < mid {
+                t0 = t;
+            } else {
+                t1 = t;
+            }
+        }
+        false
     }
 
     /// Whether a sample of the arm certifies a point of the open gap
@@ -552,7 +706,7 @@ impl Workspace {
             });
         }
         candidates.sort_by(|a, b| a.r.total_cmp(&b.r));
-        let same = 1e-12 * self.robot.max_reach();
+        let same = crate::boundary::POSITION_EPS * self.robot.max_reach();
         candidates.dedup_by(|b, a| b.r - a.r <= same);
         let mut intervals: Vec<Interval> = Vec::new();
         let mut last: Option<Candidate> = None;
@@ -669,4 +823,39 @@ pub fn area(rays: &[Vec<Interval>]) -> f64 {
         .flatten()
         .map(|i| 0.5 * wedge * (i.r[1] * i.r[1] - i.r[0] * i.r[0]))
         .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_kinematics::Joint;
+
+    /// The gaps of a ratio arm (links 1e6, 1, 1e-6) that the IK once
+    /// decided, at some 5 ms a ray (the 1e-6 link's crossings lie 1e-6
+    /// apart, a million units out, where its solves are slow), are
+    /// certified by configurations between the witnesses of their ends:
+    /// all but a handful of the reachable gaps of 360 rays.
+    #[test]
+    fn witness_paths_certify_the_gaps_of_a_ratio_arm() {
+        let joints = [1e6, 1.0, 1e-6]
+            .iter()
+            .map(|&l| Joint::revolute_deg(l, [-170.0, 170.0]).unwrap())
+            .collect();
+        let robot = Robot::new("ratio", planar_geometry::Transform2::IDENTITY, joints).unwrap();
+        let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
+        let (mut reachable, mut by_path) = (0, 0);
+        for k in 0..360 {
+            let alpha = (k as f64).to_radians();
+            let mut c = ws.candidates(alpha).unwrap();
+            c.sort_by(|a, b| a.r.total_cmp(&b.r));
+            for w in c.windows(2) {
+                if w[1].r - w[0].r > ws.tolerance && ws.gap_reachable(alpha, &w[0], &w[1]) {
+                    reachable += 1;
+                    by_path += usize::from(ws.path_in_gap(alpha, &w[0], &w[1]));
+                }
+            }
+        }
+        assert!(reachable > 900, "{reachable}");
+        assert!(by_path + 5 >= reachable, "{by_path} of {reachable}");
+    }
 }
