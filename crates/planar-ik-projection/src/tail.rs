@@ -252,21 +252,23 @@ fn rr(
         }
         return;
     }
-    // General case: circle (C, ra) meets circle (T, rb).
-    let along = (d * d + ra * ra - rb * rb) / (2.0 * d);
-    let h2 = ra * ra - along * along;
-    if h2 < 0.0 {
+    // General case: circle (C, ra) meets circle (T, rb). The elbow lies
+    // `along` the centre line and `h` across it. Both are computed from
+    // differences of the given lengths, never of their squares: with links
+    // 1e6 and 1, ra^2 - along^2 would cancel to nothing (Heron's formula
+    // in factors, each within rounding of its true value).
+    let along = ((d - rb) * (d + rb) + ra * ra) / (2.0 * d);
+    let (f1, f2, f3, f4) = (d + ra + rb, (d - rb) + ra, (d - ra) + rb, (ra - d) + rb);
+    let gap = -(f2.min(f3).min(f4));
+    if gap > tol.length {
         // Out of reach, unless only by rounding (a stretched or folded arm).
-        let gap = if d > ra + rb {
-            d - (ra + rb)
-        } else {
-            (ra - rb).abs() - d
-        };
-        if gap > tol.length {
-            return;
-        }
+        return;
     }
-    let h = h2.max(0.0).sqrt();
+    let h = if gap > 0.0 {
+        0.0
+    } else {
+        (f1 * f2).sqrt() * (f3 * f4).sqrt() / (2.0 * d)
+    };
     let dir = w.y.atan2(w.x);
     let spread = h.atan2(along);
     let u = w / d;

@@ -117,9 +117,7 @@ pub(super) fn steer(
                     }
                 }
             }
-            let cos =
-                ((dist * dist + link * link - want * want) / (2.0 * link * dist)).clamp(-1.0, 1.0);
-            let delta = cos.acos();
+            let (delta, cos, sin) = triangle_angle(dist, link, want);
             let a = fit_angle(toward + delta, lo, hi, prefer);
             let b = fit_angle(toward - delta, lo, hi, prefer);
             // How far the target, seen from C_{i+1} and relative to the new
@@ -127,7 +125,6 @@ pub(super) fn steer(
             // The link's direction for toward +- delta is the direction to
             // the target turned by +-delta: no trigonometry needed.
             let u = v / dist;
-            let sin = (1.0 - cos * cos).max(0.0).sqrt();
             let aim_unit = aim.map(|(_, unit)| unit);
             let score = |t: f64, side: f64| match aim_unit {
                 Some(w) => {
@@ -179,4 +176,32 @@ pub(super) fn steer(
             }
         }
     }
+}
+
+/// The angle, radians in [0, pi], at the vertex between the sides `a` and
+/// `b` (> 0) of a triangle whose third side is `c` (clamped into what `a`
+/// and `b` allow), with its cosine and sine.
+///
+/// The law of cosines, (a^2 + b^2 - c^2) / 2ab, cancels catastrophically
+/// when c is much shorter than a or b: steering a link of 1e6 so that the
+/// rest of the chain (links 1 and 1e-6) spans ~1 rounds c^2 = 1 against
+/// 1e12, to about 1e-4, and the sub-chain's range of 2e-6 is lost. There
+/// the half-angle form (Kahan's), tan^2(delta / 2) =
+/// (c - (a - b)) (c + (a - b)) / ((a + b - c) (a + b + c)), which only
+/// subtracts lengths, keeps full relative accuracy. Where c^2 is at least
+/// 1e-4 of a^2 + b^2 the law of cosines loses at most a few units in the
+/// last place and is kept, so that the answers of arms without such
+/// ratios stay bit for bit what they were.
+pub(super) fn triangle_angle(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
+    if c * c >= 1e-4 * (a * a + b * b) {
+        let cos = ((a * a + b * b - c * c) / (2.0 * a * b)).clamp(-1.0, 1.0);
+        return (cos.acos(), cos, (1.0 - cos * cos).max(0.0).sqrt());
+    }
+    let diff = (a - b).abs();
+    let c = c.clamp(diff, a + b);
+    let num = ((c - diff) * (c + diff)).max(0.0);
+    let den = ((a + b - c) * (a + b + c)).max(0.0);
+    let delta = 2.0 * num.sqrt().atan2(den.sqrt());
+    let (sin, cos) = delta.sin_cos();
+    (delta, cos, sin)
 }

@@ -4,6 +4,7 @@
 mod paper;
 mod proofs;
 mod roundtrip;
+mod scale;
 mod seeds;
 mod serde;
 mod snapshots;
