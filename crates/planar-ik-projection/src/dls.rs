@@ -17,6 +17,15 @@ use planar_kinematics::{Robot, seeded_rng};
 use crate::Target;
 use crate::solver::{SeedError, check_seed};
 
+/// The characteristic length of `robot`: its maximum reach, or 1 for an
+/// arm without length. Strokes are measured in it (so that a prismatic
+/// joint moves as readily as a revolute one whatever the scale) and the
+/// damping is relative to its square.
+pub(crate) fn length_scale(robot: &Robot) -> f64 {
+    let r = robot.max_reach();
+    if r > 0.0 && r.is_finite() { r } else { 1.0 }
+}
+
 /// Residual of `q` against `target`: (dx, dy, weighted dphi), and the
 /// unweighted (position, orientation) errors.
 fn residual(robot: &Robot, target: &Target, q: &[f64], weight: f64) -> ([f64; 3], f64, f64) {
@@ -87,7 +96,7 @@ pub(crate) fn refine(
         iterations,
         pos_tol,
         ori_tol,
-        robot.max_reach().max(1.0),
+        length_scale(robot),
     )
 }
 
@@ -107,7 +116,17 @@ pub(crate) fn refine_weighted(
         Target::Position(_) => 2,
     };
     let (mut e, mut pe, mut oe) = residual(robot, target, q, weight);
-    let mut mu = 1e-6 * weight * weight;
+    // A stroke is solved for in units of the arm's length: its column
+    // (a unit vector) is scaled by it, as a revolute column is by its
+    // lever arm; the damping is relative to that length squared.
+    let scale = length_scale(robot);
+    let unit: Vec<f64> = robot
+        .joints()
+        .iter()
+        .map(|j| if j.is_revolute() { 1.0 } else { scale })
+        .collect();
+    let damping = scale * scale;
+    let mut mu = 1e-6 * damping;
     let mut trial = q.to_vec();
     let mut free = vec![true; q.len()];
     for _ in 0..iterations {
@@ -122,8 +141,14 @@ pub(crate) fn refine_weighted(
         let mut y = None;
         for _ in 0..4 {
             let mut a = [[0.0; 3]; 3];
-            for (col, _) in jac.columns().iter().zip(&free).filter(|(_, f)| **f) {
-                let w = [col[0], col[1], weight * col[2]];
+            for ((col, _), u) in jac
+                .columns()
+                .iter()
+                .zip(&free)
+                .zip(&unit)
+                .filter(|((_, f), _)| **f)
+            {
+                let w = [u * col[0], u * col[1], weight * col[2]];
                 for i in 0..rows {
                     for j in 0..rows {
                         a[i][j] += w[i] * w[j];
@@ -136,15 +161,16 @@ pub(crate) fn refine_weighted(
             y = solve_spd(a, e, rows);
             let Some(y) = y else { break };
             let mut changed = false;
-            for ((f, col), (joint, &qi)) in free
+            for (((f, col), (joint, &qi)), u) in free
                 .iter_mut()
                 .zip(jac.columns())
                 .zip(robot.joints().iter().zip(q.iter()))
+                .zip(&unit)
             {
                 if !*f {
                     continue;
                 }
-                let step = col[0] * y[0] + col[1] * y[1] + weight * col[2] * y[2];
+                let step = u * (u * col[0] * y[0] + u * col[1] * y[1] + weight * col[2] * y[2]);
                 let eps = 1e-12 * (1.0 + qi.abs());
                 if (qi <= joint.min() + eps && step < 0.0)
                     || (qi >= joint.max() - eps && step > 0.0)
@@ -161,15 +187,16 @@ pub(crate) fn refine_weighted(
             mu *= 10.0;
             continue;
         };
-        for ((((t, &qi), col), joint), &f) in trial
+        for (((((t, &qi), col), joint), &f), u) in trial
             .iter_mut()
             .zip(q.iter())
             .zip(jac.columns())
             .zip(robot.joints())
             .zip(&free)
+            .zip(&unit)
         {
             let step = if f {
-                col[0] * y[0] + col[1] * y[1] + weight * col[2] * y[2]
+                u * (u * col[0] * y[0] + u * col[1] * y[1] + weight * col[2] * y[2])
             } else {
                 0.0
             };
@@ -193,11 +220,11 @@ pub(crate) fn refine_weighted(
             q.copy_from_slice(&trial);
             (e, pe, oe) = (e2, pe2, oe2);
             if fraction == 1.0 {
-                mu = (mu * 0.3).max(1e-14 * weight * weight);
+                mu = (mu * 0.3).max(1e-14 * damping);
             }
         } else {
             mu *= 4.0;
-            if mu > 1e6 * weight * weight {
+            if mu > 1e6 * damping {
                 break;
             }
         }
@@ -288,7 +315,7 @@ pub(crate) fn dls_best(
         Some(s) if s.len() == robot.dof() => robot.clamp(s),
         _ => robot.mid_configuration(),
     };
-    let weight = robot.max_reach().max(1.0);
+    let weight = length_scale(robot);
     let score = |q: &[f64]| {
         let (_, pe, oe) = residual(robot, target, q, weight);
         (pe / pos_tol).max(oe / ori_tol)

@@ -115,6 +115,39 @@ impl Tolerance {
         errors.position <= self.position && errors.orientation <= self.orientation
     }
 
+    /// The finest position tolerance `robot`'s arithmetic supports, length
+    /// units: [`RESOLUTION`] (1e-13) times the robot's scale, its maximum
+    /// reach plus the distance of its base from the origin (the largest
+    /// coordinate an end point can have). Forward kinematics in f64 rounds
+    /// by about n x 2.2e-16 of that scale; below 1e-13 of it an answer
+    /// cannot be told from its neighbours, and a checker's own forward
+    /// kinematics would disagree with ours. Below 1e-6 for every robot
+    /// whose scale is under 1e7.
+    pub fn resolution(robot: &Robot) -> f64 {
+        RESOLUTION * (robot.max_reach() + robot.base().translation.length())
+    }
+
+    /// This tolerance with its position widened to at least
+    /// [`Tolerance::resolution`] of `robot` (unchanged for every robot
+    /// whose scale is under 1e7 when the position tolerance is the
+    /// output's 1e-6). The solver holds every answer and proof to this
+    /// ([`Solver::with_options`]).
+    pub fn attainable_for(self, robot: &Robot) -> Tolerance {
+        let floor = Tolerance::resolution(robot);
+        Tolerance {
+            // `max` also replaces a NaN.
+            position: self.position.max(floor),
+            orientation: self.orientation,
+        }
+    }
+
+    /// The output tolerance of `docs/formats.md` for `robot`: 1e-6 length
+    /// units or [`Tolerance::resolution`], whichever is larger, and 1e-6
+    /// degrees. What every `ok` of `planar ik` meets.
+    pub fn output_for(robot: &Robot) -> Tolerance {
+        Tolerance::OUTPUT.attainable_for(robot)
+    }
+
     /// This tolerance, capped at `fraction` of `robot`'s reach (position)
     /// and `fraction` radians (orientation): for robots so small that a
     /// tolerance in length units would be a sizeable part of them.
@@ -128,6 +161,12 @@ impl Tolerance {
         }
     }
 }
+
+/// The relative resolution of [`Tolerance::resolution`]: 1e-13 of a
+/// robot's scale (some 450 units in the last place of f64), room for the
+/// rounding of forward kinematics over chains of a hundred joints and for
+/// a checker's own.
+pub const RESOLUTION: f64 = 1e-13;
 
 /// Searched attempts tried before the repair.
 const QUICK_SEARCH: usize = 8;
@@ -161,7 +200,11 @@ pub struct IkOptions {
     /// The damped-least-squares fallback's budget.
     pub fallback: DlsOptions,
     /// How closely an answer must meet the target (and the room every
-    /// proof of unreachability leaves).
+    /// proof of unreachability leaves). The solver widens its position
+    /// part to at least [`Tolerance::resolution`] of the robot
+    /// ([`Tolerance::attainable_for`]; [`Solver::options`] shows the value
+    /// used): 1e-6 length units are below f64's resolution for an arm
+    /// whose coordinates reach 1e10.
     pub tolerance: Tolerance,
     /// Levenberg–Marquardt steps spent on the fallback's best start when it
     /// ended within 1% of the reach: singular answers (targets on the
@@ -252,8 +295,13 @@ impl Solver {
         Solver::with_options(robot, IkOptions::default())
     }
 
-    /// A solver for `robot` with `options`.
+    /// A solver for `robot` with `options` (its tolerance widened to what
+    /// the robot's arithmetic supports, [`Tolerance::attainable_for`]).
     pub fn with_options(robot: &Robot, options: IkOptions) -> Solver {
+        let options = IkOptions {
+            tolerance: options.tolerance.attainable_for(robot),
+            ..options
+        };
         let joints = robot.joints();
         let o = joints.iter().rposition(Joint::is_revolute);
         let pose = o.map(|o| PoseSetup {
@@ -310,6 +358,10 @@ impl Solver {
             return None;
         }
         let robot = Robot::new(self.robot.name(), Transform2::IDENTITY, joints).ok()?;
+        let options = IkOptions {
+            tolerance: options.tolerance.attainable_for(&robot),
+            ..options
+        };
         let pose = self.pose.as_ref().and_then(|p| {
             let o = p.o.checked_sub(from)?;
             Some(PoseSetup {
@@ -357,6 +409,10 @@ impl Solver {
     /// from the robot alone (sub-chain reaches, proven bounds) is kept, so
     /// this is much cheaper than [`Solver::with_options`] on a long chain.
     pub fn with_options_of(&self, options: IkOptions) -> Solver {
+        let options = IkOptions {
+            tolerance: options.tolerance.attainable_for(&self.robot),
+            ..options
+        };
         let slots = self.default_lambda.len();
         let mut solver = Solver {
             options,
