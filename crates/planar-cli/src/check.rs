@@ -251,6 +251,18 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
                 short(reach),
                 short(robot.max_reach())
             );
+        } else if let Goal::Target(target) = scene.goal()
+            && let planar_ik_projection::Outcome::Unreachable(proof) =
+                planar_ik_projection::Solver::new(robot).solve(target)
+        {
+            // Out of reach for another reason: the planner's explanation
+            // (a pose whose wrist is out of reach, an orientation beyond
+            // the limits, a point closer than the arm folds).
+            let _ = writeln!(
+                text,
+                "  note: {}",
+                planar_planner::UnreachableGoal::new(robot, *target, proof)
+            );
         }
     }
     if let Goal::Q(q) = scene.goal() {

@@ -77,6 +77,7 @@ pub mod timing;
 pub mod trajectory;
 
 pub use astar::{AStarFailure, AStarOptions};
+pub use goal::UnreachableGoal;
 pub use paper::{Compensator, PaperFailure, PaperOptions};
 pub use plan::{
     DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, OptionsError, PLANNING_MARGIN, Plan, Planner,

@@ -7,11 +7,10 @@ use std::time::{Duration, Instant};
 
 use planar_collision::{CollisionChecker, Goal, MotionCheck, Scene, SceneError, Violation};
 use planar_ik_projection::Solver;
-use planar_ik_projection::Unreachable;
 use planar_kinematics::seeded_rng;
 
 use crate::astar::{self, AStarFailure, AStarOptions};
-use crate::goal::{self, GoalConfigs};
+use crate::goal::{self, GoalConfigs, UnreachableGoal};
 use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
@@ -269,9 +268,10 @@ pub enum NoPath {
         /// 1-based obstacle number.
         obstacle: usize,
     },
-    /// The inverse kinematics proved the goal out of reach.
-    #[error("the goal is out of the robot's reach ({0}): move the goal closer")]
-    GoalUnreachable(#[source] Unreachable),
+    /// The inverse kinematics proved the goal out of reach: what is out of
+    /// reach, in the goal's terms, and the proof.
+    #[error("{0}")]
+    GoalUnreachable(#[source] UnreachableGoal),
     /// A joint-vector goal outside the joint limits.
     #[error(
         "the goal q{joint} = {value} is outside its limits [{min}, {max}]: give a goal within the limits"

@@ -75,6 +75,43 @@ fn check_goal_in_zone_notes_it() {
     assert!(stdout(&out).contains("note: the goal point is inside the safety zone of obstacle 1"));
 }
 
+/// Issue 24 item 7: a pose goal of the paper robot 134 from the base
+/// (within its reach of 135) at phi = 180 degrees puts the wrist 139 out,
+/// beyond the 130 of the first four joints. `plan` said "distance 139
+/// exceeds the maximum reach 130.00000017453291: move the goal closer" and
+/// `check` said nothing; both now say what is wrong and what to change.
+#[test]
+fn a_pose_goal_out_of_reach_by_its_orientation_is_explained() {
+    let path = temp_scene(
+        "wrist-out",
+        "pose = [81.2017, 88.6496, -30.0]",
+        "pose = [134.0, 0.0, 180.0]",
+    );
+    let expected = "the pose (134, 0, 180 deg) cannot be met: with the end at phi = 180 deg the last link puts joint 5's centre at (139, 0), 139 from the base, beyond the 130 the first 4 joints reach; the point (134, 0) itself is within the maximum reach 135: try another orientation";
+    let out = planar(&["plan", &path]);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let answer: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(answer["status"], "no_path");
+    assert_eq!(answer["reason"], expected);
+    let out = planar(&["check", &path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains(&format!("  note: {expected}\n")), "{text}");
+    // A goal point beyond the reach keeps its own note, once.
+    let path = temp_scene(
+        "point-out",
+        "pose = [81.2017, 88.6496, -30.0]",
+        "position = [200.0, 0.0]",
+    );
+    let text = stdout(&planar(&["check", &path]));
+    assert_eq!(text.matches("note:").count(), 1, "{text}");
+    assert!(
+        text.contains(
+            "note: the goal point is 200 cm from the base, beyond the maximum reach 135 cm"
+        )
+    );
+}
+
 /// One bad scene: exit 2, one line naming the file and every needle.
 fn bad(name: &str, from: &str, to: &str, needles: &[&str]) {
     let path = temp_scene(name, from, to);
