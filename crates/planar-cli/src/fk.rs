@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use planar_geometry::wrap_angle;
 use serde::Serialize;
 
-use crate::input::{load_robot, parse_q};
-use crate::output::{fixed, short};
+use crate::input::{load_robot, outside_limits, parse_q};
+use crate::output::fixed;
 use crate::{Failure, Outcome};
 
 /// Arguments of `planar fk`.
@@ -54,23 +54,18 @@ struct EndPose {
 
 pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
     let robot = load_robot(&args.robot)?;
-    let q = parse_q(&robot, &args.q)?;
-    if let Err(v) = robot.check_limits(&q, 0.0) {
-        let joint = &robot.joints()[v.index];
-        let [lo, hi] = joint.file_limits();
-        eprintln!(
-            "warning: q{} = {} is outside its limits [{}, {}]",
-            v.index + 1,
-            short(joint.value_to_file_units(v.value)),
-            short(lo),
-            short(hi)
-        );
+    let given = parse_q(&robot, "--q", &args.q)?;
+    if let Some(warning) = outside_limits(&robot, &given) {
+        eprintln!("warning: {}", warning.text);
     }
-    let end = robot.fk(&q);
-    let centres = robot.joint_centres(&q);
+    let q = &given.q;
+    let end = robot.fk(q);
+    let centres = robot.joint_centres(q);
     let report = Report {
         robot: robot.name(),
-        q: robot.q_to_file_units(&q),
+        // Echoed as given: -30 stays -30, not -29.999999999999996 after
+        // the round trip through radians.
+        q: given.given.clone(),
         end: EndPose {
             x: end.translation.x,
             y: end.translation.y,

@@ -7,16 +7,27 @@ use planar_kinematics::Robot;
 use planar_kinematics::toml_util::clip;
 
 use crate::Failure;
+use crate::output::short;
 
 /// Loads and validates a robot file.
 pub(crate) fn load_robot(path: &Path) -> Result<Robot, Failure> {
     Robot::load(path).map_err(Failure::input)
 }
 
-/// Parses `--q Q1,...,Qn` (file units: degrees for revolute joints) into an
-/// internal joint vector for `robot`.
-pub(crate) fn parse_q(robot: &Robot, text: &str) -> Result<Vec<f64>, Failure> {
-    let values = text
+/// A joint vector from the command line: the values as given (file units:
+/// degrees for revolute joints), kept to echo them exactly, and the same in
+/// internal units.
+pub(crate) struct JointVector {
+    /// The values as parsed from the text, file units.
+    pub(crate) given: Vec<f64>,
+    /// The same, internal units (radians for revolute joints).
+    pub(crate) q: Vec<f64>,
+}
+
+/// Parses the joint-vector option `option` (`--q`, `--seed-q`): `text` is
+/// `Q1,...,Qn` in file units, one finite number per joint of `robot`.
+pub(crate) fn parse_q(robot: &Robot, option: &str, text: &str) -> Result<JointVector, Failure> {
+    let given = text
         .split(',')
         .enumerate()
         .map(|(i, item)| {
@@ -24,19 +35,48 @@ pub(crate) fn parse_q(robot: &Robot, text: &str) -> Result<Vec<f64>, Failure> {
             match item.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
                 _ => Err(Failure::input(format!(
-                    "--q: value {} (`{}`) is not a finite number",
+                    "{option}: value {} (`{}`) is not a finite number",
                     i + 1,
                     clip(item)
                 ))),
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
-    robot.q_from_file_units(&values).map_err(|e| {
+    let q = robot.q_from_file_units(&given).map_err(|e| {
         Failure::input(format!(
-            "--q: robot `{}` has {} joints but --q gives {} values",
+            "{option}: robot `{}` has {} joints but {option} gives {} values",
             clip(robot.name()),
             e.expected,
             e.found
         ))
+    })?;
+    Ok(JointVector { given, q })
+}
+
+/// The first value of a joint vector outside its joint's limits.
+pub(crate) struct OutsideLimits {
+    /// `q4 = 500 is outside its limits [-100, 100]`: the joint numbered
+    /// from 1, the value as given (file units, in full: a value a hair
+    /// outside shows as such).
+    pub(crate) text: String,
+    /// The limit nearest the value, file units (what clamping gives).
+    pub(crate) nearest: f64,
+}
+
+/// The first value of `q` outside its joint's limits, if any.
+pub(crate) fn outside_limits(robot: &Robot, q: &JointVector) -> Option<OutsideLimits> {
+    let v = robot.check_limits(&q.q, 0.0).err()?;
+    let joint = &robot.joints()[v.index];
+    let [lo, hi] = joint.file_limits();
+    let value = q.given[v.index];
+    Some(OutsideLimits {
+        text: format!(
+            "q{} = {} is outside its limits [{}, {}]",
+            v.index + 1,
+            clip(&value.to_string()),
+            short(lo),
+            short(hi)
+        ),
+        nearest: if value < lo { lo } else { hi },
     })
 }

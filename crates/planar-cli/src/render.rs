@@ -17,7 +17,7 @@ use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::Robot;
 
 use crate::check::{Model, load_robot_or_scene, q_text, refuse_overwriting_robot};
-use crate::input::parse_q;
+use crate::input::{outside_limits, parse_q};
 use crate::output::short;
 use crate::svg::{self, Bounds, escape, n, polygon_points, pt, zone_path};
 use crate::{Failure, Outcome};
@@ -87,20 +87,16 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         }
     };
     let (q, q_label) = match (&args.q, &scene) {
-        (Some(text), _) => (parse_q(&robot, text)?, "q"),
+        (Some(text), _) => {
+            let given = parse_q(&robot, "--q", text)?;
+            if let Some(warning) = outside_limits(&robot, &given) {
+                eprintln!("warning: {}", warning.text);
+            }
+            (given.q, "q")
+        }
         (None, Some(scene)) => (scene.start().to_vec(), "start q"),
         (None, None) => (robot.mid_configuration(), "limit midpoints q"),
     };
-    if let Err(v) = robot.check_limits(&q, 0.0) {
-        let joint = &robot.joints()[v.index];
-        eprintln!(
-            "warning: q{} = {} is outside its limits [{}, {}]",
-            v.index + 1,
-            short(joint.value_to_file_units(v.value)),
-            short(joint.value_to_file_units(v.min)),
-            short(joint.value_to_file_units(v.max))
-        );
-    }
     let title = args.file.file_name().map_or_else(
         || args.file.display().to_string(),
         |f| f.to_string_lossy().into_owned(),

@@ -29,8 +29,8 @@ use planar_ik_projection::{Outcome, Solver, Target};
 use planar_kinematics::Robot;
 use planar_kinematics::toml_util::clip;
 
-use crate::input::{load_robot, parse_q};
-use crate::output::Sink;
+use crate::input::{load_robot, outside_limits, parse_q};
+use crate::output::{Sink, short};
 use crate::{Failure, Outcome as CommandOutcome};
 
 /// Formatted output held back while the validation runs, bytes.
@@ -314,18 +314,19 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
     let seed = args
         .seed_q
         .as_deref()
-        .map(|text| {
-            parse_q(&robot, text).map_err(|f| Failure::input(f.message.replace("--q", "--seed-q")))
-        })
+        .map(|text| parse_q(&robot, "--seed-q", text))
         .transpose()?;
-    if let Some(q) = &seed
-        && let Err(v) = robot.check_limits(q, 0.0)
+    if let Some(given) = &seed
+        && let Some(outside) = outside_limits(&robot, given)
     {
+        // The solver clamps the seed into the limits.
         eprintln!(
-            "warning: --seed-q value {} is outside its joint's limits; it is clamped",
-            v.index + 1
+            "warning: --seed-q: {}; it is clamped to {}",
+            outside.text,
+            short(outside.nearest)
         );
     }
+    let seed = seed.map(|given| given.q);
     let columns: &'static [&'static str] = if args.position_only {
         &["x", "y"]
     } else {

@@ -78,6 +78,32 @@ fn fk_negative_values_and_limit_warning() {
     );
 }
 
+/// Issue 24 item 7: `fk --json` echoed q = -30 as -29.999999999999996
+/// (degrees to radians and back); it echoes the values as given, and the
+/// limit warning shows the value as given too.
+#[test]
+fn fk_json_echoes_q_as_given() {
+    let q = "-30,0.1,-0,12.345678901234567,100.0000001";
+    let out = planar(&["fk", "configs/robots/paper-5dof.toml", "--q", q, "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let echoed: Vec<f64> = v["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let given: Vec<f64> = q.split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(echoed, given);
+    assert!(stdout(&out).contains("-30.0,"), "{}", stdout(&out));
+    // Just outside [-90, 90]: the warning does not round it to 100.
+    assert!(
+        stderr(&out).contains("warning: q5 = 100.0000001 is outside its limits [-90, 90]"),
+        "{}",
+        stderr(&out)
+    );
+}
+
 #[test]
 fn fk_wrong_q_length_is_input_error() {
     let out = planar(&["fk", "configs/robots/paper-5dof.toml", "--q", "1,2,3"]);

@@ -2,7 +2,7 @@
 
 use std::process::Command;
 
-use crate::support::{assert_input_error, planar, root, temp};
+use crate::support::{assert_input_error, planar, root, stderr, stdout, temp};
 
 use planar_geometry::wrap_angle;
 use planar_kinematics::Robot;
@@ -207,6 +207,29 @@ fn malformed_rows_name_line_and_column() {
         "1,2",
     ]);
     assert_input_error(&out, &["--seed-q"]);
+}
+
+/// Issue 24 item 7: a `--seed-q` value outside its limits was reported as
+/// "value 4 is outside" (the joint, not the value); the warning names the
+/// joint from 1, the value as given and the limits, and what the seed
+/// becomes.
+#[test]
+fn a_seed_outside_the_limits_names_joint_value_and_limits() {
+    let file = temp("seed-outside.csv", "x,y,phi_deg\n81.2017,88.6496,-30\n");
+    let out = planar(&[
+        "ik",
+        "configs/robots/paper-5dof.toml",
+        "--targets",
+        file.to_str().unwrap(),
+        "--seed-q",
+        "0,0,0,500,0",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(
+        stderr(&out),
+        "warning: --seed-q: q4 = 500 is outside its limits [-100, 100]; it is clamped to 100\n"
+    );
+    assert!(stdout(&out).lines().nth(1).unwrap().starts_with("ok,"));
 }
 
 #[test]
