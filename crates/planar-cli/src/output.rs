@@ -132,16 +132,57 @@ pub(crate) struct AtomicFile {
     target: PathBuf,
 }
 
+/// The directory `target` is written in (its temporary file goes there).
+fn directory_of(target: &Path) -> PathBuf {
+    match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Why the temporary file `temporary` for an output in `dir` could not be
+/// created, in the user's terms: the directory is missing, is not a
+/// directory, refuses new files (`/proc`, `/sys`), or the system's reason.
+fn cannot_create_in(dir: &Path, temporary: &Path, e: &std::io::Error) -> String {
+    use std::io::ErrorKind;
+    let name = temporary
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let shown = if dir == Path::new(".") {
+        "the current directory".to_string()
+    } else {
+        format!("the directory {}", dir.display())
+    };
+    match std::fs::metadata(dir) {
+        Err(m) if m.kind() == ErrorKind::NotFound => format!("{shown} does not exist"),
+        Ok(m) if !m.is_dir() => format!("{} is not a directory", dir.display()),
+        _ => {
+            let why = match e.kind() {
+                // The directory exists, yet creating a file in it is "not
+                // found": a file system that holds no new files (procfs).
+                ErrorKind::NotFound => "does not accept new files",
+                ErrorKind::PermissionDenied => "does not let planar create files",
+                ErrorKind::ReadOnlyFilesystem => "is on a read-only file system",
+                _ => "refuses the temporary file",
+            };
+            format!(
+                "{shown} {why} (creating the temporary file {name} there: {e}); --out writes a temporary file in the output's directory and renames it into place"
+            )
+        }
+    }
+}
+
 impl AtomicFile {
-    fn create(target: PathBuf) -> std::io::Result<AtomicFile> {
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+    /// Creates the temporary file beside `target`; the error is the reason
+    /// in the user's terms ([`cannot_create_in`]).
+    fn create(target: PathBuf) -> Result<AtomicFile, String> {
+        let dir = directory_of(&target);
         let stem = target
             .file_name()
             .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-        let (temporary, file) = Temporary::create(Temporary::name_in(&dir, &stem))?;
+        let name = Temporary::name_in(&dir, &stem);
+        let (temporary, file) =
+            Temporary::create(name.clone()).map_err(|e| cannot_create_in(&dir, &name, &e))?;
         // Keep an existing file's permissions.
         if let Ok(meta) = std::fs::metadata(&target) {
             let _ = file.set_permissions(meta.permissions());
@@ -158,6 +199,11 @@ impl AtomicFile {
         self.writer.get_ref().sync_data()?;
         self.temporary.rename_to(&self.target)
     }
+}
+
+/// The failure for an `--out` file that cannot be written, and why.
+fn cannot_write(path: &Path, why: String) -> Failure {
+    Failure::io(format!("{}: cannot write output: {why}", path.display()))
 }
 
 /// Where a command's output goes, as a writer.
@@ -200,11 +246,13 @@ impl Sink {
             Ok(_) => {
                 // Through a symbolic link to the file it names.
                 let target = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-                AtomicFile::create(target).map(Sink::File).map_err(cannot)
+                AtomicFile::create(target)
+                    .map(Sink::File)
+                    .map_err(|why| cannot_write(path, why))
             }
             Err(_) => AtomicFile::create(path.to_path_buf())
                 .map(Sink::File)
-                .map_err(cannot),
+                .map_err(|why| cannot_write(path, why)),
         }
     }
 

@@ -125,7 +125,55 @@ fn a_failed_command_leaves_the_old_output_and_no_temporary_file() {
         "--out",
         "no/such/dir/fk.txt",
     ]);
-    assert_input_error(&out, &["no/such/dir/fk.txt"]);
+    assert_input_error(
+        &out,
+        &[
+            "no/such/dir/fk.txt",
+            "the directory no/such/dir does not exist",
+        ],
+    );
+    // An output under a file: its parent is not a directory.
+    let file = write(&d, "plain.txt", "x\n");
+    let under = file.join("fk.txt");
+    let out = planar(&["fk", PAPER, "--q", "0,0,0,0,0", "--out", s(&under)]);
+    assert_input_error(
+        &out,
+        &[s(&under), &format!("{} is not a directory", s(&file))],
+    );
+}
+
+/// Issue 24 item 7: `--out /proc/version` said "No such file or
+/// directory" of a file that exists. The temporary file beside it cannot
+/// be created (procfs takes no new files, sysfs refuses them even to
+/// root): the message names the directory and why, and nothing is written.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_output_directory_that_takes_no_new_files_is_named() {
+    for (out_file, needles) in [
+        (
+            "/proc/version",
+            &[
+                "/proc/version: cannot write output: the directory /proc does not accept new files",
+                "No such file or directory",
+                "temporary file",
+            ][..],
+        ),
+        (
+            "/sys/planar-out.txt",
+            &[
+                "/sys/planar-out.txt: cannot write output: the directory /sys does not let planar create files",
+                "Permission denied",
+            ][..],
+        ),
+    ] {
+        let out = planar(&["fk", PAPER, "--q", "0,0,0,0,0", "--out", out_file]);
+        assert_input_error(&out, needles);
+    }
+    assert!(
+        std::fs::read_to_string("/proc/version")
+            .unwrap()
+            .starts_with("Linux")
+    );
 }
 
 #[cfg(target_os = "linux")]
