@@ -181,6 +181,9 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // Every command stops at once on SIGINT and SIGTERM, removing its
+    // temporary files, even where they were inherited ignored.
+    output::install_signal_cleanup();
     if let Err(failure) = guard_destination(&cli.command) {
         eprintln!("error: {}", failure.message);
         return ExitCode::from(failure.code);

@@ -17,7 +17,10 @@
 //!   to stop, as `yes | head` does.
 //! * Every temporary file (these, and the spool of `ik`'s piped targets) is
 //!   registered ([`Temporary`]) and removed on SIGINT, SIGTERM or SIGHUP
-//!   before the process ends by that signal.
+//!   before the process ends by that signal. The handler is installed
+//!   before any command runs ([`install_signal_cleanup`]), so every command
+//!   ends at once on those signals, even where they were inherited ignored
+//!   (SIGHUP under `nohup` excepted).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -41,14 +44,25 @@ fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 /// Starts, once, the thread that removes the registered temporary files
 /// when a terminating signal arrives, then ends the process by that signal
 /// (so a shell sees "killed by SIGINT", as without the handler).
-fn install_signal_cleanup() {
+///
+/// `main` calls it before any command runs, so that every command ends on
+/// SIGINT and SIGTERM at once and alike, also where the process inherited
+/// them ignored (a background job of a script, `trap '' INT`): `plan`,
+/// which writes nothing until its answer, ran to its timeout and wrote it,
+/// while `ik` and `workspace` stopped as soon as they had a temporary file.
+/// SIGHUP inherited ignored (`nohup`) stays ignored, as `nohup` asks
+/// (known on Linux; elsewhere it is caught like the others).
+pub(crate) fn install_signal_cleanup() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         #[cfg(unix)]
         {
             use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-            let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
-            else {
+            let mut caught = vec![SIGINT, SIGTERM];
+            if !inherited_ignored(SIGHUP) {
+                caught.push(SIGHUP);
+            }
+            let Ok(mut signals) = signal_hook::iterator::Signals::new(caught) else {
                 return;
             };
             let _ = std::thread::Builder::new()
@@ -67,6 +81,26 @@ fn install_signal_cleanup() {
                 });
         }
     });
+}
+
+/// Whether the process started with `signal` ignored: bit `signal - 1` of
+/// the `SigIgn` mask in `/proc/self/status` (read before any handler is
+/// installed). Off Linux, `false`.
+#[cfg(all(unix, target_os = "linux"))]
+fn inherited_ignored(signal: i32) -> bool {
+    let Ok(status) = std::fs::read_to_string("/proc/self/status") else {
+        return false;
+    };
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigIgn:"))
+        .and_then(|mask| u64::from_str_radix(mask.trim(), 16).ok())
+        .is_some_and(|mask| (1..=64).contains(&signal) && mask >> (signal - 1) & 1 == 1)
+}
+
+#[cfg(all(unix, not(target_os = "linux")))]
+fn inherited_ignored(_: i32) -> bool {
+    false
 }
 
 /// A temporary file's path, registered for removal on a signal while this

@@ -677,3 +677,138 @@ fn a_killed_ik_leaves_the_old_output_whole() {
     assert_eq!(std::fs::read_to_string(&out_file).unwrap(), "old\n");
     assert_eq!(listing(&d), ["out.csv", "targets.csv"]);
 }
+
+/// A scene whose goal point lies in a pocket walled in by four obstacles:
+/// every configuration meeting it collides, and `plan` searches until its
+/// budget runs out.
+#[cfg(unix)]
+fn walled_in_goal(d: &Path) -> PathBuf {
+    let robot = root().join(PAPER);
+    let wall = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        format!(
+            "[[obstacles]]\npolygon = [[{x0}, {y0}], [{x1}, {y0}], [{x1}, {y1}], [{x0}, {y1}]]\n"
+        )
+    };
+    let text = format!(
+        "robot = \"{}\"\nsafety_distance = 1.0\n{}{}{}{}[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0]\n[goal]\nposition = [80.0, 40.0]\n",
+        robot.display(),
+        wall(70.0, 30.0, 72.0, 50.0),
+        wall(88.0, 30.0, 90.0, 50.0),
+        wall(70.0, 30.0, 90.0, 32.0),
+        wall(70.0, 48.0, 90.0, 50.0),
+    );
+    write(d, "walled-in.toml", &text)
+}
+
+/// Spawns `planar ARGS` through `sh` with the signals of `trap` ignored
+/// (as a script's background job inherits SIGINT), standard output to
+/// `out`, and waits until planar catches SIGINT (Linux: `SigCgt` in
+/// /proc/PID/status; elsewhere a pause).
+#[cfg(unix)]
+fn spawn_with_ignored(trap: &str, args: &[&str], out: &Path) -> std::process::Child {
+    let mut command = format!("trap '' {trap}; exec '{}'", env!("CARGO_BIN_EXE_planar"));
+    for a in args {
+        command.push_str(&format!(" '{a}'"));
+    }
+    command.push_str(&format!(" > '{}'", s(out)));
+    let child = Command::new("sh")
+        .args(["-c", &command])
+        .current_dir(root())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    loop {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "planar never caught SIGINT"
+        );
+        if cfg!(target_os = "linux") {
+            let status =
+                std::fs::read_to_string(format!("/proc/{}/status", child.id())).unwrap_or_default();
+            let caught = status
+                .lines()
+                .find_map(|l| l.strip_prefix("SigCgt:"))
+                .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+                .is_some_and(|m| m & 0b10 != 0);
+            // `sh` has exec'd planar once the name is planar's.
+            if caught && status.lines().next().is_some_and(|l| l.contains("planar")) {
+                break;
+            }
+        } else if start.elapsed() > Duration::from_millis(500) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child
+}
+
+/// Issue 24 item 7: with SIGINT inherited ignored, `plan` ran to its
+/// timeout and wrote its answer, while `ik` and `workspace` (with a
+/// temporary file) stopped at once. Every command now ends at once, by
+/// SIGINT, writing nothing more.
+#[cfg(unix)]
+#[test]
+fn sigint_inherited_ignored_still_stops_every_command_at_once() {
+    use std::os::unix::process::ExitStatusExt;
+    let d = dir("ignored-int");
+    let scene = walled_in_goal(&d);
+    let mut targets = String::from("x,y,phi_deg\n");
+    for i in 0..200_000 {
+        targets.push_str(&format!("{},{},{}\n", 40 + i % 50, 30 + i % 37, i % 60));
+    }
+    let targets = write(&d, "targets.csv", &targets);
+    let commands: [Vec<&str>; 3] = [
+        vec!["plan", s(&scene), "--timeout-ms", "60000"],
+        vec![
+            "ik",
+            "configs/robots/snake-12.toml",
+            "--targets",
+            s(&targets),
+        ],
+        vec![
+            "workspace",
+            "configs/robots/snake-12.toml",
+            "--rays",
+            "10000000",
+        ],
+    ];
+    for args in commands {
+        let out = d.join(format!("{}.out", args[0]));
+        let mut child = spawn_with_ignored("INT", &args, &out);
+        let sent = Instant::now();
+        kill(child.id(), "INT");
+        let status = child.wait().unwrap();
+        assert_eq!(status.signal(), Some(2), "{args:?}: {status:?}");
+        assert!(
+            sent.elapsed() < Duration::from_secs(5),
+            "{args:?} took {:?} to stop",
+            sent.elapsed()
+        );
+        if args[0] == "plan" {
+            assert_eq!(std::fs::read_to_string(&out).unwrap(), "", "plan wrote");
+        }
+    }
+    assert!(
+        listing(&d).iter().all(|n| !n.ends_with(".tmp")),
+        "{:?}",
+        listing(&d)
+    );
+}
+
+/// `nohup` ignores SIGHUP for its command: planar keeps it ignored (and
+/// still ends on SIGTERM).
+#[cfg(target_os = "linux")]
+#[test]
+fn sighup_inherited_ignored_stays_ignored() {
+    use std::os::unix::process::ExitStatusExt;
+    let d = dir("ignored-hup");
+    let scene = walled_in_goal(&d);
+    let out = d.join("plan.out");
+    let mut child = spawn_with_ignored("HUP", &["plan", s(&scene), "--timeout-ms", "60000"], &out);
+    kill(child.id(), "HUP");
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(child.try_wait().unwrap().is_none(), "SIGHUP ended it");
+    kill(child.id(), "TERM");
+    assert_eq!(child.wait().unwrap().signal(), Some(15));
+}
