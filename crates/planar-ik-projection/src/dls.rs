@@ -125,8 +125,7 @@ pub(crate) fn refine_weighted(
         .iter()
         .map(|j| if j.is_revolute() { 1.0 } else { scale })
         .collect();
-    let damping = scale * scale;
-    let mut mu = 1e-6 * damping;
+    let mut mu = 1e-6 * scale * scale;
     let mut trial = q.to_vec();
     let mut free = vec![true; q.len()];
     for _ in 0..iterations {
@@ -220,11 +219,11 @@ pub(crate) fn refine_weighted(
             q.copy_from_slice(&trial);
             (e, pe, oe) = (e2, pe2, oe2);
             if fraction == 1.0 {
-                mu = (mu * 0.3).max(1e-14 * damping);
+                mu = (mu * 0.3).max(1e-14 * scale * scale);
             }
         } else {
             mu *= 4.0;
-            if mu > 1e6 * damping {
+            if mu > 1e6 * scale * scale {
                 break;
             }
         }

@@ -253,21 +253,9 @@ fn rr(
         return;
     }
     // General case: circle (C, ra) meets circle (T, rb). The elbow lies
-    // `along` the centre line and `h` across it. Both are computed from
-    // differences of the given lengths, never of their squares: with links
-    // 1e6 and 1, ra^2 - along^2 would cancel to nothing (Heron's formula
-    // in factors, each within rounding of its true value).
-    let along = ((d - rb) * (d + rb) + ra * ra) / (2.0 * d);
-    let (f1, f2, f3, f4) = (d + ra + rb, (d - rb) + ra, (d - ra) + rb, (ra - d) + rb);
-    let gap = -(f2.min(f3).min(f4));
-    if gap > tol.length {
-        // Out of reach, unless only by rounding (a stretched or folded arm).
+    // `along` the centre line and `h` across it.
+    let Some((along, h)) = elbow(ra, rb, d, tol) else {
         return;
-    }
-    let h = if gap > 0.0 {
-        0.0
-    } else {
-        (f1 * f2).sqrt() * (f3 * f4).sqrt() / (2.0 * d)
     };
     let dir = w.y.atan2(w.x);
     let spread = h.atan2(along);
@@ -285,6 +273,47 @@ fn rr(
             break;
         }
     }
+}
+
+/// Where the circles (C, `ra`) and (T, `rb`), `d` apart, meet: how far
+/// along the line C -> T and how far across it, or `None` when they do not
+/// (beyond the rounding allowed by `tol`: a stretched or folded arm).
+///
+/// With links of similar lengths the textbook construction,
+/// along = (d^2 + ra^2 - rb^2) / 2d and h = sqrt(ra^2 - along^2), is
+/// kept (the answers of such arms stay bit for bit what they were). Where
+/// one link is over 100 times the other it cancels: with links 1e6 and 1,
+/// ra^2 - along^2 is ~1 out of 1e12 and keeps no digit. There both come
+/// from differences of the lengths, never of their squares (Heron's
+/// formula in factors, each within rounding of its true value).
+fn elbow(ra: f64, rb: f64, d: f64, tol: Tol) -> Option<(f64, f64)> {
+    if ra.min(rb) >= 1e-2 * ra.max(rb) {
+        let along = (d * d + ra * ra - rb * rb) / (2.0 * d);
+        let h2 = ra * ra - along * along;
+        if h2 < 0.0 {
+            let gap = if d > ra + rb {
+                d - (ra + rb)
+            } else {
+                (ra - rb).abs() - d
+            };
+            if gap > tol.length {
+                return None;
+            }
+        }
+        return Some((along, h2.max(0.0).sqrt()));
+    }
+    let along = ((d - rb) * (d + rb) + ra * ra) / (2.0 * d);
+    let (f1, f2, f3, f4) = (d + ra + rb, (d - rb) + ra, (d - ra) + rb, (ra - d) + rb);
+    let gap = -(f2.min(f3).min(f4));
+    if gap > tol.length {
+        return None;
+    }
+    let h = if gap > 0.0 {
+        0.0
+    } else {
+        (f1 * f2).sqrt() * (f3 * f4).sqrt() / (2.0 * d)
+    };
+    Some((along, h))
 }
 
 #[allow(clippy::too_many_arguments)]
