@@ -17,7 +17,10 @@
 //!   to stop, as `yes | head` does.
 //! * Every temporary file (these, and the spool of `ik`'s piped targets) is
 //!   registered ([`Temporary`]) and removed on SIGINT, SIGTERM or SIGHUP
-//!   before the process ends by that signal.
+//!   before the process ends by that signal. The handler is installed
+//!   before any command runs ([`install_signal_cleanup`]), so every command
+//!   ends at once on those signals, even where they were inherited ignored
+//!   (SIGHUP under `nohup` excepted).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -41,14 +44,25 @@ fn registry() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 /// Starts, once, the thread that removes the registered temporary files
 /// when a terminating signal arrives, then ends the process by that signal
 /// (so a shell sees "killed by SIGINT", as without the handler).
-fn install_signal_cleanup() {
+///
+/// `main` calls it before any command runs, so that every command ends on
+/// SIGINT and SIGTERM at once and alike, also where the process inherited
+/// them ignored (a background job of a script, `trap '' INT`): `plan`,
+/// which writes nothing until its answer, ran to its timeout and wrote it,
+/// while `ik` and `workspace` stopped as soon as they had a temporary file.
+/// SIGHUP inherited ignored (`nohup`) stays ignored, as `nohup` asks
+/// (known on Linux; elsewhere it is caught like the others).
+pub(crate) fn install_signal_cleanup() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         #[cfg(unix)]
         {
             use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-            let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
-            else {
+            let mut caught = vec![SIGINT, SIGTERM];
+            if !inherited_ignored(SIGHUP) {
+                caught.push(SIGHUP);
+            }
+            let Ok(mut signals) = signal_hook::iterator::Signals::new(caught) else {
                 return;
             };
             let _ = std::thread::Builder::new()
@@ -67,6 +81,26 @@ fn install_signal_cleanup() {
                 });
         }
     });
+}
+
+/// Whether the process started with `signal` ignored: bit `signal - 1` of
+/// the `SigIgn` mask in `/proc/self/status` (read before any handler is
+/// installed). Off Linux, `false`.
+#[cfg(all(unix, target_os = "linux"))]
+fn inherited_ignored(signal: i32) -> bool {
+    let Ok(status) = std::fs::read_to_string("/proc/self/status") else {
+        return false;
+    };
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigIgn:"))
+        .and_then(|mask| u64::from_str_radix(mask.trim(), 16).ok())
+        .is_some_and(|mask| (1..=64).contains(&signal) && mask >> (signal - 1) & 1 == 1)
+}
+
+#[cfg(all(unix, not(target_os = "linux")))]
+fn inherited_ignored(_: i32) -> bool {
+    false
 }
 
 /// A temporary file's path, registered for removal on a signal while this
@@ -132,16 +166,57 @@ pub(crate) struct AtomicFile {
     target: PathBuf,
 }
 
+/// The directory `target` is written in (its temporary file goes there).
+fn directory_of(target: &Path) -> PathBuf {
+    match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Why the temporary file `temporary` for an output in `dir` could not be
+/// created, in the user's terms: the directory is missing, is not a
+/// directory, refuses new files (`/proc`, `/sys`), or the system's reason.
+fn cannot_create_in(dir: &Path, temporary: &Path, e: &std::io::Error) -> String {
+    use std::io::ErrorKind;
+    let name = temporary
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let shown = if dir == Path::new(".") {
+        "the current directory".to_string()
+    } else {
+        format!("the directory {}", dir.display())
+    };
+    match std::fs::metadata(dir) {
+        Err(m) if m.kind() == ErrorKind::NotFound => format!("{shown} does not exist"),
+        Ok(m) if !m.is_dir() => format!("{} is not a directory", dir.display()),
+        _ => {
+            let why = match e.kind() {
+                // The directory exists, yet creating a file in it is "not
+                // found": a file system that holds no new files (procfs).
+                ErrorKind::NotFound => "does not accept new files",
+                ErrorKind::PermissionDenied => "does not let planar create files",
+                ErrorKind::ReadOnlyFilesystem => "is on a read-only file system",
+                _ => "refuses the temporary file",
+            };
+            format!(
+                "{shown} {why} (creating the temporary file {name} there: {e}); --out writes a temporary file in the output's directory and renames it into place"
+            )
+        }
+    }
+}
+
 impl AtomicFile {
-    fn create(target: PathBuf) -> std::io::Result<AtomicFile> {
-        let dir = match target.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
+    /// Creates the temporary file beside `target`; the error is the reason
+    /// in the user's terms ([`cannot_create_in`]).
+    fn create(target: PathBuf) -> Result<AtomicFile, String> {
+        let dir = directory_of(&target);
         let stem = target
             .file_name()
             .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-        let (temporary, file) = Temporary::create(Temporary::name_in(&dir, &stem))?;
+        let name = Temporary::name_in(&dir, &stem);
+        let (temporary, file) =
+            Temporary::create(name.clone()).map_err(|e| cannot_create_in(&dir, &name, &e))?;
         // Keep an existing file's permissions.
         if let Ok(meta) = std::fs::metadata(&target) {
             let _ = file.set_permissions(meta.permissions());
@@ -158,6 +233,11 @@ impl AtomicFile {
         self.writer.get_ref().sync_data()?;
         self.temporary.rename_to(&self.target)
     }
+}
+
+/// The failure for an `--out` file that cannot be written, and why.
+fn cannot_write(path: &Path, why: String) -> Failure {
+    Failure::io(format!("{}: cannot write output: {why}", path.display()))
 }
 
 /// Where a command's output goes, as a writer.
@@ -200,11 +280,13 @@ impl Sink {
             Ok(_) => {
                 // Through a symbolic link to the file it names.
                 let target = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-                AtomicFile::create(target).map(Sink::File).map_err(cannot)
+                AtomicFile::create(target)
+                    .map(Sink::File)
+                    .map_err(|why| cannot_write(path, why))
             }
             Err(_) => AtomicFile::create(path.to_path_buf())
                 .map(Sink::File)
-                .map_err(cannot),
+                .map_err(|why| cannot_write(path, why)),
         }
     }
 
