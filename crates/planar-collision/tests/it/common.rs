@@ -246,3 +246,66 @@ pub fn reference_free(checker: &CollisionChecker, q: &[f64], eps: f64) -> Option
     }
     if undecided { None } else { Some(true) }
 }
+
+/// The straight interpolation of two joint vectors at `t` in [0, 1].
+pub fn lerp(qa: &[f64], qb: &[f64], t: f64) -> Vec<f64> {
+    qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect()
+}
+
+/// A quadratic Bezier curve in joint space whose control points lie within
+/// the limits (so does the curve), with the bounds the planner's blends
+/// give [`CollisionChecker::check_curve`].
+pub struct Bezier {
+    p0: Vec<f64>,
+    c: Vec<f64>,
+    p1: Vec<f64>,
+}
+
+impl Bezier {
+    /// The curve from the joint vector at fractions `fa` of the limits,
+    /// with control point and end moved `shrink` of the way towards those
+    /// at `fc` and `fb`.
+    pub fn from_fractions(robot: &Robot, fa: &[f64], fc: &[f64], fb: &[f64], shrink: f64) -> Self {
+        let p0 = q_from_fractions(robot, fa);
+        let c = lerp(&p0, &q_from_fractions(robot, fc), shrink);
+        let p1 = lerp(&p0, &q_from_fractions(robot, fb), shrink);
+        Bezier { p0, c, p1 }
+    }
+
+    /// The joint vector at `t` in [0, 1].
+    pub fn at(&self, t: f64) -> Vec<f64> {
+        let w = 1.0 - t;
+        (0..self.p0.len())
+            .map(|i| w * w * self.p0[i] + 2.0 * t * w * self.c[i] + t * t * self.p1[i])
+            .collect()
+    }
+
+    /// Bounds on |dq_i/dt| along the curve.
+    pub fn speed(&self) -> Vec<f64> {
+        (0..self.p0.len())
+            .map(|i| {
+                2.0 * (self.c[i] - self.p0[i])
+                    .abs()
+                    .max((self.p1[i] - self.c[i]).abs())
+            })
+            .collect()
+    }
+
+    /// Bounds on |q_i| along the curve.
+    pub fn largest(&self) -> Vec<f64> {
+        (0..self.p0.len())
+            .map(|i| self.p0[i].abs().max(self.c[i].abs()).max(self.p1[i].abs()))
+            .collect()
+    }
+
+    /// [`CollisionChecker::check_curve`] on this curve with default options.
+    pub fn check(&self, checker: &CollisionChecker) -> planar_collision::MotionCheck {
+        let at = |t: f64, q: &mut [f64]| q.copy_from_slice(&self.at(t));
+        checker.check_curve(
+            &at,
+            &self.speed(),
+            &self.largest(),
+            &planar_collision::MotionOptions::default(),
+        )
+    }
+}

@@ -7,12 +7,8 @@ use planar_collision::{Blocking, CollisionChecker, MotionCheck, MotionOptions};
 use proptest::prelude::*;
 
 use crate::common::{
-    poly, q_from_fractions, reference_free, revolute_robot, scene_strategy, segments,
+    Bezier, lerp, poly, q_from_fractions, reference_free, revolute_robot, scene_strategy, segments,
 };
-
-fn lerp(qa: &[f64], qb: &[f64], t: f64) -> Vec<f64> {
-    qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect()
-}
 
 /// The first sample (of `n + 1`, evenly spaced) that the brute-force
 /// reference calls not free, if any.
@@ -70,26 +66,9 @@ proptest! {
     ) {
         // A quadratic Bezier curve whose control points are within the
         // limits (so is the curve), with the bounds the planner's blends use.
-        let robot = checker.robot();
-        let p0 = q_from_fractions(robot, &fa);
-        let c = lerp(&p0, &q_from_fractions(robot, &fc), shrink);
-        let p1 = lerp(&p0, &q_from_fractions(robot, &fb), shrink);
-        let bezier = |t: f64| -> Vec<f64> {
-            (0..p0.len())
-                .map(|i| {
-                    let w = 1.0 - t;
-                    w * w * p0[i] + 2.0 * t * w * c[i] + t * t * p1[i]
-                })
-                .collect()
-        };
-        let speed: Vec<f64> = (0..p0.len())
-            .map(|i| 2.0 * (c[i] - p0[i]).abs().max((p1[i] - c[i]).abs()))
-            .collect();
-        let largest: Vec<f64> = (0..p0.len())
-            .map(|i| p0[i].abs().max(c[i].abs()).max(p1[i].abs()))
-            .collect();
-        let at = |t: f64, q: &mut [f64]| q.copy_from_slice(&bezier(t));
-        let verdict = checker.check_curve(&at, &speed, &largest, &MotionOptions::default());
+        let curve = Bezier::from_fractions(checker.robot(), &fa, &fc, &fb, shrink);
+        let bezier = |t: f64| curve.at(t);
+        let verdict = curve.check(&checker);
         let samples = 2000;
         let sampled = (0..=samples)
             .map(|k| k as f64 / samples as f64)

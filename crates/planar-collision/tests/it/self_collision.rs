@@ -6,21 +6,16 @@
 //! lengths and robots that always collide.
 
 use planar_collision::{
-    Blocking, BroadPhase, CollisionChecker, Goal, MotionCheck, MotionOptions, Scene, SceneError,
-    Violation,
+    Blocking, BroadPhase, CollisionChecker, Goal, MotionCheck, Scene, SceneError, Violation,
 };
 use planar_geometry::Transform2;
 use planar_kinematics::{Joint, Robot};
 use proptest::prelude::*;
 
 use crate::common::{
-    cases, non_adjacent_pairs, poly, q_from_fractions, reference_free, required, segments,
-    wide_scene_strategy,
+    Bezier, cases, lerp, non_adjacent_pairs, poly, q_from_fractions, reference_free, required,
+    segments, wide_scene_strategy,
 };
-
-fn lerp(qa: &[f64], qb: &[f64], t: f64) -> Vec<f64> {
-    qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect()
-}
 
 /// A chain of revolute joints (limits +-180) with the given links and
 /// widths, self-collision on with `gap`.
@@ -144,26 +139,9 @@ proptest! {
         fb in proptest::collection::vec(0.0f64..=1.0, 9),
         shrink in 0.02f64..1.0,
     ) {
-        let robot = checker.robot();
-        let p0 = q_from_fractions(robot, &fa);
-        let c = lerp(&p0, &q_from_fractions(robot, &fc), shrink);
-        let p1 = lerp(&p0, &q_from_fractions(robot, &fb), shrink);
-        let bezier = |t: f64| -> Vec<f64> {
-            (0..p0.len())
-                .map(|i| {
-                    let w = 1.0 - t;
-                    w * w * p0[i] + 2.0 * t * w * c[i] + t * t * p1[i]
-                })
-                .collect()
-        };
-        let speed: Vec<f64> = (0..p0.len())
-            .map(|i| 2.0 * (c[i] - p0[i]).abs().max((p1[i] - c[i]).abs()))
-            .collect();
-        let largest: Vec<f64> = (0..p0.len())
-            .map(|i| p0[i].abs().max(c[i].abs()).max(p1[i].abs()))
-            .collect();
-        let at = |t: f64, q: &mut [f64]| q.copy_from_slice(&bezier(t));
-        let verdict = checker.check_curve(&at, &speed, &largest, &MotionOptions::default());
+        let curve = Bezier::from_fractions(checker.robot(), &fa, &fc, &fb, shrink);
+        let bezier = |t: f64| curve.at(t);
+        let verdict = curve.check(&checker);
         let sampled = (0..=2000)
             .map(|k| k as f64 / 2000.0)
             .find(|&t| reference_free(&checker, &bezier(t), 1e-9) == Some(false));
