@@ -187,12 +187,7 @@ impl CollisionChecker {
         let joints = self.robot().joints();
         assert_eq!(qa.len(), joints.len(), "joint vector length");
         assert_eq!(qb.len(), joints.len(), "joint vector length");
-        let speed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
-        let largest: Vec<f64> = qa
-            .iter()
-            .zip(qb)
-            .map(|(a, b)| a.abs().max(b.abs()))
-            .collect();
+        let (speed, largest) = straight_motion_rates(qa, qb);
         self.link_bounds(&speed, &largest)
     }
 
@@ -251,12 +246,7 @@ impl CollisionChecker {
         assert_eq!(qa.len(), joints.len(), "joint vector length");
         assert_eq!(qb.len(), joints.len(), "joint vector length");
         assert!(i < j && j < joints.len(), "links i < j");
-        let speed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
-        let largest: Vec<f64> = qa
-            .iter()
-            .zip(qb)
-            .map(|(a, b)| a.abs().max(b.abs()))
-            .collect();
+        let (speed, largest) = straight_motion_rates(qa, qb);
         PairSpeeds::new(self.robot(), &speed, &self.h_max(&largest)).bound(i, j)
     }
 
@@ -407,12 +397,7 @@ impl CollisionChecker {
             }
         }
 
-        let speed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
-        let largest: Vec<f64> = qa
-            .iter()
-            .zip(qb)
-            .map(|(a, b)| a.abs().max(b.abs()))
-            .collect();
+        let (speed, largest) = straight_motion_rates(qa, qb);
         let bounds = self.link_bounds(&speed, &largest);
         let pairs = self.pair_speeds(&speed, &largest);
         self.advance(
@@ -565,4 +550,16 @@ impl CollisionChecker {
             }
         }
     }
+}
+
+/// The rates of the straight motion from `qa` to `qb` over t in [0, 1]:
+/// |dq_i/dt| = |qb_i - qa_i|, and the largest |q_i| along it (at an end).
+fn straight_motion_rates(qa: &[f64], qb: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let speed = qa.iter().zip(qb).map(|(a, b)| (b - a).abs()).collect();
+    let largest = qa
+        .iter()
+        .zip(qb)
+        .map(|(a, b)| a.abs().max(b.abs()))
+        .collect();
+    (speed, largest)
 }
