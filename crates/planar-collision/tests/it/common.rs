@@ -298,6 +298,18 @@ impl Bezier {
             .collect()
     }
 
+    /// The first of `samples + 1` evenly spaced points of the curve that the
+    /// brute-force reference calls not free, if any.
+    pub fn first_sampled_collision(
+        &self,
+        checker: &CollisionChecker,
+        samples: usize,
+    ) -> Option<f64> {
+        (0..=samples)
+            .map(|k| k as f64 / samples as f64)
+            .find(|&t| reference_free(checker, &self.at(t), 1e-9) == Some(false))
+    }
+
     /// [`CollisionChecker::check_curve`] on this curve with default options.
     pub fn check(&self, checker: &CollisionChecker) -> planar_collision::MotionCheck {
         let at = |t: f64, q: &mut [f64]| q.copy_from_slice(&self.at(t));

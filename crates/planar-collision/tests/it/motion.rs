@@ -67,12 +67,8 @@ proptest! {
         // A quadratic Bezier curve whose control points are within the
         // limits (so is the curve), with the bounds the planner's blends use.
         let curve = Bezier::from_fractions(checker.robot(), &fa, &fc, &fb, shrink);
-        let bezier = |t: f64| curve.at(t);
         let verdict = curve.check(&checker);
-        let samples = 2000;
-        let sampled = (0..=samples)
-            .map(|k| k as f64 / samples as f64)
-            .find(|&t| reference_free(&checker, &bezier(t), 1e-9) == Some(false));
+        let sampled = curve.first_sampled_collision(&checker, 2000);
         match verdict {
             MotionCheck::Free { .. } => {
                 prop_assert!(sampled.is_none(), "free, but collides at t = {:?}", sampled);

@@ -140,11 +140,8 @@ proptest! {
         shrink in 0.02f64..1.0,
     ) {
         let curve = Bezier::from_fractions(checker.robot(), &fa, &fc, &fb, shrink);
-        let bezier = |t: f64| curve.at(t);
         let verdict = curve.check(&checker);
-        let sampled = (0..=2000)
-            .map(|k| k as f64 / 2000.0)
-            .find(|&t| reference_free(&checker, &bezier(t), 1e-9) == Some(false));
+        let sampled = curve.first_sampled_collision(&checker, 2000);
         match verdict {
             MotionCheck::Free { .. } => {
                 prop_assert!(sampled.is_none(), "free, but collides at t = {:?}", sampled);
