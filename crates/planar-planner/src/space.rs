@@ -5,7 +5,16 @@
 //! Revolute joints count in radians; a prismatic joint's stroke is scaled
 //! so that its full range counts as 2 (about the span of a revolute joint's
 //! range), and a joint whose range is a single value does not count.
+//!
+//! A continuous joint (`Joint::is_continuous`) turns without end: its
+//! values are points of a circle, kept unwrapped (a path may leave
+//! [-pi, pi], and a motion is the straight line between its end values as
+//! written, docs/formats.md). Its distance is the short way round
+//! ([`Space::distance2`]), and [`Space::toward`] picks the image of a
+//! target nearest a configuration, so that straight motions go the short
+//! way. Samples of a continuous joint lie in its reported box [-pi, pi].
 
+use planar_geometry::wrap_angle;
 use planar_kinematics::Robot;
 
 /// The weighted joint space of one robot.
@@ -14,6 +23,7 @@ pub struct Space {
     min: Vec<f64>,
     max: Vec<f64>,
     weights: Vec<f64>,
+    continuous: Vec<bool>,
 }
 
 impl Space {
@@ -36,6 +46,7 @@ impl Space {
             min: joints.iter().map(|j| j.min()).collect(),
             max: joints.iter().map(|j| j.max()).collect(),
             weights,
+            continuous: joints.iter().map(|j| j.is_continuous()).collect(),
         }
     }
 
@@ -59,19 +70,60 @@ impl Space {
         &self.weights
     }
 
+    /// Whether joint `i` is continuous (its values are taken modulo 2 pi).
+    pub fn is_continuous(&self, i: usize) -> bool {
+        self.continuous[i]
+    }
+
+    /// Whether any joint is continuous.
+    pub fn has_continuous(&self) -> bool {
+        self.continuous.iter().any(|&c| c)
+    }
+
+    /// The joint difference `b - a` of joint `i`: for a continuous joint
+    /// the short way round, in (-pi, pi].
+    #[inline]
+    pub fn delta(&self, i: usize, a: f64, b: f64) -> f64 {
+        if self.continuous[i] {
+            wrap_angle(b - a)
+        } else {
+            b - a
+        }
+    }
+
+    /// The image of `to` nearest `from`: every continuous joint's value
+    /// moved by a multiple of 2 pi to within pi of `from`'s (exactly
+    /// `from + delta`); other joints as they are. The straight motion from
+    /// `from` to the result goes the short way round.
+    pub fn toward(&self, from: &[f64], to: &[f64]) -> Vec<f64> {
+        from.iter()
+            .zip(to)
+            .enumerate()
+            .map(|(i, (&a, &b))| {
+                if self.continuous[i] {
+                    a + wrap_angle(b - a)
+                } else {
+                    b
+                }
+            })
+            .collect()
+    }
+
     /// The diagonal of the limits box in the weighted metric.
     pub fn extent(&self) -> f64 {
         self.distance(&self.min, &self.max)
     }
 
-    /// Squared weighted distance between two joint vectors.
+    /// Squared weighted distance between two joint vectors (continuous
+    /// joints the short way round).
     #[inline]
     pub fn distance2(&self, a: &[f64], b: &[f64]) -> f64 {
         a.iter()
             .zip(b)
             .zip(&self.weights)
-            .map(|((x, y), w)| {
-                let d = (x - y) * w;
+            .zip(&self.continuous)
+            .map(|(((x, y), w), &c)| {
+                let d = if c { wrap_angle(x - y) } else { x - y } * w;
                 d * d
             })
             .sum()
@@ -83,9 +135,19 @@ impl Space {
         self.distance2(a, b).sqrt()
     }
 
-    /// Weighted length of a polyline in joint space.
+    /// Weighted length of a polyline in joint space (its straight motions
+    /// as written, continuous joints unwrapped).
     pub fn path_length(&self, path: &[Vec<f64>]) -> f64 {
-        path.windows(2).map(|w| self.distance(&w[0], &w[1])).sum()
+        path.windows(2)
+            .map(|w| {
+                w[0].iter()
+                    .zip(&w[1])
+                    .zip(&self.weights)
+                    .map(|((x, y), w)| ((x - y) * w).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .sum()
     }
 
     /// `a + s (b - a)`.
@@ -158,4 +220,41 @@ fn collinear(a: &[f64], b: &[f64], c: &[f64]) -> bool {
         return true;
     }
     uv > 0.0 && (uu * vv - uv * uv).abs() <= 1e-24 * uu * vv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_kinematics::Joint;
+
+    fn wrapped() -> Space {
+        let joints = vec![
+            Joint::continuous(1.0).unwrap(),
+            Joint::revolute(1.0, [-3.0, 3.0]).unwrap(),
+        ];
+        Space::new(&Robot::new("w", planar_geometry::Transform2::IDENTITY, joints).unwrap())
+    }
+
+    #[test]
+    fn continuous_joints_measure_and_steer_the_short_way_round() {
+        let space = wrapped();
+        let (a, b) = ([3.0, 3.0], [-3.0, -3.0]);
+        let short = 2.0 * std::f64::consts::PI - 6.0;
+        assert!((space.distance2(&a, &b) - (short * short + 36.0)).abs() < 1e-12);
+        let image = space.toward(&a, &b);
+        assert!((image[0] - (3.0 + short)).abs() < 1e-15, "{image:?}");
+        assert_eq!(image[1], -3.0);
+        assert!((space.delta(0, a[0], b[0]) - short).abs() < 1e-15);
+        assert_eq!(space.delta(1, a[1], b[1]), -6.0);
+        // Unwrapped values are points of the circle: 10 pi away is no way.
+        assert!(
+            space.distance(
+                [0.5, 0.0].as_slice(),
+                &[0.5 + 10.0 * std::f64::consts::PI, 0.0]
+            ) < 1e-12
+        );
+        // A path's length is that of its motions as written.
+        let path = vec![a.to_vec(), b.to_vec()];
+        assert!((space.path_length(&path) - 72f64.sqrt()).abs() < 1e-12);
+    }
 }
