@@ -7,7 +7,9 @@
 //! y axis up; its frame holds the robot's maximum-reach circle, the
 //! obstacles with their zones and the goal, with a legend beside it.
 //! `--svg -` writes the SVG to standard output. `--plan PLAN.json` draws
-//! a motion planned by `planar plan` over it ([`crate::render_plan`]).
+//! a motion planned by `planar plan` over it ([`crate::render_plan`]), and
+//! `--animate` with it moves the arm along the motion
+//! ([`crate::render_animate`]).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -47,6 +49,10 @@ pub(crate) struct Args {
     /// the motion and the end point's trace.
     #[arg(long, value_name = "PLAN.json")]
     plan: Option<PathBuf>,
+    /// With `--plan`: animate the arm along the plan's timed trajectory
+    /// (SMIL, looping over the plan's duration), over the `--plan` picture.
+    #[arg(long, requires = "plan")]
+    animate: bool,
 }
 
 impl Args {
@@ -120,6 +126,12 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         svg.insert_str(at, &layer);
     }
     let svg = match &args.plan {
+        Some(path) if args.animate => {
+            let waypoints = crate::render_plan::load_timed(path, &robot)?;
+            let qs: Vec<Vec<f64>> = waypoints.iter().map(|(_, q)| q.clone()).collect();
+            let still = with_plan(svg, &robot, &qs);
+            crate::render_animate::animate(&still, &robot, &waypoints)
+        }
         Some(path) => with_plan(svg, &robot, &crate::render_plan::load(path, &robot)?),
         None => svg,
     };
@@ -593,6 +605,21 @@ fn draw(robot: &Robot, scene: Option<&Scene>, q: &[f64], q_label: &str, title: &
     let _ = writeln!(s, "</g>");
     let _ = writeln!(s, "</svg>");
     s
+}
+
+/// The robot alone, as `planar render ROBOT [--q]` draws it: at `q`, or at
+/// the limit midpoints (`None`).
+pub(crate) fn robot_svg(robot: &Robot, q: Option<&[f64]>, title: &str) -> String {
+    match q {
+        Some(q) => draw(robot, None, q, "q", title),
+        None => draw(
+            robot,
+            None,
+            &robot.mid_configuration(),
+            "limit midpoints q",
+            title,
+        ),
+    }
 }
 
 /// The robot at `q` over its polar workspace on `rays` rays (Fig. 4), as

@@ -35,6 +35,15 @@ const LIMIT_TOLERANCE: f64 = 1e-9;
 /// of one finite value per joint within the joint's limits (file units,
 /// degrees for revolute joints, to [`LIMIT_TOLERANCE`]).
 pub(crate) fn load(path: &Path, robot: &Robot) -> Result<Vec<Vec<f64>>, Failure> {
+    Ok(load_timed(path, robot)?
+        .into_iter()
+        .map(|(_, q)| q)
+        .collect())
+}
+
+/// The plan's waypoints as (t, q) pairs (seconds; internal units), after
+/// the checks of [`load`]: what `--animate` moves the arm along.
+pub(crate) fn load_timed(path: &Path, robot: &Robot) -> Result<Vec<(f64, Vec<f64>)>, Failure> {
     let name = path.display();
     let text = match read_to_string_capped(path, PLAN_FILE_LIMIT) {
         Ok(text) => text,
@@ -144,12 +153,15 @@ pub(crate) fn load(path: &Path, robot: &Robot) -> Result<Vec<Vec<f64>>, Failure>
                     ));
                 }
             }
-            robot.q_from_file_units(&values).map_err(|e| {
-                bad(
-                    "q",
-                    &format!("has {} values, robot has {} joints", e.found, e.expected),
-                )
-            })
+            robot
+                .q_from_file_units(&values)
+                .map(|q| (t, q))
+                .map_err(|e| {
+                    bad(
+                        "q",
+                        &format!("has {} values, robot has {} joints", e.found, e.expected),
+                    )
+                })
         })
         .collect()
 }

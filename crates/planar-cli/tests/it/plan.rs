@@ -452,3 +452,95 @@ fn plan_output_is_byte_identical_idle_and_under_load() {
         }
     }
 }
+
+#[test]
+fn render_animate_moves_the_arm_along_the_timed_plan() {
+    // Issue 23, item 2: `render --plan PLAN.json --animate` is the `--plan`
+    // picture with the arm's links and joints animated (SMIL) over the
+    // plan's duration, from the first waypoint to the last.
+    let out = planar(&["plan", "configs/scenes/paper.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan_path = temp("animate-plan.json", &stdout(&out));
+    let plan = json(&out);
+    let plan_arg = plan_path.to_str().unwrap();
+    let still = stdout(&planar(&[
+        "render",
+        "configs/scenes/paper.toml",
+        "--plan",
+        plan_arg,
+        "--svg",
+        "-",
+    ]));
+    let out = planar(&[
+        "render",
+        "configs/scenes/paper.toml",
+        "--plan",
+        plan_arg,
+        "--animate",
+        "--svg",
+        "-",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let animated = stdout(&out);
+    // 5 links x (x1, y1, x2, y2) and 5 joints and the end x (cx, cy).
+    assert_eq!(animated.matches("<animate ").count(), 30, "{animated}");
+    // Without the animations, the picture is the still one.
+    let mut stripped = String::new();
+    let mut rest = animated.as_str();
+    while let Some(at) = rest.find("<animate ") {
+        stripped.push_str(&rest[..at]);
+        rest = &rest[at + rest[at..].find("/>").unwrap() + 2..];
+    }
+    stripped.push_str(rest);
+    let stripped = stripped
+        .replace("></line>", "/>")
+        .replace("></circle>", "/>");
+    assert_eq!(stripped, still);
+    // The end point's x runs from the first waypoint's to the last's.
+    let w = plan["waypoints"].as_array().unwrap();
+    let scene = Scene::load(root().join("configs/scenes/paper.toml")).unwrap();
+    let robot = scene.robot();
+    let q = |i: usize| {
+        let file: Vec<f64> = w[i]["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        robot.q_from_file_units(&file).unwrap()
+    };
+    let end = animated
+        .lines()
+        .find(|l| l.starts_with(r#"<circle id="end""#))
+        .unwrap();
+    let cx = end.split(r#"attributeName="cx""#).nth(1).unwrap();
+    let values: Vec<f64> = cx
+        .split("values=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .split(';')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let first = robot.fk(&q(0)).translation.x;
+    let last = robot.fk(&q(w.len() - 1)).translation.x;
+    assert!((values[0] - first).abs() < 1e-3, "{} vs {first}", values[0]);
+    assert!((values[values.len() - 1] - last).abs() < 1e-3);
+    assert!((values[0] - values[values.len() - 1]).abs() > 1.0);
+    let duration = w[w.len() - 1]["t"].as_f64().unwrap();
+    assert!(cx.contains(&format!(
+        "dur=\"{}s\"",
+        (duration * 1000.0).round() / 1000.0
+    )));
+    // --animate needs --plan.
+    let out = planar(&[
+        "render",
+        "configs/scenes/paper.toml",
+        "--animate",
+        "--svg",
+        "-",
+    ]);
+    assert_input_error(&out, &["--plan"]);
+}
