@@ -19,6 +19,7 @@ use pyo3::types::PyDict;
 use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn};
 use numpy::{PyUntypedArray, PyUntypedArrayMethods};
 
+mod fk;
 mod ik;
 mod plan;
 mod robot;

@@ -171,8 +171,9 @@ impl PyRobot {
                         let p = pose(robot, &[]);
                         (0..*rows).for_each(|_| out.extend_from_slice(&p));
                     } else {
-                        for row in data.chunks_exact(n) {
-                            out.extend_from_slice(&pose(robot, row));
+                        crate::fk::fk_rows(robot, data, &mut out);
+                        for phi in out.iter_mut().skip(2).step_by(3) {
+                            *phi = wrap_angle(*phi);
                         }
                     }
                     out

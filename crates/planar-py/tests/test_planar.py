@@ -52,7 +52,28 @@ def test_fk_matches_the_closed_form_and_shapes(paper):
     np.testing.assert_allclose(got, fk_closed_form(links, q), rtol=0, atol=1e-12)
     one = paper.fk(q[7])
     assert one.shape == (3,)
-    np.testing.assert_array_equal(one, got[7])
+    np.testing.assert_allclose(one, got[7], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["paper-5dof", "mixed-rprpr", "planar-2r", "snake-12", "redundant-7r"])
+def test_batch_fk_is_the_one_row_fk(robots, name):
+    # A batch goes through the chain several rows at a time with its own
+    # sine and cosine; each row must be what the one-row FK (Robot::fk)
+    # gives, also for angles beyond the fast reduction (1e5 rad) and NaN.
+    robot = planar.Robot.load(robots / f"{name}.toml")
+    q = random_q(robot, 203, seed=2)
+    q[5] *= 1e6
+    q[17, 0] = np.nan
+    q[40:48] += 3e4  # a whole block past the fast reduction
+    q[64:72] += 1e4  # within it, far from zero
+    batch = robot.fk(q)
+    rows = np.array([robot.fk(row) for row in q])
+    scale = robot.max_reach
+    ok = ~np.isnan(rows).any(axis=1)
+    assert np.isnan(batch[~ok]).all()
+    np.testing.assert_allclose(batch[ok, :2], rows[ok, :2], rtol=0, atol=1e-12 * scale)
+    dphi = np.angle(np.exp(1j * (batch[ok, 2] - rows[ok, 2])))
+    assert np.abs(dphi).max() < 1e-12
 
 
 def test_fk_matches_the_cli(paper, robots, cli):
