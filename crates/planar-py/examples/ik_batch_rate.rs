@@ -10,8 +10,10 @@
 //! cargo run --release --example ik_batch_rate --manifest-path crates/planar-py/Cargo.toml -- ROBOT.toml TARGETS.f64 [REPEATS]
 //! ```
 //!
-//! Prints the best of REPEATS (default 3) runs in targets per second, and
-//! the number solved.
+//! Prints the best of REPEATS (default 3) runs in targets per second of
+//! wall time and per second of CPU time (the process's user and system
+//! time, from /proc/self/stat on Linux: less sensitive to a loaded
+//! machine), and the number solved.
 
 use std::time::Instant;
 
@@ -21,6 +23,17 @@ use planar_kinematics::Robot;
 use rayon::prelude::*;
 
 const CHUNK: usize = 2048;
+
+/// The process's CPU time (user + system), seconds, where /proc tells it.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command's closing parenthesis; utime and stime are
+    // the 14th and 15th fields of the whole line, in clock ticks (100/s).
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
 
 fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
@@ -38,11 +51,13 @@ fn main() -> Result<(), String> {
     let n = robot.dof();
     let solver = Solver::new(&robot);
     let mut best = f64::INFINITY;
+    let mut best_cpu = f64::INFINITY;
     let mut solved = 0;
     for _ in 0..repeats {
         let mut status = vec![0u8; rows];
         let mut q = vec![0.0f64; rows * n];
         let start = Instant::now();
+        let cpu_start = cpu_seconds();
         status
             .par_chunks_mut(CHUNK)
             .zip(q.par_chunks_mut(CHUNK * n))
@@ -75,12 +90,16 @@ fn main() -> Result<(), String> {
                 }
             });
         best = best.min(start.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (cpu_start, cpu_seconds()) {
+            best_cpu = best_cpu.min(b - a);
+        }
         solved = status.iter().filter(|&&s| s == 0).count();
     }
     println!(
-        "rust batch: {rows} targets, {solved} solved, best of {repeats}: {:.4} s, {:.0} targets/s, {} threads",
+        "rust batch: {rows} targets, {solved} solved, best of {repeats}: {:.4} s, {:.0} targets/s, {:.0} targets/cpu-s, {} threads",
         best,
         rows as f64 / best,
+        rows as f64 / best_cpu,
         rayon::current_num_threads()
     );
     Ok(())
