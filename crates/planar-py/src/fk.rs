@@ -62,10 +62,18 @@ fn sin_cos_reduced(x: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     let c = w + (((1.0 - w) - hz) + z * cr);
-    let (sin, cos) = if quadrant & 1 == 0 { (s, c) } else { (c, s) };
-    let sin = if quadrant & 2 == 0 { sin } else { -sin };
-    let cos = if (quadrant + 1) & 2 == 0 { cos } else { -cos };
-    (sin, cos)
+    // The quadrant's swap and signs as bit operations (SSE2 has them for
+    // 64-bit lanes, not the comparisons a branch or select would need).
+    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let sin = (sb & !swap) | (cb & swap);
+    let cos = (cb & !swap) | (sb & swap);
+    let sin_sign = (quadrant & 2) << 62;
+    let cos_sign = ((quadrant + 1) & 2) << 62;
+    (
+        f64::from_bits(sin ^ sin_sign),
+        f64::from_bits(cos ^ cos_sign),
+    )
 }
 
 /// One joint's part of the transform: theta from q (revolute) or fixed
