@@ -115,6 +115,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--planar", default=None, help="the planar binary (default: target/release, else target/debug)")
     parser.add_argument("--browser", default=shutil.which("chromium") or "chromium")
+    parser.add_argument("--keep", default=None, help="a folder to keep the screenshots in")
     args = parser.parse_args()
     planar = args.planar
     if planar is None:
@@ -139,6 +140,9 @@ def main():
             out = pathlib.Path(tmp) / f"shot-{t}.png"
             screenshot(args.browser, svg, t, out, tmp)
             shots.append(read_png(out))
+            if args.keep:
+                pathlib.Path(args.keep).mkdir(parents=True, exist_ok=True)
+                shutil.copy(out, pathlib.Path(args.keep) / out.name)
         arms = [arm_pixels(rows) for _, _, rows in shots]
         centroids = [
             (sum(x for x, _ in a) / max(len(a), 1), sum(y for _, y in a) / max(len(a), 1)) for a in arms
