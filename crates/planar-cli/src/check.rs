@@ -119,9 +119,9 @@ fn check_robot(robot: &Robot) -> Result<Outcome, Failure> {
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "ok: robot `{}`: {} joints ({} revolute, {} prismatic), maximum reach {}{}{}",
+        "ok: robot `{}`: {} ({} revolute, {} prismatic), maximum reach {}{}{}",
         robot.name(),
-        robot.dof(),
+        crate::count(robot.dof(), "joint"),
         revolute,
         robot.dof() - revolute,
         short(robot.max_reach()),

@@ -81,7 +81,12 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         return Ok(Outcome::ok(text));
     }
     let mut text = String::new();
-    let _ = writeln!(text, "robot: {} ({} joints)", report.robot, robot.dof());
+    let _ = writeln!(
+        text,
+        "robot: {} ({})",
+        report.robot,
+        crate::count(robot.dof(), "joint")
+    );
     let _ = writeln!(
         text,
         "end: x = {}, y = {}, phi = {} deg",

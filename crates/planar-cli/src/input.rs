@@ -44,10 +44,10 @@ pub(crate) fn parse_q(robot: &Robot, option: &str, text: &str) -> Result<JointVe
         .collect::<Result<Vec<_>, _>>()?;
     let q = robot.q_from_file_units(&given).map_err(|e| {
         Failure::input(format!(
-            "{option}: robot `{}` has {} joints but {option} gives {} values",
+            "{option}: robot `{}` has {} but {option} gives {}",
             clip(robot.name()),
-            e.expected,
-            e.found
+            crate::count(e.expected, "joint"),
+            crate::count(e.found, "value")
         ))
     })?;
     Ok(JointVector { given, q })

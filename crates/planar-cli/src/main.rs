@@ -81,6 +81,16 @@ impl Failure {
         }
     }
 
+    /// An internal error (a bug: e.g. the planner's final certification
+    /// refused its own motion): exit 1, outside the contract's 0, 2 and 3,
+    /// so that no checker takes it for an answer.
+    pub(crate) fn internal(message: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: 1,
+            message: one_line(&message.to_string()),
+        }
+    }
+
     /// An output that cannot be written (an unwritable `--out` path, a full
     /// disk): exit 2 like other bad input, since `docs/formats.md` knows only
     /// 0, 2 and 3.
@@ -89,6 +99,15 @@ impl Failure {
             code: 2,
             message: one_line(&message.to_string()),
         }
+    }
+}
+
+/// `n` and the noun, plural unless n is 1: `1 joint`, `3 joints`.
+pub(crate) fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
     }
 }
 

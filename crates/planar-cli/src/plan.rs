@@ -153,6 +153,12 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
                 .map_err(|e| Failure::io(format!("cannot format the plan: {e}")))?;
             return Ok(Outcome::ok(json + "\n"));
         }
+        // Not "no path": the caller's options or task are invalid (exit 2),
+        // or the planner refused its own motion (a bug, exit 1).
+        Err(e @ (NoPath::InvalidOptions(_) | NoPath::InvalidTask(_))) => {
+            return Err(Failure::input(e));
+        }
+        Err(e @ NoPath::Internal(_)) => return Err(Failure::internal(e)),
         Err(reason) => serde_json::to_string(&NoPlan {
             status: "no_path",
             reason: with_hint(&reason),

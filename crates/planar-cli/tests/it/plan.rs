@@ -94,7 +94,16 @@ fn plan_the_u_trap_with_a_seed_is_deterministic() {
 #[test]
 fn plan_every_method_on_the_fig9_scene() {
     for method in ["full", "paper", "rrt", "astar"] {
-        let out = planar(&["plan", "configs/scenes/paper.toml", "--method", method]);
+        // A generous deadline: the plan is bounded by counts of work, and a
+        // loaded machine must not turn it into a timeout.
+        let out = planar(&[
+            "plan",
+            "configs/scenes/paper.toml",
+            "--method",
+            method,
+            "--timeout-ms",
+            "120000",
+        ]);
         assert_eq!(out.status.code(), Some(0), "{method}: {}", stderr(&out));
         recheck("configs/scenes/paper.toml", &json(&out));
     }

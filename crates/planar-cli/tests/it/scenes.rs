@@ -522,3 +522,16 @@ fn render_draws_links_as_capsules_of_their_width() {
     let out = planar(&["render", "configs/scenes/paper.toml", "--svg", "-"]);
     assert!(!stdout(&out).contains("capsule"));
 }
+
+#[test]
+fn check_counts_one_joint_in_the_singular() {
+    let one = "name = \"one\"\n\n[[joints]]\ntype = \"revolute\"\nlink = 1.0\nlimits_deg = [-90.0, 90.0]\n";
+    let path = crate::support::temp("one-joint.toml", one);
+    let out = planar(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(
+        text.starts_with("ok: robot `one`: 1 joint (1 revolute, 0 prismatic)"),
+        "{text}"
+    );
+}
