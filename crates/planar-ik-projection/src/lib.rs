@@ -44,8 +44,10 @@
 #![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
 
 mod angles;
+pub mod boundary;
 pub mod ccd;
 pub mod dls;
+pub mod oriented;
 mod proof;
 mod reach;
 pub mod solver;

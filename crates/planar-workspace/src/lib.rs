@@ -39,13 +39,14 @@
 // tests may, and see the dev-dependencies).
 #![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
 
-mod boundary;
-mod oriented;
 mod paper;
 mod polar;
 
-pub use boundary::{BoundaryCurves, Candidate};
 pub use paper::{paper_max, paper_min};
+/// The boundary curves live in the IK crate, which decides targets with
+/// them; re-exported here, where the polar workspace is built on them.
+pub use planar_ik_projection::boundary::{self, BoundaryCurves, Candidate};
+pub use planar_ik_projection::oriented;
 pub use polar::{
     Interval, MAX_COARSE, MAX_SAMPLES, Workspace, WorkspaceMethod, WorkspaceOptions,
     WorkspaceOptionsError, area, monte_carlo_radii,

@@ -3,8 +3,8 @@
 
 use planar_geometry::{DVec2, Transform2, angle_diff};
 
-use crate::boundary::{BoundaryCurves, Candidate};
-use crate::oriented::OrientedCurves;
+use planar_ik_projection::boundary::{BoundaryCurves, Candidate};
+use planar_ik_projection::oriented::OrientedCurves;
 use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target, Tolerance};
 use planar_kinematics::{Joint, JointKind, Robot};
 

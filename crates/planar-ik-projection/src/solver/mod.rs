@@ -64,6 +64,7 @@
 //! - `joint.rs`: the per-joint helpers (`steer`, `single`).
 
 mod attempt;
+mod decide;
 mod disprove;
 mod fallback;
 mod joint;
@@ -75,7 +76,7 @@ mod search;
 mod verify;
 
 use std::ops::ControlFlow;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use planar_geometry::{Transform2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot};
@@ -219,6 +220,12 @@ pub struct IkOptions {
     /// computed once per solver on first need). 0 turns them off, for
     /// callers that only need answers.
     pub span_cells: usize,
+    /// Whether a target the search did not meet is decided by the exact
+    /// boundary curves of its workspace (module `decide`: the curves are
+    /// enumerated once per solver, on first need; a proof of
+    /// unreachability, or witnesses to continue from). `false` leaves
+    /// such a target to the search and the fallback alone.
+    pub boundary_proofs: bool,
 }
 
 impl Default for IkOptions {
@@ -236,6 +243,7 @@ impl Default for IkOptions {
             boundary_polish: 2_000,
             proof_cells: 20_000,
             span_cells: 20_000,
+            boundary_proofs: true,
         }
     }
 }
@@ -287,6 +295,12 @@ pub struct Solver {
     strategies: [[(bool, bool); 2]; 2],
     /// Proven span bounds, computed on first need.
     proven: OnceLock<Proven>,
+    /// The boundary curves of the position workspace, on first need
+    /// (`None`: incomplete).
+    position_curves: OnceLock<Option<Arc<crate::boundary::BoundaryCurves>>>,
+    /// The orientation-free part of the constant-orientation curves, on
+    /// first need (`None`: incomplete).
+    oriented_families: OnceLock<Option<Arc<crate::oriented::OrientedFamilies>>>,
 }
 
 impl Solver {
@@ -340,6 +354,8 @@ impl Solver {
             no_flags: vec![false; slots],
             strategies: [[(false, false), (false, true)]; 2],
             proven: OnceLock::new(),
+            position_curves: OnceLock::new(),
+            oriented_families: OnceLock::new(),
         };
         if options.method != IkMethod::Paper {
             solver.strategies = [solver.rank_strategies(true), solver.rank_strategies(false)];
@@ -397,6 +413,8 @@ impl Solver {
             no_flags: vec![false; slots],
             strategies: [[(false, false), (false, true)]; 2],
             proven: OnceLock::new(),
+            position_curves: OnceLock::new(),
+            oriented_families: OnceLock::new(),
             robot,
         };
         if options.method != IkMethod::Paper {
@@ -583,10 +601,23 @@ impl Solver {
         if let Some(s) = self.repair(target, &mut repair_from, attempts) {
             return Outcome::Solved(s);
         }
-        // 4. The rest of the search.
+        // 4. The exact decision by the workspace's boundary curves
+        // (`decide.rs`): a proof, or witnesses near the target.
+        let witnesses = match self.decide(target) {
+            Some(decide::Decision::Unreachable(proof)) => return Outcome::Unreachable(proof),
+            Some(decide::Decision::Open(near)) => near,
+            None => Vec::new(),
+        };
+        // 5. The rest of the search.
         let rest = self.options.search_attempts - quick;
         if let Some(s) = self.search_with(&mut rng, rest, target, prefer, &mut q, &mut attempts) {
             return Outcome::Solved(s);
+        }
+        // 6. Continuation from the boundary's witnesses.
+        for witness in &witnesses {
+            if let Some(s) = self.continue_from(target, witness, attempts) {
+                return Outcome::Solved(s);
+            }
         }
         // 4. Numeric fallback (`fallback.rs`).
         match self.fallback(target, prefer, attempts) {

@@ -143,15 +143,15 @@ fn dir(a: f64) -> DVec2 {
 /// enumeration takes about a second at most and keeps at most some
 /// 130 MB; past the budget it stops and reports itself incomplete, and
 /// the caller falls back to the sampled search.
-pub(crate) const WORK_BUDGET: usize = 16_000_000;
+pub const WORK_BUDGET: usize = 16_000_000;
 
 /// The memory of one kept family or prefix beyond its joint values, in
 /// 8-byte words (the vector's header and the allocator's, the struct).
-pub(crate) const OVERHEAD: usize = 16;
+pub const OVERHEAD: usize = 16;
 
 /// The joints the enumeration can follow: its masks of merged joints hold
 /// 64. A robot with a movable joint beyond is incomplete at once.
-pub(crate) const MAX_JOINTS: usize = 64;
+pub const MAX_JOINTS: usize = 64;
 
 /// Angular tolerance of the alignment and limit fits, radians: the least
 /// one; a crossing on an arc of radius rho may also pass a limit by
@@ -162,14 +162,14 @@ const ANGLE_EPS: f64 = 1e-12;
 /// the end of its curve's range and still be taken (clamped to the end):
 /// some thousand times the rounding of a coordinate of that size, and far
 /// below the output's witness tolerance (1e-6 up to a reach of 1e7).
-pub(crate) const POSITION_EPS: f64 = 1e-13;
+pub const POSITION_EPS: f64 = 1e-13;
 
 /// Lengths below this fraction of the reach are zero: a piece of the chain
 /// that short is rounding (a chain of 64 pieces of the reach's length
 /// rounds to some 1e-14 of it), not a link, and is treated as a point
 /// about which the joints at its ends turn together. A real link of
 /// 1e-6 on an arm of reach 1e6 is 1e-12 of it and counts as a link.
-pub(crate) const ZERO_LENGTH: f64 = 1e-14;
+pub const ZERO_LENGTH: f64 = 1e-14;
 
 /// The angular tolerance, radians, for a crossing on an arc of radius
 /// `rho`: [`ANGLE_EPS`], or the angle that moves the end by `eps` (a
@@ -773,7 +773,7 @@ impl BoundaryCurves {
     /// As [`BoundaryCurves::new`], spending at most `budget` of work
     /// ([`WORK_BUDGET`]'s units; what is left is written back): several
     /// enumerations can share one budget.
-    pub(crate) fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
+    pub fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
         let n = robot.dof();
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
         let mut families = Vec::new();
@@ -929,7 +929,7 @@ impl BoundaryCurves {
     /// Sets the length scale of the tolerances (the enumeration's own robot
     /// may be a short sub-chain of a longer one, and can even be of length
     /// zero).
-    pub(crate) fn with_scale(mut self, scale: f64) -> BoundaryCurves {
+    pub fn with_scale(mut self, scale: f64) -> BoundaryCurves {
         self.scale = self.scale.max(scale);
         self
     }
@@ -955,8 +955,16 @@ impl BoundaryCurves {
     /// vector `u` with every family that passes the sign test there,
     /// unsorted.
     pub fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
+        self.on_segment(robot, origin, u, f64::INFINITY)
+    }
+
+    /// As [`BoundaryCurves::on_ray`], the crossings at r <= `len` only (up
+    /// to the rounding allowance of [`POSITION_EPS`] of the scale): those
+    /// of the segment from `origin` to `origin + len u`.
+    pub fn on_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
         let mut out = Vec::new();
         let r_eps = POSITION_EPS * self.scale;
+        let r_max = len + r_eps;
         for family in &self.families {
             let joint = robot.joints()[family.s];
             let mut crossings: [Option<Crossing>; 2] = [None, None];
@@ -1010,11 +1018,21 @@ impl BoundaryCurves {
                     if det.abs() <= ANGLE_EPS {
                         // Along the ray: its ends are the crossings.
                         if m.perp_dot(u).abs() <= r_eps {
-                            for (slot, h) in crossings.iter_mut().zip([joint.min(), joint.max()]) {
-                                let x = start + h * d;
-                                let r = (x - origin).dot(u);
-                                if r >= -r_eps {
-                                    *slot = Some((h, r, x, Some(d.perp())));
+                            let ends =
+                                [joint.min(), joint.max()].map(|h| (start + h * d - origin).dot(u));
+                            // A segment along the ray that overlaps the
+                            // piece asked for is reported by its ends, even
+                            // one beyond `len`.
+                            let overlaps =
+                                ends[0].max(ends[1]) >= -r_eps && ends[0].min(ends[1]) <= r_max;
+                            for ((slot, h), r) in crossings
+                                .iter_mut()
+                                .zip([joint.min(), joint.max()])
+                                .zip(ends)
+                            {
+                                if r >= -r_eps && overlaps {
+                                    let x = start + h * d;
+                                    *slot = Some((h, r.min(r_max), x, Some(d.perp())));
                                 }
                             }
                         }
@@ -1030,7 +1048,7 @@ impl BoundaryCurves {
                 }
             }
             for (value, r, x, normal) in crossings.into_iter().flatten() {
-                if self.prefix_holds(family, x, normal) {
+                if r <= r_max && self.prefix_holds(family, x, normal) {
                     out.push(Candidate {
                         r: r.max(0.0),
                         q: witness(robot, family, value),
@@ -1041,13 +1059,30 @@ impl BoundaryCurves {
         out
     }
 
+    /// Whether some curve may pass within `margin` of `point`: a
+    /// conservative test (an arc's whole circle, a segment's whole range,
+    /// no sign test), so `false` proves that the disc of radius `margin`
+    /// about `point` holds no boundary point of the workspace.
+    pub fn near(&self, robot: &Robot, point: DVec2, margin: f64) -> bool {
+        let m = margin + POSITION_EPS * self.scale;
+        self.families.iter().any(|family| match family.sweep {
+            Sweep::Point { at } => at.distance(point) <= m,
+            Sweep::Arc { centre, w, .. } => (centre.distance(point) - w.length()).abs() <= m,
+            Sweep::Segment { start, dir: d } => {
+                let joint = robot.joints()[family.s];
+                let h = (point - start).dot(d).clamp(joint.min(), joint.max());
+                (start + h * d).distance(point) <= m
+            }
+        })
+    }
+
     /// The points of the families where the end moves parallel to `w` (a
     /// nonzero vector) along the family, or not at all, that pass the sign
     /// test there: the end and its configuration. These are where a free
     /// slide along `w` appended to the chain adds a boundary segment (the
     /// constant-orientation reduction). A segment family parallel to `w`
     /// gives its two ends; one that is not, nothing.
-    pub(crate) fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
+    pub fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
         let mut out = Vec::new();
         let w = w.normalize();
         let r_eps = POSITION_EPS * self.scale;

@@ -52,6 +52,7 @@
 //! falls back to the sampled search.
 
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot};
@@ -101,9 +102,35 @@ struct Corner {
 #[derive(Debug, Clone)]
 struct Level {
     t: usize,
-    /// The sub-chain of joints 0..t (`None` for t = 0).
-    sub: Option<(Robot, BoundaryCurves)>,
+    /// The sub-chain of joints 0..t and its curves (`None` for t = 0),
+    /// shared with the [`OrientedFamilies`] they came from.
+    sub: Option<Arc<(Robot, BoundaryCurves)>>,
     tails: Vec<Tail>,
+}
+
+/// What a level keeps whatever the orientation: the turning joint, the
+/// sub-chain's curves and its corners.
+#[derive(Debug, Clone)]
+struct BaseLevel {
+    t: usize,
+    sub: Option<Arc<(Robot, BoundaryCurves)>>,
+    corners: Vec<Corner>,
+}
+
+/// The part of the reduction that does not depend on the orientation: the
+/// sub-chains' position boundary curves and corners, one level per free
+/// revolute joint. Built once per robot ([`OrientedFamilies::new`]); the
+/// curves at an orientation follow from it ([`OrientedFamilies::at`]) for
+/// the cost of the tails alone.
+#[derive(Debug, Clone)]
+pub struct OrientedFamilies {
+    levels: Vec<BaseLevel>,
+    complete: bool,
+    /// Length scale of the tolerances.
+    scale: f64,
+    /// What is left of the visit and item budgets.
+    visits: usize,
+    items: usize,
 }
 
 /// A boundary segment: the end at `start + s dir`, s in [0, len], with
@@ -118,9 +145,11 @@ struct Slide {
     q: Vec<f64>,
 }
 
-/// The boundary curves of the workspace of a robot at one orientation.
+/// The boundary curves of the workspace of a robot at one orientation
+/// (see the module docs): every point of the boundary of the
+/// constant-orientation workspace lies on them.
 #[derive(Debug, Clone)]
-pub(crate) struct OrientedCurves {
+pub struct OrientedCurves {
     levels: Vec<Level>,
     /// Isolated candidates: corners with a fixed tail (a workspace can be a
     /// single point), world.
@@ -238,18 +267,79 @@ fn grow(corners: &[Corner], joint: &Joint, budget: &mut usize) -> Option<Vec<Cor
     Some(out)
 }
 
-impl OrientedCurves {
-    /// The reduction for `robot` at orientation `phi` (radians).
-    pub(crate) fn new(robot: &Robot, phi: f64) -> OrientedCurves {
+impl OrientedFamilies {
+    /// The orientation-free part of the reduction for `robot`: the
+    /// sub-chain enumerations (sharing [`crate::boundary::WORK_BUDGET`])
+    /// and their corners. Incomplete past a budget.
+    pub fn new(robot: &Robot) -> OrientedFamilies {
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
+        let mut families = OrientedFamilies {
+            levels: Vec::new(),
+            complete: false,
+            scale,
+            visits: WORK_BUDGET,
+            items: ITEM_BUDGET,
+        };
+        families.complete = families.build(robot).is_some();
+        if !families.complete {
+            families.levels.clear();
+        }
+        families
+    }
+
+    fn build(&mut self, robot: &Robot) -> Option<()> {
+        let joints = robot.joints();
+        let base = robot.base();
+        if joints.iter().skip(MAX_JOINTS).any(|j| j.min() != j.max()) {
+            // Past the sub-chains' enumeration (and any budget).
+            return None;
+        }
+        // The corners of joints 0..t, grown level by level.
+        let mut sub_corners = vec![Corner {
+            end: base.translation,
+            c: base.angle,
+            q: Vec::new(),
+        }];
+        for (t, turning) in joints.iter().enumerate() {
+            if turning.is_revolute() && turning.min() < turning.max() {
+                let sub = if t == 0 {
+                    None
+                } else {
+                    let sub = Robot::new(robot.name(), base, joints[..t].to_vec()).ok()?;
+                    let curves =
+                        BoundaryCurves::with_budget(&sub, &mut self.visits).with_scale(self.scale);
+                    if !curves.is_complete() {
+                        return None;
+                    }
+                    Some(Arc::new((sub, curves)))
+                };
+                self.levels.push(BaseLevel {
+                    t,
+                    sub,
+                    corners: sub_corners.clone(),
+                });
+            }
+            sub_corners = grow(&sub_corners, turning, &mut self.items)?;
+        }
+        Some(())
+    }
+
+    /// Whether the enumeration stayed within its budgets.
+    pub fn is_complete(&self) -> bool {
+        self.complete
+    }
+
+    /// The boundary curves at orientation `phi` (radians) of `robot`, the
+    /// robot these families were built for.
+    pub fn at(&self, robot: &Robot, phi: f64) -> OrientedCurves {
         let mut curves = OrientedCurves {
             levels: Vec::new(),
             points: Vec::new(),
             slides: Vec::new(),
             complete: false,
-            scale,
+            scale: self.scale,
         };
-        curves.complete = curves.build(robot, phi).is_some();
+        curves.complete = self.complete && curves.build(self, robot, phi).is_some();
         if !curves.complete {
             curves.levels.clear();
             curves.points.clear();
@@ -257,63 +347,44 @@ impl OrientedCurves {
         }
         curves
     }
+}
 
-    /// Fills the levels, points and slides; `None` past a budget or where a
-    /// sub-chain enumeration is incomplete.
-    fn build(&mut self, robot: &Robot, phi: f64) -> Option<()> {
+impl OrientedCurves {
+    /// The reduction for `robot` at orientation `phi` (radians).
+    pub fn new(robot: &Robot, phi: f64) -> OrientedCurves {
+        OrientedFamilies::new(robot).at(robot, phi)
+    }
+
+    /// Fills the levels, points and slides; `None` past a budget.
+    fn build(&mut self, families: &OrientedFamilies, robot: &Robot, phi: f64) -> Option<()> {
         let joints = robot.joints();
-        let n = joints.len();
         let base = robot.base();
-        if joints.iter().skip(MAX_JOINTS).any(|j| j.min() != j.max()) {
-            // Past the sub-chains' enumeration (and any budget).
-            return None;
-        }
-        let mut visits = WORK_BUDGET;
-        let mut items = ITEM_BUDGET;
+        let mut visits = families.visits;
+        let mut items = families.items;
         let mut work = 0usize;
-        // The corners of joints 0..t, grown level by level.
-        let mut sub_corners = vec![Corner {
-            end: base.translation,
-            c: base.angle,
-            q: Vec::new(),
-        }];
-        for t in 0..n {
-            let turning = joints[t];
-            if turning.is_revolute() && turning.min() < turning.max() {
-                let sub = if t == 0 {
-                    None
-                } else {
-                    let sub = Robot::new(robot.name(), base, joints[..t].to_vec()).ok()?;
-                    let curves =
-                        BoundaryCurves::with_budget(&sub, &mut visits).with_scale(self.scale);
-                    if !curves.is_complete() {
-                        return None;
-                    }
-                    Some((sub, curves))
-                };
-                let mut level = Level {
-                    t,
-                    sub,
-                    tails: Vec::new(),
-                };
-                for tail in tails(joints, t + 1, phi, &mut items)? {
-                    self.add_tail(
-                        robot,
-                        &mut level,
-                        &sub_corners,
-                        tail,
-                        &mut items,
-                        &mut visits,
-                    )?;
-                }
-                let families = level.sub.as_ref().map_or(0, |(_, c)| c.len());
-                work = work.saturating_add(level.tails.len().saturating_mul(families));
-                if work > RAY_WORK_BUDGET {
-                    return None;
-                }
-                self.levels.push(level);
+        for base_level in &families.levels {
+            let t = base_level.t;
+            let mut level = Level {
+                t,
+                sub: base_level.sub.clone(),
+                tails: Vec::new(),
+            };
+            for tail in tails(joints, t + 1, phi, &mut items)? {
+                self.add_tail(
+                    robot,
+                    &mut level,
+                    &base_level.corners,
+                    tail,
+                    &mut items,
+                    &mut visits,
+                )?;
             }
-            sub_corners = grow(&sub_corners, &turning, &mut items)?;
+            let count = level.sub.as_ref().map_or(0, |s| s.1.len());
+            work = work.saturating_add(level.tails.len().saturating_mul(count));
+            if work > RAY_WORK_BUDGET {
+                return None;
+            }
+            self.levels.push(level);
         }
         // No turning joint: every revolute joint at a limit, their sum
         // meeting phi.
@@ -381,7 +452,8 @@ impl OrientedCurves {
             }
         }
         if let Some((_, dir, _)) = slide {
-            if let Some((sub, curves)) = &level.sub {
+            if let Some(found) = &level.sub {
+                let (sub, curves) = &**found;
                 *visits = visits.checked_sub(curves.len())?;
                 for (end, q_sub) in curves.tangent_points(sub, dir) {
                     let c = sub.fk(&q_sub).angle;
@@ -416,7 +488,8 @@ impl OrientedCurves {
         let mut spare = 0.0;
         let mut idle = Vec::new();
         let mut before = c_sub;
-        if let Some((sub, _)) = &level.sub {
+        if let Some(found) = &level.sub {
+            let sub = &found.0;
             let centres = sub.joint_centres(&q);
             let end = centres[level.t];
             let eps = ZERO_LENGTH * self.scale;
@@ -452,22 +525,55 @@ impl OrientedCurves {
     }
 
     /// Whether the candidates are a proof (see the module docs).
-    pub(crate) fn is_complete(&self) -> bool {
+    pub fn is_complete(&self) -> bool {
         self.complete
+    }
+
+    /// Whether some curve may pass within `margin` of `point`: a
+    /// conservative test (see [`BoundaryCurves::near`]; orientation fits
+    /// are not checked), so `false` proves that the disc of radius
+    /// `margin` about `point` holds no boundary point of the workspace at
+    /// this orientation.
+    pub fn near(&self, point: DVec2, margin: f64) -> bool {
+        let m = margin + POSITION_EPS * self.scale;
+        let levels = self.levels.iter().any(|level| {
+            let Some(found) = &level.sub else {
+                return false;
+            };
+            let (sub, curves) = &**found;
+            level
+                .tails
+                .iter()
+                .any(|tail| curves.near(sub, point - tail.shift, margin))
+        });
+        levels
+            || self.points.iter().any(|(at, _)| at.distance(point) <= m)
+            || self.slides.iter().any(|slide| {
+                let s = (point - slide.start).dot(slide.dir).clamp(0.0, slide.len);
+                (slide.start + s * slide.dir).distance(point) <= m
+            })
     }
 
     /// The crossings, at r >= 0, of the ray from `origin` along `u` with the
     /// boundary curves of the workspace, each with a full joint vector
     /// reaching it at the orientation.
-    pub(crate) fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
+    pub fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
+        self.on_segment(robot, origin, u, f64::INFINITY)
+    }
+
+    /// As [`OrientedCurves::on_ray`], the crossings at r <= `len` only (up
+    /// to the rounding allowance of [`POSITION_EPS`] of the scale).
+    pub fn on_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
         let mut out = Vec::new();
         let eps = POSITION_EPS * self.scale;
+        let r_max = len + eps;
         for level in &self.levels {
-            let Some((sub, curves)) = &level.sub else {
+            let Some(found) = &level.sub else {
                 continue;
             };
+            let (sub, curves) = &**found;
             for tail in &level.tails {
-                for found in curves.on_ray(sub, origin - tail.shift, u) {
+                for found in curves.on_segment(sub, origin - tail.shift, u, len) {
                     let c = sub.fk(&found.q).angle;
                     if let Some(q) = self.turn(robot, level, &found.q, c, tail) {
                         out.push(Candidate { r: found.r, q });
@@ -477,7 +583,7 @@ impl OrientedCurves {
         }
         for (at, q) in &self.points {
             let m = *at - origin;
-            if m.perp_dot(u).abs() <= eps && m.dot(u) >= -eps {
+            if m.perp_dot(u).abs() <= eps && m.dot(u) >= -eps && m.dot(u) <= r_max {
                 out.push(Candidate {
                     r: m.dot(u).max(0.0),
                     q: q.clone(),
@@ -489,9 +595,18 @@ impl OrientedCurves {
             let m = origin - slide.start;
             let det = slide.dir.perp_dot(u);
             let mut hits: [Option<f64>; 2] = [None, None];
+            let mut along = false;
             if det.abs() <= ANGLE_EPS {
                 if m.perp_dot(u).abs() <= eps {
                     hits = [Some(0.0), Some(slide.len)];
+                    // Along the ray: reported by its ends when it overlaps
+                    // the piece asked for, even an end beyond `len`.
+                    let ends =
+                        [0.0, slide.len].map(|s| (slide.start + s * slide.dir - origin).dot(u));
+                    along = ends[0].max(ends[1]) >= -eps && ends[0].min(ends[1]) <= r_max;
+                    if !along {
+                        hits = [None, None];
+                    }
                 }
             } else {
                 let s = m.perp_dot(u) / det;
@@ -502,7 +617,7 @@ impl OrientedCurves {
             for s in hits.into_iter().flatten() {
                 let x = slide.start + s * slide.dir;
                 let r = (x - origin).dot(u);
-                if r < -eps || (x - origin).perp_dot(u).abs() > 1e4 * eps {
+                if r < -eps || (r > r_max && !along) || (x - origin).perp_dot(u).abs() > 1e4 * eps {
                     continue;
                 }
                 let mut q = slide.q.clone();

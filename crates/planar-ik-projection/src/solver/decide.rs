@@ -1,0 +1,217 @@
+//! The exact decision of a target the search did not meet: the boundary
+//! curves of the workspace the target lives in (the constant-orientation
+//! workspace at its phi for a pose target, the free-orientation workspace
+//! for a position target; [`crate::oriented`], [`crate::boundary`]).
+//!
+//! # The proof
+//! W is compact and every point of its boundary lies on the curves (the
+//! enumeration is complete). A segment from the target x to a point y
+//! that meets no curve holds no boundary point, so membership is the same
+//! all along it: when y is provably out of reach (beyond the maximum
+//! reach, or inside the proven minimum of [`Solver::disprove`]), so is x.
+//! The tolerance: no curve passes within the margin of x (a conservative
+//! test, [`crate::boundary::BoundaryCurves::near`]), so the disc of that
+//! radius about x holds no boundary point either, and being connected and
+//! outside at its centre it misses W: no joint vector comes within the
+//! tolerance of x. The segments tried are the ray from x away from the base
+//! and seven more directions round it, each to beyond the maximum reach,
+//! and the segment to the point whose distance from the base is provably
+//! too small (the base itself for a position target, the point that puts
+//! the last joint's centre on the base for a pose target), when that point
+//! is proven out of reach.
+//!
+//! # The witnesses
+//! Where no segment is free the target may be reachable: the crossings of
+//! the radial ray nearest it carry configurations reaching the boundary
+//! near it, and continuation from them (seeded solves at points stepping
+//! from the crossing to the target) finds a solution where the segment
+//! between them lies in W.
+
+use std::sync::Arc;
+
+use planar_geometry::DVec2;
+use planar_kinematics::{JointKind, Target};
+
+use super::{Solver, Unreachable};
+use crate::boundary::{BoundaryCurves, Candidate};
+use crate::oriented::{OrientedCurves, OrientedFamilies};
+
+/// The curves of a target's workspace.
+pub(super) enum Curves {
+    /// The free-orientation workspace (position targets).
+    Position(Arc<BoundaryCurves>),
+    /// The constant-orientation workspace at the target's phi.
+    Oriented(OrientedCurves),
+}
+
+impl Curves {
+    fn on_segment(&self, solver: &Solver, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
+        match self {
+            Curves::Position(c) => c.on_segment(&solver.robot, origin, u, len),
+            Curves::Oriented(c) => c.on_segment(&solver.robot, origin, u, len),
+        }
+    }
+
+    fn near(&self, solver: &Solver, point: DVec2, margin: f64) -> bool {
+        match self {
+            Curves::Position(c) => c.near(&solver.robot, point, margin),
+            Curves::Oriented(c) => c.near(point, margin),
+        }
+    }
+}
+
+/// What the decision found.
+pub(super) enum Decision {
+    /// Proven out of reach.
+    Unreachable(Unreachable),
+    /// Not proven: the crossings of the radial ray nearest the target
+    /// (witnesses to continue from), nearest first.
+    Open(Vec<Candidate>),
+}
+
+impl Solver {
+    /// The position workspace's curves, enumerated on first need; `None`
+    /// where the enumeration is incomplete.
+    fn position_curves(&self) -> Option<Arc<BoundaryCurves>> {
+        self.position_curves
+            .get_or_init(|| {
+                let curves = BoundaryCurves::new(&self.robot);
+                curves.is_complete().then(|| Arc::new(curves))
+            })
+            .clone()
+    }
+
+    /// The orientation-free part of the constant-orientation curves, on
+    /// first need; `None` where incomplete.
+    fn oriented_families(&self) -> Option<Arc<OrientedFamilies>> {
+        self.oriented_families
+            .get_or_init(|| {
+                let families = OrientedFamilies::new(&self.robot);
+                families.is_complete().then(|| Arc::new(families))
+            })
+            .clone()
+    }
+
+    /// The curves of `target`'s workspace, `None` where they are not
+    /// complete.
+    pub(super) fn curves_for(&self, target: &Target) -> Option<Curves> {
+        match *target {
+            Target::Position(_) => self.position_curves().map(Curves::Position),
+            Target::Pose { phi, .. } => {
+                let curves = self.oriented_families()?.at(&self.robot, phi);
+                curves.is_complete().then_some(Curves::Oriented(curves))
+            }
+        }
+    }
+
+    /// The exact decision (see the module docs): a proof that `target` is
+    /// out of reach, or the crossings to continue from. `None` where the
+    /// curves are not complete (a budget ran out) or turned off.
+    pub(super) fn decide(&self, target: &Target) -> Option<Decision> {
+        if !self.options.boundary_proofs {
+            return None;
+        }
+        let curves = self.curves_for(target)?;
+        let x = target.position();
+        let base = self.robot.base().translation;
+        let reach = self.robot.max_reach();
+        let tol = self.options.tolerance;
+        // The tolerance of the answer, the orientation's (turning the end
+        // by tol.orientation moves it by at most the reach times that), and
+        // room for rounding.
+        let margin = 2.0 * tol.position + 2.0 * tol.orientation * reach + 1e-12 * reach;
+        let offset = x - base;
+        let radial = offset.try_normalize().unwrap_or(DVec2::X);
+        let mut nearest: Vec<Candidate> = Vec::new();
+        if !curves.near(self, x, margin) {
+            // To beyond the maximum reach: |y - base| >= len - |x - base|.
+            let len = offset.length() + reach + margin + 1.0;
+            for k in 0..8 {
+                let u =
+                    DVec2::from_angle(f64::from(k) * std::f64::consts::FRAC_PI_4).rotate(radial);
+                let hits = curves.on_segment(self, x, u, len);
+                if hits.is_empty() {
+                    return Some(Decision::Unreachable(Unreachable::Exhaustive));
+                }
+                if k == 0 {
+                    nearest = hits;
+                }
+            }
+            // To the point that is provably too close, if there is one.
+            if let Some(y) = self.too_close_point(target)
+                && let Some(proof) = self.disprove(&match *target {
+                    Target::Pose { phi, .. } => Target::Pose { position: y, phi },
+                    Target::Position(_) => Target::Position(y),
+                })
+                && matches!(proof, Unreachable::TooClose { .. })
+            {
+                let d = y - x;
+                let len = d.length();
+                let hits = match d.try_normalize() {
+                    Some(u) => curves.on_segment(self, x, u, len),
+                    None => Vec::new(),
+                };
+                if hits.is_empty() {
+                    return Some(Decision::Unreachable(proof));
+                }
+            }
+        } else {
+            nearest = curves.on_segment(self, x, radial, offset.length() + reach + 1.0);
+            let back = curves.on_segment(self, x, -radial, offset.length() + reach + 1.0);
+            nearest.extend(back);
+        }
+        nearest.sort_by(|a, b| a.r.total_cmp(&b.r));
+        nearest.truncate(4);
+        Some(Decision::Open(nearest))
+    }
+
+    /// The point whose distance from the base a [`Unreachable::TooClose`]
+    /// proof would judge: the base for a position target; for a pose
+    /// target whose last joint is revolute, the point that puts that
+    /// joint's centre on the base.
+    fn too_close_point(&self, target: &Target) -> Option<DVec2> {
+        let base = self.robot.base().translation;
+        match *target {
+            Target::Position(_) => Some(base),
+            Target::Pose { phi, .. } => {
+                let p = self.pose.as_ref()?;
+                if p.o + 1 != self.robot.dof() {
+                    return None;
+                }
+                let JointKind::Revolute { link } = self.robot.joints()[p.o].kind() else {
+                    return None;
+                };
+                Some(base + link * DVec2::from_angle(phi))
+            }
+        }
+    }
+}
+
+impl Solver {
+    /// Continuation from a boundary crossing's configuration to `target`:
+    /// seeded Levenberg–Marquardt steps at points stepping from the
+    /// crossing to the target (8 steps), then verification
+    /// ([`super::IkStage::Repair`]). `None` where a step is not met.
+    pub(super) fn continue_from(
+        &self,
+        target: &Target,
+        witness: &Candidate,
+        attempts: u32,
+    ) -> Option<super::Solution> {
+        let (tight, tight_angle) = self.tight();
+        let mut q = witness.q.clone();
+        let start = self.robot.fk(&q).translation;
+        let end = target.position();
+        const STEPS: u32 = 8;
+        for k in 1..=STEPS {
+            let t = f64::from(k) / f64::from(STEPS);
+            let position = start.lerp(end, t);
+            let step = match *target {
+                Target::Pose { phi, .. } => Target::Pose { position, phi },
+                Target::Position(_) => Target::Position(position),
+            };
+            crate::dls::refine(&self.robot, &step, &mut q, 30, tight, tight_angle);
+        }
+        self.finish(target, &mut q, super::IkStage::Repair, attempts)
+    }
+}
