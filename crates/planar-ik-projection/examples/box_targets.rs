@@ -45,6 +45,7 @@ fn main() {
         for pose in [true, false] {
             let started = Instant::now();
             let solver = Solver::new(&robot);
+            solver.prepare_proofs();
             let setup = started.elapsed().as_secs_f64() * 1e3;
             let reach = robot.max_reach();
             let base = robot.base().translation;
@@ -75,7 +76,12 @@ fn main() {
                 let k = match out {
                     Outcome::Solved(_) => 0,
                     Outcome::Unreachable(_) => 1,
-                    Outcome::Failed => 2,
+                    Outcome::Failed => {
+                        if std::env::var_os("BOX_SHOW_FAILED").is_some() {
+                            eprintln!("failed: {t:?}");
+                        }
+                        2
+                    }
                 };
                 times[k].push(us);
             }

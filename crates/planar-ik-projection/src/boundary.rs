@@ -44,6 +44,7 @@
 //! falls back to the sampled search.
 
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::ops::ControlFlow;
 
 use planar_geometry::{DVec2, angle_of};
 use planar_kinematics::{JointKind, Robot};
@@ -122,6 +123,8 @@ pub struct BoundaryCurves {
     complete: bool,
     /// Length scale for the sign tests.
     scale: f64,
+    /// A disc holding every curve: centre and radius.
+    extent: (DVec2, f64),
 }
 
 /// `theta + 2 pi k` inside `[lo, hi]` (widened by `eps`, then clamped), if
@@ -790,6 +793,7 @@ impl BoundaryCurves {
                 prefixes: prefix_columns,
                 complete: false,
                 scale,
+                extent: (robot.base().translation, 0.0),
             };
         }
         if robot.joints().iter().all(|j| j.min() == j.max()) {
@@ -918,11 +922,26 @@ impl BoundaryCurves {
             families = Vec::new();
             prefix_columns = Vec::new();
         }
+        let centre = robot.base().translation;
+        let radius = families
+            .iter()
+            .map(|family| match family.sweep {
+                Sweep::Point { at } => at.distance(centre),
+                Sweep::Arc { centre: c, w, .. } => c.distance(centre) + w.length(),
+                Sweep::Segment { start, dir: d } => {
+                    let joint = robot.joints()[family.s];
+                    (start + joint.min() * d)
+                        .distance(centre)
+                        .max((start + joint.max() * d).distance(centre))
+                }
+            })
+            .fold(0.0, f64::max);
         BoundaryCurves {
             families,
             prefixes: prefix_columns,
             complete,
             scale,
+            extent: (centre, radius),
         }
     }
 
@@ -963,8 +982,39 @@ impl BoundaryCurves {
     /// of the segment from `origin` to `origin + len u`.
     pub fn on_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
         let mut out = Vec::new();
+        let _ = self.crossings(robot, origin, u, len, &mut |c| {
+            out.push(c);
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// Whether the segment from `origin` to `origin + len u` meets a curve
+    /// (a crossing [`BoundaryCurves::on_segment`] would report): stops at
+    /// the first.
+    pub fn meets_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> bool {
+        self.crossings(robot, origin, u, len, &mut |_| ControlFlow::Break(()))
+            .is_break()
+    }
+
+    /// Hands every crossing of the segment to `visit`, in the families'
+    /// order, until it breaks (the result says whether it did).
+    pub fn crossings(
+        &self,
+        robot: &Robot,
+        origin: DVec2,
+        u: DVec2,
+        len: f64,
+        visit: &mut dyn FnMut(Candidate) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let r_eps = POSITION_EPS * self.scale;
         let r_max = len + r_eps;
+        // The segment's nearest point to the disc holding every curve.
+        let (centre, radius) = self.extent;
+        let along = (centre - origin).dot(u).clamp(0.0, len.max(0.0));
+        if (origin + along * u).distance(centre) > radius + 2.0 * r_eps {
+            return ControlFlow::Continue(());
+        }
         for family in &self.families {
             let joint = robot.joints()[family.s];
             let mut crossings: [Option<Crossing>; 2] = [None, None];
@@ -997,7 +1047,7 @@ impl BoundaryCurves {
                     for (slot, side) in crossings.iter_mut().zip(sides) {
                         let h = side * half;
                         let r = along + h;
-                        if r < -r_eps {
+                        if r < -r_eps || r > r_max {
                             continue;
                         }
                         let x = h * u - off * u.perp();
@@ -1049,14 +1099,14 @@ impl BoundaryCurves {
             }
             for (value, r, x, normal) in crossings.into_iter().flatten() {
                 if r <= r_max && self.prefix_holds(family, x, normal) {
-                    out.push(Candidate {
+                    visit(Candidate {
                         r: r.max(0.0),
                         q: witness(robot, family, value),
-                    });
+                    })?;
                 }
             }
         }
-        out
+        ControlFlow::Continue(())
     }
 
     /// Whether some curve may pass within `margin` of `point`: a

@@ -52,6 +52,7 @@
 //! falls back to the sampled search.
 
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use planar_geometry::{DVec2, wrap_angle};
@@ -106,6 +107,9 @@ struct Level {
     /// shared with the [`OrientedFamilies`] they came from.
     sub: Option<Arc<(Robot, BoundaryCurves)>>,
     tails: Vec<Tail>,
+    /// The sub-chain's corner ends, sorted by x (the lean curves' corner
+    /// points are these plus a tail's shift).
+    corner_ends: Arc<[DVec2]>,
 }
 
 /// What a level keeps whatever the orientation: the turning joint, the
@@ -115,6 +119,8 @@ struct BaseLevel {
     t: usize,
     sub: Option<Arc<(Robot, BoundaryCurves)>>,
     corners: Vec<Corner>,
+    /// The corners' ends, sorted by x.
+    corner_ends: Arc<[DVec2]>,
 }
 
 /// The part of the reduction that does not depend on the orientation: the
@@ -158,6 +164,11 @@ pub struct OrientedCurves {
     complete: bool,
     /// Length scale of the tolerances.
     scale: f64,
+    /// Lean: the corner points of the levels (each sub-chain corner plus
+    /// a tail without a free slide) are not listed with their joint
+    /// vectors but kept as the levels' `corner_ends` and tails (see
+    /// [`OrientedFamilies::at_lean`]).
+    lean: bool,
 }
 
 /// Every tail of `joints[from..]` at end orientation `phi`: each joint at
@@ -313,10 +324,13 @@ impl OrientedFamilies {
                     }
                     Some(Arc::new((sub, curves)))
                 };
+                let mut ends: Vec<DVec2> = sub_corners.iter().map(|c| c.end).collect();
+                ends.sort_by(|a, b| a.x.total_cmp(&b.x));
                 self.levels.push(BaseLevel {
                     t,
                     sub,
                     corners: sub_corners.clone(),
+                    corner_ends: ends.into(),
                 });
             }
             sub_corners = grow(&sub_corners, turning, &mut self.items)?;
@@ -332,12 +346,29 @@ impl OrientedFamilies {
     /// The boundary curves at orientation `phi` (radians) of `robot`, the
     /// robot these families were built for.
     pub fn at(&self, robot: &Robot, phi: f64) -> OrientedCurves {
+        self.at_with(robot, phi, false)
+    }
+
+    /// As [`OrientedFamilies::at`], for proofs: the isolated corner points
+    /// of the levels are not listed (their joint vectors, one per corner
+    /// and tail, are most of the cost on long chains), so
+    /// [`OrientedCurves::on_segment`] does not report them, while
+    /// [`OrientedCurves::near`] still sees them. A finite set of points
+    /// does not separate the plane: a segment that meets no curve or slide
+    /// joins two points of one component of the complement of the
+    /// boundary even if it passes through such a point.
+    pub fn at_lean(&self, robot: &Robot, phi: f64) -> OrientedCurves {
+        self.at_with(robot, phi, true)
+    }
+
+    fn at_with(&self, robot: &Robot, phi: f64, lean: bool) -> OrientedCurves {
         let mut curves = OrientedCurves {
             levels: Vec::new(),
             points: Vec::new(),
             slides: Vec::new(),
             complete: false,
             scale: self.scale,
+            lean,
         };
         curves.complete = self.complete && curves.build(self, robot, phi).is_some();
         if !curves.complete {
@@ -368,6 +399,7 @@ impl OrientedCurves {
                 t,
                 sub: base_level.sub.clone(),
                 tails: Vec::new(),
+                corner_ends: base_level.corner_ends.clone(),
             };
             for tail in tails(joints, t + 1, phi, &mut items)? {
                 self.add_tail(
@@ -446,9 +478,11 @@ impl OrientedCurves {
         let shift = tail.shift + link * DVec2::from_angle(tail.c);
         // The slide's index among all joints.
         let slide = tail.slide.map(|(k, dir, len)| (level.t + 1 + k, dir, len));
-        for corner in sub_corners {
-            if let Some(q) = self.turn(robot, level, &corner.q, corner.c, &tail) {
-                self.push_item(corner.end + shift, q, slide, items)?;
+        if !self.lean || slide.is_some() {
+            for corner in sub_corners {
+                if let Some(q) = self.turn(robot, level, &corner.q, corner.c, &tail) {
+                    self.push_item(corner.end + shift, q, slide, items)?;
+                }
             }
         }
         if let Some((_, dir, _)) = slide {
@@ -546,7 +580,20 @@ impl OrientedCurves {
                 .iter()
                 .any(|tail| curves.near(sub, point - tail.shift, margin))
         });
+        let corners = self.lean
+            && self.levels.iter().any(|level| {
+                let ends = &level.corner_ends;
+                level.tails.iter().any(|tail| {
+                    let p = point - tail.shift;
+                    let from = ends.partition_point(|e| e.x < p.x - m);
+                    ends[from..]
+                        .iter()
+                        .take_while(|e| e.x <= p.x + m)
+                        .any(|e| e.distance(p) <= m)
+                })
+            });
         levels
+            || corners
             || self.points.iter().any(|(at, _)| at.distance(point) <= m)
             || self.slides.iter().any(|slide| {
                 let s = (point - slide.start).dot(slide.dir).clamp(0.0, slide.len);
@@ -565,6 +612,31 @@ impl OrientedCurves {
     /// to the rounding allowance of [`POSITION_EPS`] of the scale).
     pub fn on_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
         let mut out = Vec::new();
+        let _ = self.crossings(robot, origin, u, len, &mut |c| {
+            out.push(c);
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// Whether the segment from `origin` to `origin + len u` meets a curve
+    /// (a crossing [`OrientedCurves::on_segment`] would report): stops at
+    /// the first.
+    pub fn meets_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> bool {
+        self.crossings(robot, origin, u, len, &mut |_| ControlFlow::Break(()))
+            .is_break()
+    }
+
+    /// Hands every crossing of the segment to `visit` until it breaks (the
+    /// result says whether it did).
+    pub fn crossings(
+        &self,
+        robot: &Robot,
+        origin: DVec2,
+        u: DVec2,
+        len: f64,
+        visit: &mut dyn FnMut(Candidate) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let eps = POSITION_EPS * self.scale;
         let r_max = len + eps;
         for level in &self.levels {
@@ -573,21 +645,22 @@ impl OrientedCurves {
             };
             let (sub, curves) = &**found;
             for tail in &level.tails {
-                for found in curves.on_segment(sub, origin - tail.shift, u, len) {
+                curves.crossings(sub, origin - tail.shift, u, len, &mut |found| {
                     let c = sub.fk(&found.q).angle;
-                    if let Some(q) = self.turn(robot, level, &found.q, c, tail) {
-                        out.push(Candidate { r: found.r, q });
+                    match self.turn(robot, level, &found.q, c, tail) {
+                        Some(q) => visit(Candidate { r: found.r, q }),
+                        None => ControlFlow::Continue(()),
                     }
-                }
+                })?;
             }
         }
         for (at, q) in &self.points {
             let m = *at - origin;
             if m.perp_dot(u).abs() <= eps && m.dot(u) >= -eps && m.dot(u) <= r_max {
-                out.push(Candidate {
+                visit(Candidate {
                     r: m.dot(u).max(0.0),
                     q: q.clone(),
-                });
+                })?;
             }
         }
         for slide in &self.slides {
@@ -622,10 +695,10 @@ impl OrientedCurves {
                 }
                 let mut q = slide.q.clone();
                 q[slide.joint] = slide.lo + s;
-                out.push(Candidate { r: r.max(0.0), q });
+                visit(Candidate { r: r.max(0.0), q })?;
             }
         }
-        out
+        ControlFlow::Continue(())
     }
 }
 

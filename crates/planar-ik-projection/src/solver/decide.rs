@@ -52,6 +52,13 @@ impl Curves {
         }
     }
 
+    fn meets_segment(&self, solver: &Solver, origin: DVec2, u: DVec2, len: f64) -> bool {
+        match self {
+            Curves::Position(c) => c.meets_segment(&solver.robot, origin, u, len),
+            Curves::Oriented(c) => c.meets_segment(&solver.robot, origin, u, len),
+        }
+    }
+
     fn near(&self, solver: &Solver, point: DVec2, margin: f64) -> bool {
         match self {
             Curves::Position(c) => c.near(&solver.robot, point, margin),
@@ -122,19 +129,15 @@ impl Solver {
         let margin = 2.0 * tol.position + 2.0 * tol.orientation * reach + 1e-12 * reach;
         let offset = x - base;
         let radial = offset.try_normalize().unwrap_or(DVec2::X);
-        let mut nearest: Vec<Candidate> = Vec::new();
+        // Long enough to end beyond the maximum reach: |y - base| >= len -
+        // |x - base|.
+        let len = offset.length() + reach + 2.0 * margin;
         if !curves.near(self, x, margin) {
-            // To beyond the maximum reach: |y - base| >= len - |x - base|.
-            let len = offset.length() + reach + margin + 1.0;
             for k in 0..8 {
                 let u =
                     DVec2::from_angle(f64::from(k) * std::f64::consts::FRAC_PI_4).rotate(radial);
-                let hits = curves.on_segment(self, x, u, len);
-                if hits.is_empty() {
+                if !curves.meets_segment(self, x, u, len) {
                     return Some(Decision::Unreachable(Unreachable::Exhaustive));
-                }
-                if k == 0 {
-                    nearest = hits;
                 }
             }
             // To the point that is provably too close, if there is one.
@@ -146,20 +149,16 @@ impl Solver {
                 && matches!(proof, Unreachable::TooClose { .. })
             {
                 let d = y - x;
-                let len = d.length();
-                let hits = match d.try_normalize() {
-                    Some(u) => curves.on_segment(self, x, u, len),
-                    None => Vec::new(),
-                };
-                if hits.is_empty() {
+                let meets = d
+                    .try_normalize()
+                    .is_some_and(|u| curves.meets_segment(self, x, u, d.length()));
+                if !meets {
                     return Some(Decision::Unreachable(proof));
                 }
             }
-        } else {
-            nearest = curves.on_segment(self, x, radial, offset.length() + reach + 1.0);
-            let back = curves.on_segment(self, x, -radial, offset.length() + reach + 1.0);
-            nearest.extend(back);
         }
+        let mut nearest = curves.on_segment(self, x, radial, len);
+        nearest.extend(curves.on_segment(self, x, -radial, len));
         nearest.sort_by(|a, b| a.r.total_cmp(&b.r));
         nearest.truncate(4);
         Some(Decision::Open(nearest))
@@ -213,5 +212,26 @@ impl Solver {
             crate::dls::refine(&self.robot, &step, &mut q, 30, tight, tight_angle);
         }
         self.finish(target, &mut q, super::IkStage::Repair, attempts)
+    }
+}
+
+impl Solver {
+    /// Builds now what the proofs of unreachability build on first need:
+    /// the boundary curves of the position workspace and the
+    /// orientation-free part of the constant-orientation ones (when
+    /// [`IkOptions::boundary_proofs`](super::IkOptions::boundary_proofs)),
+    /// and the proven span bounds. A solve never needs this call; it moves
+    /// the one-time cost out of the first target that needs it (a batch
+    /// timed per target, a latency-bound caller).
+    pub fn prepare_proofs(&self) {
+        if self.options.boundary_proofs {
+            let _ = self.position_curves();
+            if self.pose.is_some() {
+                let _ = self.oriented_families();
+            }
+        }
+        if self.options.span_cells > 0 {
+            let _ = self.proven();
+        }
     }
 }

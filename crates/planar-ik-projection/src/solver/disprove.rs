@@ -22,7 +22,7 @@ impl Solver {
     /// Provable bounds of the distances the position chain and, in pose
     /// mode, the chain before joint o span: computed once, on first need,
     /// by the branch and bound of [`proof::span_bounds`].
-    fn proven(&self) -> &Proven {
+    pub(super) fn proven(&self) -> &Proven {
         self.proven.get_or_init(|| {
             let gap = 1e-6 * self.robot.max_reach();
             let joints = self.robot.joints();

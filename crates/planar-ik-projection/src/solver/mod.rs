@@ -602,22 +602,32 @@ impl Solver {
             return Outcome::Solved(s);
         }
         // 4. The exact decision by the workspace's boundary curves
-        // (`decide.rs`): a proof, or witnesses near the target.
-        let witnesses = match self.decide(target) {
-            Some(decide::Decision::Unreachable(proof)) => return Outcome::Unreachable(proof),
-            Some(decide::Decision::Open(near)) => near,
-            None => Vec::new(),
-        };
+        // (`decide.rs`): a proof, or a target enclosed by curves, with
+        // witnesses near it.
+        if let Some(decision) = self.decide(target) {
+            match decision {
+                decide::Decision::Unreachable(proof) => return Outcome::Unreachable(proof),
+                decide::Decision::Open(witnesses) => {
+                    // Continuation from the boundary's witnesses, then the
+                    // exhaustive search of the joint box, which proves or
+                    // finds (`disprove.rs`).
+                    for witness in &witnesses {
+                        if let Some(s) = self.continue_from(target, witness, attempts) {
+                            return Outcome::Solved(s);
+                        }
+                    }
+                    if self.options.proof_cells > 0
+                        && let Some(outcome) = self.exhaustive(target, attempts)
+                    {
+                        return outcome;
+                    }
+                }
+            }
+        }
         // 5. The rest of the search.
         let rest = self.options.search_attempts - quick;
         if let Some(s) = self.search_with(&mut rng, rest, target, prefer, &mut q, &mut attempts) {
             return Outcome::Solved(s);
-        }
-        // 6. Continuation from the boundary's witnesses.
-        for witness in &witnesses {
-            if let Some(s) = self.continue_from(target, witness, attempts) {
-                return Outcome::Solved(s);
-            }
         }
         // 4. Numeric fallback (`fallback.rs`).
         match self.fallback(target, prefer, attempts) {
