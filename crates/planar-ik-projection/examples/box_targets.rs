@@ -22,6 +22,15 @@ fn stats(times: &mut [f64]) -> String {
     format!("{:.2}/{:.2}/{:.1}", mean, at(0.5), at(0.99))
 }
 
+/// CPU time of this thread so far, ns (Linux; 0 elsewhere): the means are
+/// taken from it, so a loaded machine does not inflate them.
+fn cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0)
+}
+
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
@@ -43,6 +52,10 @@ fn main() {
             continue;
         }
         for pose in [true, false] {
+            let mode = std::env::var("BOX_MODE").unwrap_or_default();
+            if (mode == "pose" && !pose) || (mode == "position" && pose) {
+                continue;
+            }
             let started = Instant::now();
             let solver = Solver::new(&robot);
             solver.prepare_proofs();
@@ -68,11 +81,26 @@ fn main() {
                 })
                 .collect();
             let mut times = [Vec::new(), Vec::new(), Vec::new()];
+            let mut groups: std::collections::BTreeMap<String, (usize, f64)> = Default::default();
             let all = Instant::now();
             for t in &targets {
                 let t0 = Instant::now();
                 let out = solver.solve(t);
                 let us = t0.elapsed().as_secs_f64() * 1e6;
+                let key = match &out {
+                    Outcome::Solved(s) => format!("ok {:?}", s.stage),
+                    Outcome::Unreachable(u) => format!(
+                        "unreachable {}",
+                        format!("{u:?}").split(' ').next().unwrap_or("")
+                    ),
+                    Outcome::Failed => "failed".into(),
+                };
+                if us > 2000.0 && std::env::var_os("BOX_SHOW_SLOW").is_some() {
+                    eprintln!("slow {us:.0} us {key}: {t:?}");
+                }
+                let g = groups.entry(key).or_default();
+                g.0 += 1;
+                g.1 += us;
                 let k = match out {
                     Outcome::Solved(_) => 0,
                     Outcome::Unreachable(_) => 1,
@@ -101,6 +129,45 @@ fn main() {
                 mean,
                 setup
             );
+            // CPU means per class: each class's targets solved again in
+            // one batch.
+            let mut cpu = Vec::new();
+            for class in 0..3 {
+                let batch: Vec<&Target> = targets
+                    .iter()
+                    .filter(|t| {
+                        class
+                            == match solver.solve(t) {
+                                Outcome::Solved(_) => 0,
+                                Outcome::Unreachable(_) => 1,
+                                Outcome::Failed => 2,
+                            }
+                    })
+                    .collect();
+                let c0 = cpu_ns();
+                for t in &batch {
+                    std::hint::black_box(solver.solve(t));
+                }
+                let spent = (cpu_ns() - c0) as f64 * 1e-3;
+                cpu.push((batch.len(), spent));
+            }
+            let total: f64 = cpu.iter().map(|c| c.1).sum();
+            println!(
+                "    cpu means us: ok {:.2}, unreachable {:.2}, failed {:.2}, all {:.2}",
+                cpu[0].1 / cpu[0].0.max(1) as f64,
+                cpu[1].1 / cpu[1].0.max(1) as f64,
+                cpu[2].1 / cpu[2].0.max(1) as f64,
+                total / n as f64
+            );
+            if std::env::var_os("BOX_GROUPS").is_some() {
+                for (k, (c, t)) in &groups {
+                    println!(
+                        "    {k:<28} {c:>6}  mean {:.2} us  share of all {:.2} us",
+                        t / *c as f64,
+                        t / n as f64
+                    );
+                }
+            }
         }
     }
 }

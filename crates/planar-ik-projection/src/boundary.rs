@@ -1115,6 +1115,10 @@ impl BoundaryCurves {
     /// about `point` holds no boundary point of the workspace.
     pub fn near(&self, robot: &Robot, point: DVec2, margin: f64) -> bool {
         let m = margin + POSITION_EPS * self.scale;
+        let (centre, radius) = self.extent;
+        if point.distance(centre) > radius + 2.0 * m {
+            return false;
+        }
         self.families.iter().any(|family| match family.sweep {
             Sweep::Point { at } => at.distance(point) <= m,
             Sweep::Arc { centre, w, .. } => (centre.distance(point) - w.length()).abs() <= m,

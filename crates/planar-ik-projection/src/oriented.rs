@@ -83,7 +83,7 @@ struct Tail {
     /// to the end, the turning joint's own link included.
     shift: DVec2,
     /// The tail's joint values, base to tip.
-    q: Vec<f64>,
+    q: Arc<[f64]>,
     /// A free slide: its index in `q`, world direction and stroke.
     slide: Option<(usize, DVec2, f64)>,
 }
@@ -121,6 +121,9 @@ struct BaseLevel {
     corners: Vec<Corner>,
     /// The corners' ends, sorted by x.
     corner_ends: Arc<[DVec2]>,
+    /// The tails of the joints after t at orientation 0 (`None` past the
+    /// item budget): at phi each is turned by phi, for the lean curves.
+    tails0: Option<Vec<Tail>>,
 }
 
 /// The part of the reduction that does not depend on the orientation: the
@@ -180,7 +183,7 @@ fn tails(joints: &[Joint], from: usize, phi: f64, budget: &mut usize) -> Option<
     let start = Tail {
         c: phi,
         shift: DVec2::ZERO,
-        q: Vec::new(),
+        q: Arc::from(Vec::new()),
         slide: None,
     };
     walk_tail(joints, from, joints.len(), start, &mut q, &mut out, budget).then_some(out)
@@ -203,7 +206,7 @@ fn walk_tail(
         };
         *budget = left;
         out.push(Tail {
-            q: q.to_vec(),
+            q: q.into(),
             ..state
         });
         return true;
@@ -326,11 +329,16 @@ impl OrientedFamilies {
                 };
                 let mut ends: Vec<DVec2> = sub_corners.iter().map(|c| c.end).collect();
                 ends.sort_by(|a, b| a.x.total_cmp(&b.x));
+                // The tails at orientation 0, within a budget of their own
+                // (the curves are complete without them).
+                let mut spare = ITEM_BUDGET;
+                let tails0 = tails(joints, t + 1, 0.0, &mut spare);
                 self.levels.push(BaseLevel {
                     t,
                     sub,
                     corners: sub_corners.clone(),
                     corner_ends: ends.into(),
+                    tails0,
                 });
             }
             sub_corners = grow(&sub_corners, turning, &mut self.items)?;
@@ -401,7 +409,27 @@ impl OrientedCurves {
                 tails: Vec::new(),
                 corner_ends: base_level.corner_ends.clone(),
             };
-            for tail in tails(joints, t + 1, phi, &mut items)? {
+            let found = match (&base_level.tails0, self.lean) {
+                (Some(tails0), true) => {
+                    // Turned by phi: the tail's frames all turn with the
+                    // end (c - phi and the shift in the end's frame do not
+                    // depend on phi). The items are charged as if built.
+                    let rot = DVec2::from_angle(phi);
+                    let mut out = Vec::with_capacity(tails0.len());
+                    for tail in tails0 {
+                        items = items.checked_sub(tail.q.len() + OVERHEAD)?;
+                        out.push(Tail {
+                            c: tail.c + phi,
+                            shift: rot.rotate(tail.shift),
+                            q: tail.q.clone(),
+                            slide: tail.slide.map(|(k, dir, len)| (k, rot.rotate(dir), len)),
+                        });
+                    }
+                    out
+                }
+                _ => tails(joints, t + 1, phi, &mut items)?,
+            };
+            for tail in found {
                 self.add_tail(
                     robot,
                     &mut level,
@@ -425,7 +453,7 @@ impl OrientedCurves {
                 continue;
             }
             let start = base.translation + tail.shift;
-            self.push_item(start, tail.q.clone(), tail.slide, &mut items)?;
+            self.push_item(start, tail.q.to_vec(), tail.slide, &mut items)?;
         }
         if self.points.len() + self.slides.len() > RAY_WORK_BUDGET {
             return None;

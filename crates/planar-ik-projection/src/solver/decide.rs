@@ -36,6 +36,11 @@ use super::{Solver, Unreachable};
 use crate::boundary::{BoundaryCurves, Candidate};
 use crate::oriented::{OrientedCurves, OrientedFamilies};
 
+/// The most movable joints for which the solver enumerates the boundary
+/// curves (see [`Solver::decide`]); chains with more are left to the
+/// search and the fallback, as before.
+pub(crate) const MAX_CURVE_JOINTS: usize = 14;
+
 /// The curves of a target's workspace.
 pub(super) enum Curves {
     /// The free-orientation workspace (position targets).
@@ -69,11 +74,12 @@ impl Curves {
 
 /// What the decision found.
 pub(super) enum Decision {
+    /// Met, by continuation from a crossing.
+    Solved(super::Solution),
     /// Proven out of reach.
     Unreachable(Unreachable),
-    /// Not proven: the crossings of the radial ray nearest the target
-    /// (witnesses to continue from), nearest first.
-    Open(Vec<Candidate>),
+    /// Neither: the target is enclosed by curves.
+    Open,
 }
 
 impl Solver {
@@ -82,10 +88,23 @@ impl Solver {
     fn position_curves(&self) -> Option<Arc<BoundaryCurves>> {
         self.position_curves
             .get_or_init(|| {
+                if !self.curves_affordable() {
+                    return None;
+                }
                 let curves = BoundaryCurves::new(&self.robot);
                 curves.is_complete().then(|| Arc::new(curves))
             })
             .clone()
+    }
+
+    /// Whether the enumeration is worth starting: at most
+    /// [`MAX_CURVE_JOINTS`] movable joints. Its work grows like 3^n, and
+    /// past some 14 joints it runs into its budget (about a second) and
+    /// ends incomplete: a long chain would pay that on its first hard
+    /// target for nothing.
+    fn curves_affordable(&self) -> bool {
+        let movable = self.robot.joints().iter().filter(|j| j.min() < j.max());
+        movable.count() <= MAX_CURVE_JOINTS
     }
 
     /// The orientation-free part of the constant-orientation curves, on
@@ -93,6 +112,9 @@ impl Solver {
     fn oriented_families(&self) -> Option<Arc<OrientedFamilies>> {
         self.oriented_families
             .get_or_init(|| {
+                if !self.curves_affordable() {
+                    return None;
+                }
                 let families = OrientedFamilies::new(&self.robot);
                 families.is_complete().then(|| Arc::new(families))
             })
@@ -105,16 +127,24 @@ impl Solver {
         match *target {
             Target::Position(_) => self.position_curves().map(Curves::Position),
             Target::Pose { phi, .. } => {
-                let curves = self.oriented_families()?.at(&self.robot, phi);
+                let curves = self.oriented_families()?.at_lean(&self.robot, phi);
                 curves.is_complete().then_some(Curves::Oriented(curves))
             }
         }
     }
 
-    /// The exact decision (see the module docs): a proof that `target` is
-    /// out of reach, or the crossings to continue from. `None` where the
-    /// curves are not complete (a budget ran out) or turned off.
-    pub(super) fn decide(&self, target: &Target) -> Option<Decision> {
+    /// The exact decision (see the module docs): a solution found by
+    /// continuation from the boundary's crossings near the target, a proof
+    /// that it is out of reach, or `Open` (enclosed by curves, and no
+    /// continuation met it). `None` where the curves are not complete (a
+    /// budget ran out) or turned off.
+    ///
+    /// In order: the radial ray's crossings (none, and no curve near the
+    /// target: the proof); continuation from the two nearest (most targets
+    /// that get here and are reachable are met so); the seven other
+    /// directions and the segment to the too-close point; continuation
+    /// from the next crossings, on the ray towards the base as well.
+    pub(super) fn decide(&self, target: &Target, attempts: u32) -> Option<Decision> {
         if !self.options.boundary_proofs {
             return None;
         }
@@ -132,8 +162,21 @@ impl Solver {
         // Long enough to end beyond the maximum reach: |y - base| >= len -
         // |x - base|.
         let len = offset.length() + reach + 2.0 * margin;
-        if !curves.near(self, x, margin) {
-            for k in 0..8 {
+        let clear = !curves.near(self, x, margin);
+        let mut outward = curves.on_segment(self, x, radial, len);
+        if clear && outward.is_empty() {
+            return Some(Decision::Unreachable(Unreachable::Exhaustive));
+        }
+        outward.sort_by(|a, b| a.r.total_cmp(&b.r));
+        // One direct step from the nearest crossings first: cheap, and it
+        // meets most reachable targets that get here.
+        for witness in outward.iter().take(2) {
+            if let Some(s) = self.continue_from(target, witness, 1, attempts) {
+                return Some(Decision::Solved(s));
+            }
+        }
+        if clear {
+            for k in [1, 7, 2, 6, 3, 5, 4] {
                 let u =
                     DVec2::from_angle(f64::from(k) * std::f64::consts::FRAC_PI_4).rotate(radial);
                 if !curves.meets_segment(self, x, u, len) {
@@ -157,11 +200,15 @@ impl Solver {
                 }
             }
         }
-        let mut nearest = curves.on_segment(self, x, radial, len);
-        nearest.extend(curves.on_segment(self, x, -radial, len));
-        nearest.sort_by(|a, b| a.r.total_cmp(&b.r));
-        nearest.truncate(4);
-        Some(Decision::Open(nearest))
+        let mut inward = curves.on_segment(self, x, -radial, len);
+        inward.sort_by(|a, b| a.r.total_cmp(&b.r));
+        let rest = outward.iter().take(1).chain(inward.iter().take(1));
+        for witness in rest {
+            if let Some(s) = self.continue_from(target, witness, 4, attempts) {
+                return Some(Decision::Solved(s));
+            }
+        }
+        Some(Decision::Open)
     }
 
     /// The point whose distance from the base a [`Unreachable::TooClose`]
@@ -188,22 +235,22 @@ impl Solver {
 
 impl Solver {
     /// Continuation from a boundary crossing's configuration to `target`:
-    /// seeded Levenberg–Marquardt steps at points stepping from the
-    /// crossing to the target (8 steps), then verification
-    /// ([`super::IkStage::Repair`]). `None` where a step is not met.
+    /// Levenberg–Marquardt steps (up to 30 each) at `steps` points stepping
+    /// from the crossing to the target, then verification
+    /// ([`super::IkStage::Repair`]). `None` where the last is not met.
     pub(super) fn continue_from(
         &self,
         target: &Target,
         witness: &Candidate,
+        steps: u32,
         attempts: u32,
     ) -> Option<super::Solution> {
         let (tight, tight_angle) = self.tight();
         let mut q = witness.q.clone();
         let start = self.robot.fk(&q).translation;
         let end = target.position();
-        const STEPS: u32 = 8;
-        for k in 1..=STEPS {
-            let t = f64::from(k) / f64::from(STEPS);
+        for k in 1..=steps {
+            let t = f64::from(k) / f64::from(steps);
             let position = start.lerp(end, t);
             let step = match *target {
                 Target::Pose { phi, .. } => Target::Pose { position, phi },

@@ -111,6 +111,77 @@ impl Solver {
         None
     }
 
+    /// The peeled bound of a pose target: walking back from the target
+    /// frame, the centre of joint j is C_j = x - sum_{i >= j} l_i u(c_i),
+    /// with c_{n-1} = phi and each earlier heading in an interval that
+    /// widens by the limits of the revolute joints passed (l_i a link, or
+    /// a stroke within its limits). Projected on a direction d,
+    /// (C_j - base) . d >= (x - base) . d - sum_i max l_i cos(c_i - d)
+    /// over those intervals, a lower bound of |C_j - base|; when it exceeds
+    /// the largest span of the joints before j (the sum of their largest
+    /// lengths), no joint vector reaches the target: `TooFar` with that
+    /// bound as the distance. Cheap (O(n) per direction) and sound for any
+    /// chain; strong where the orientation points the last links away
+    /// from the base.
+    pub(super) fn peeled_far(&self, target: &Target) -> Option<Unreachable> {
+        let Target::Pose { position, phi } = *target else {
+            return None;
+        };
+        let joints = self.robot.joints();
+        let n = joints.len();
+        let base = self.robot.base().translation;
+        let reach = self.robot.max_reach();
+        let tol = self.options.tolerance;
+        let margin = 2.0 * tol.position + 2.0 * tol.orientation * reach + 1e-12 * reach;
+        let offset = position - base;
+        let d = offset.try_normalize()?;
+        let delta = d.y.atan2(d.x);
+        // The largest span of joints[..j], j = 0..=n.
+        let mut upper = vec![0.0; n + 1];
+        for (j, joint) in joints.iter().enumerate() {
+            upper[j + 1] = upper[j] + joint.max_h();
+        }
+        // Heading interval [lo, hi] of c_j (radians, unwrapped), walking back.
+        let (mut lo, mut hi) = (phi, phi);
+        let mut along = offset.dot(d);
+        // max of cos(c - delta) over c in [lo, hi].
+        let best_cos = |lo: f64, hi: f64| -> f64 {
+            if hi - lo >= std::f64::consts::TAU || crate::angles::angle_fits(delta, lo, hi) {
+                1.0
+            } else {
+                (lo - delta).cos().max((hi - delta).cos())
+            }
+        };
+        for j in (0..n).rev() {
+            let joint = joints[j];
+            let c = best_cos(lo, hi);
+            // The most that unit j can bring C_j towards the base along d.
+            let pull = match joint.kind() {
+                JointKind::Revolute { link } => link * c,
+                JointKind::Prismatic { .. } => (joint.max() * c).max(joint.min() * c),
+            };
+            along -= pull.max(f64::NEG_INFINITY);
+            if along > upper[j] + margin {
+                return Some(Unreachable::TooFar {
+                    distance: along,
+                    reach: upper[j],
+                });
+            }
+            // c_{j-1} = c_j - theta_j (revolute) or c_j - angle.
+            match joint.kind() {
+                JointKind::Revolute { .. } => {
+                    lo -= joint.max();
+                    hi -= joint.min();
+                }
+                JointKind::Prismatic { angle } => {
+                    lo -= angle;
+                    hi -= angle;
+                }
+            }
+        }
+        None
+    }
+
     /// The exhaustive search of the joint box, for chains with no free
     /// choice (at most three joints) where the closed form found no
     /// branch, even with slack: it either finds an answer within the

@@ -562,6 +562,11 @@ impl Solver {
         if let Some(reason) = self.disprove(target) {
             return Outcome::Unreachable(reason);
         }
+        if self.options.method != IkMethod::Paper
+            && let Some(reason) = self.peeled_far(target)
+        {
+            return Outcome::Unreachable(reason);
+        }
         let prefer: std::borrow::Cow<'_, [f64]> = match seed {
             Some(s) => self.robot.clamp(s).into(),
             None => (&self.mid[..]).into(),
@@ -604,25 +609,19 @@ impl Solver {
         // 4. The exact decision by the workspace's boundary curves
         // (`decide.rs`): a proof, or a target enclosed by curves, with
         // witnesses near it.
-        if let Some(decision) = self.decide(target) {
-            match decision {
-                decide::Decision::Unreachable(proof) => return Outcome::Unreachable(proof),
-                decide::Decision::Open(witnesses) => {
-                    // Continuation from the boundary's witnesses, then the
-                    // exhaustive search of the joint box, which proves or
-                    // finds (`disprove.rs`).
-                    for witness in &witnesses {
-                        if let Some(s) = self.continue_from(target, witness, attempts) {
-                            return Outcome::Solved(s);
-                        }
-                    }
-                    if self.options.proof_cells > 0
-                        && let Some(outcome) = self.exhaustive(target, attempts)
-                    {
-                        return outcome;
-                    }
+        match self.decide(target, attempts) {
+            Some(decide::Decision::Solved(s)) => return Outcome::Solved(s),
+            Some(decide::Decision::Unreachable(proof)) => return Outcome::Unreachable(proof),
+            // Enclosed by curves: the exhaustive search of the joint box
+            // proves or finds (`disprove.rs`).
+            Some(decide::Decision::Open) => {
+                if self.options.proof_cells > 0
+                    && let Some(outcome) = self.exhaustive(target, attempts)
+                {
+                    return outcome;
                 }
             }
+            None => {}
         }
         // 5. The rest of the search.
         let rest = self.options.search_attempts - quick;
