@@ -12,6 +12,7 @@
 //! assert_eq!(targets, planar_benches::targets(&robot, true, 10));
 //! ```
 
+pub mod box_targets;
 pub mod collision;
 pub mod ik_stages;
 pub mod planner;
@@ -268,6 +269,7 @@ pub fn report() -> String {
         }
     }
     out.push_str(&ik_stages::report());
+    out.push_str(&box_targets::report());
     collision_report(&mut out);
     workspace::workspace_report(&mut out);
     out.push_str(&planner::report());

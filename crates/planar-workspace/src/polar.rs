@@ -1,6 +1,8 @@
 //! Reachable radius intervals along one ray: coarse search, Monte Carlo
 //! seeds, bisection with witnesses.
 
+use std::sync::OnceLock;
+
 use planar_geometry::{DVec2, Transform2, angle_diff};
 
 use planar_ik_projection::boundary::{BoundaryCurves, Candidate};
@@ -199,7 +201,9 @@ pub struct Workspace {
     at_base: Option<Vec<f64>>,
     /// Exact method: seeded uniform samples as (polar angle, radius, q),
     /// sorted by angle; membership certificates for the gaps.
-    samples: Vec<(f64, f64, Vec<f64>)>,
+    /// Built on first need ([`Workspace::samples`]): a ray whose gaps the
+    /// path certificates decide, and the base, need none.
+    samples: OnceLock<Vec<(f64, f64, Vec<f64>)>>,
 }
 
 /// The frame the membership tests run in: the robot scaled by a power of
@@ -370,11 +374,30 @@ impl Workspace {
             position: tolerance.position * frame.scale,
             ..tolerance
         };
-        // The IK's proofs of the spans keep cells of two joint vectors
-        // each: at most SPAN_WORDS of them.
-        let span_cells = IkOptions::default()
-            .span_cells
-            .min(SPAN_WORDS / (2 * robot.dof() + crate::boundary::OVERHEAD));
+        let exact = options.method == WorkspaceMethod::Exact;
+        let curves = (orientation.is_none() && exact)
+            .then(|| BoundaryCurves::new(robot))
+            .filter(BoundaryCurves::is_complete);
+        let oriented = orientation
+            .filter(|_| exact)
+            .map(|phi| OrientedCurves::new(robot, phi))
+            .filter(OrientedCurves::is_complete);
+        let is_exact = curves.is_some() || oriented.is_some();
+        // The IK's proofs of the spans (cells of two joint vectors each, at
+        // most SPAN_WORDS of them). The exact method needs neither them nor
+        // the IK's own boundary
+        // curves: its candidates are exact, and a membership test the IK
+        // cannot prove is `None` as an unreachable one is (the answers are
+        // the same, only cheaper to find: the span proofs of paper-5dof
+        // took 80 ms, almost all of its start-up). The sampled search
+        // keeps them: most of its coarse radii are out of reach.
+        let span_cells = if is_exact {
+            0
+        } else {
+            IkOptions::default()
+                .span_cells
+                .min(SPAN_WORDS / (2 * robot.dof() + crate::boundary::OVERHEAD))
+        };
         let ik = IkOptions {
             tolerance,
             span_cells,
@@ -384,6 +407,7 @@ impl Workspace {
                 restarts: 2,
                 ..DlsOptions::default()
             },
+            boundary_proofs: false,
             ..IkOptions::default()
         };
         let decisive = IkOptions {
@@ -395,17 +419,9 @@ impl Workspace {
                 restarts: 16,
                 ..DlsOptions::default()
             },
+            boundary_proofs: false,
             ..IkOptions::default()
         };
-        let exact = options.method == WorkspaceMethod::Exact;
-        let curves = (orientation.is_none() && exact)
-            .then(|| BoundaryCurves::new(robot))
-            .filter(BoundaryCurves::is_complete);
-        let oriented = orientation
-            .filter(|_| exact)
-            .map(|phi| OrientedCurves::new(robot, phi))
-            .filter(OrientedCurves::is_complete);
-        let is_exact = curves.is_some() || oriented.is_some();
         let mut seeds = if is_exact || options.method == WorkspaceMethod::Paper {
             Vec::new()
         } else if let Some(phi) = orientation {
@@ -434,22 +450,34 @@ impl Workspace {
             curves,
             oriented,
             at_base: None,
-            samples: Vec::new(),
+            samples: OnceLock::new(),
         };
-        if is_exact {
+        ws.at_base = ws.reach_base();
+        ws
+    }
+
+    /// Exact method: seeded uniform samples as (polar angle, radius, q),
+    /// sorted by angle, built on first need (empty for the sampled
+    /// method).
+    fn samples(&self) -> &[(f64, f64, Vec<f64>)] {
+        self.samples.get_or_init(|| {
+            if !self.is_exact() {
+                return Vec::new();
+            }
+            let robot = &self.robot;
             // The certificates keep their joint vectors: at most
             // SAMPLE_WORDS of them.
-            let kept = options
+            let kept = self
+                .options
                 .samples
                 .min(SAMPLE_WORDS / (robot.dof() + crate::boundary::OVERHEAD));
-            ws.samples = match orientation {
+            let mut samples: Vec<(f64, f64, Vec<f64>)> = match self.orientation {
                 Some(phi) => orientation_samples(robot, phi, kept, 0x5a3f_1e5d).collect(),
                 None => uniform_samples(robot, kept, 0x5a3f_1e5d).collect(),
             };
-            ws.samples.sort_by(|a, b| a.0.total_cmp(&b.0));
-        }
-        ws.at_base = ws.reach_base();
-        ws
+            samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+            samples
+        })
     }
 
     /// A configuration reaching the base point, when it is an interior
@@ -466,8 +494,16 @@ impl Workspace {
         if let Some(q) = self.member(0.0, 0.0, None) {
             return Some(q);
         }
+        // The exhaustive search of the joint box: it proves a base far
+        // from the workspace outside, or finds it, with no search for a
+        // certificate (where its cells run out, the walks below decide).
+        match self.solver.search_joint_box(&self.target(0.0, 0.0)) {
+            Outcome::Solved(s) => return Some(self.frame.q_of_robot(&s.q)),
+            Outcome::Unreachable(_) => return None,
+            Outcome::Failed => {}
+        }
         // From the samples nearest the base, walk straight to it.
-        let mut near: Vec<&(f64, f64, Vec<f64>)> = self.samples.iter().collect();
+        let mut near: Vec<&(f64, f64, Vec<f64>)> = self.samples().iter().collect();
         near.sort_by(|a, b| a.1.total_cmp(&b.1));
         for (angle, r, q) in near.into_iter().take(8) {
             let mut q = q.clone();
@@ -657,16 +693,13 @@ impl Workspace {
     fn sample_in_gap(&self, alpha: f64, lo: f64, hi: f64) -> bool {
         let band = self.options.band;
         let first = self.robot.joints()[0];
-        let start = self.samples.partition_point(|s| s.0 < alpha - band);
-        let wrapped = self
-            .samples
+        let samples = self.samples();
+        let start = samples.partition_point(|s| s.0 < alpha - band);
+        let wrapped = samples
             .iter()
             .take_while(|s| s.0 < alpha + band - std::f64::consts::TAU);
-        let ahead = self.samples[start..]
-            .iter()
-            .take_while(|s| s.0 <= alpha + band);
-        let behind = self
-            .samples
+        let ahead = samples[start..].iter().take_while(|s| s.0 <= alpha + band);
+        let behind = samples
             .iter()
             .rev()
             .take_while(|s| s.0 > alpha - band + std::f64::consts::TAU);

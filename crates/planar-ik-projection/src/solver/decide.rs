@@ -271,6 +271,37 @@ impl Solver {
     /// the one-time cost out of the first target that needs it (a batch
     /// timed per target, a latency-bound caller).
     pub fn prepare_proofs(&self) {
+        self.prepare_proofs_inner();
+    }
+
+    /// The exhaustive search of the joint box alone (module `proof`, at most
+    /// [`IkOptions::proof_cells`](super::IkOptions::proof_cells) cells):
+    /// a solution within the tolerance, a proof that none exists
+    /// ([`Unreachable::Exhaustive`]), or `Failed` when the cells ran out
+    /// (or the target is not finite). Cheap for a target far from the
+    /// workspace (whole cells are ruled out at once) and for short
+    /// chains; the cost grows with the dimension of the box and the
+    /// nearness of the boundary. The workspace decides its base point
+    /// with it.
+    pub fn search_joint_box(&self, target: &Target) -> super::Outcome {
+        let target = match *target {
+            Target::Pose { position, phi } if position.is_finite() && phi.is_finite() => {
+                Target::Pose {
+                    position,
+                    phi: planar_geometry::wrap_angle(phi),
+                }
+            }
+            Target::Position(position) if position.is_finite() => *target,
+            _ => return super::Outcome::Failed,
+        };
+        if self.options.proof_cells == 0 {
+            return super::Outcome::Failed;
+        }
+        self.exhaustive(&target, 0)
+            .unwrap_or(super::Outcome::Failed)
+    }
+
+    fn prepare_proofs_inner(&self) {
         if self.options.boundary_proofs {
             let _ = self.position_curves();
             if self.pose.is_some() {

@@ -77,8 +77,12 @@ pub enum Unreachable {
     },
     /// The orientation is outside what the revolute joints' limits allow.
     Orientation,
-    /// No branch of the closed-form solution (complete where the chain has
-    /// no free joint) meets the target within the limits.
+    /// No joint vector within the limits meets the target: the exhaustive
+    /// search of the joint box found none (chains with no free choice, and
+    /// targets enclosed by the workspace's boundary curves), or a segment
+    /// from the target to a point out of reach meets no boundary curve of
+    /// its workspace (the constant-orientation one at its phi for a pose
+    /// target; module `solver/decide.rs`, docs/ik-projection.md item 11).
     Exhaustive,
 }
 
@@ -95,7 +99,7 @@ impl std::fmt::Display for Unreachable {
                 )
             }
             Unreachable::Orientation => write!(f, "orientation outside the joint limits"),
-            Unreachable::Exhaustive => write!(f, "no closed-form branch within the limits"),
+            Unreachable::Exhaustive => write!(f, "no joint vector within the limits reaches it"),
         }
     }
 }
