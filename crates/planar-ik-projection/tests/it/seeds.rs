@@ -138,3 +138,98 @@ fn seed_errors_say_what_is_wrong() {
         "seed value 3 (from 0) is not finite"
     );
 }
+
+/// The two elbow branches of a 3R arm's pose target within the limits,
+/// in closed form (independent of the solver): the wrist at
+/// x - h3 u(phi), the 2R law of cosines, joint 3 taking up phi.
+fn branches_3r(robot: &planar_kinematics::Robot, x: DVec2, phi: f64) -> Vec<Vec<f64>> {
+    use planar_kinematics::JointKind;
+    let links: Vec<f64> = robot
+        .joints()
+        .iter()
+        .map(|j| match j.kind() {
+            JointKind::Revolute { link } => link,
+            JointKind::Prismatic { .. } => unreachable!("a 3R arm"),
+        })
+        .collect();
+    let base = robot.base();
+    let w = x - links[2] * DVec2::from_angle(phi) - base.translation;
+    let (a, b) = (links[0], links[1]);
+    let c2 = ((w.length_squared() - a * a - b * b) / (2.0 * a * b)).clamp(-1.0, 1.0);
+    let mut out = Vec::new();
+    for sign in [1.0, -1.0] {
+        let t2 = sign * c2.acos();
+        let t1 = w.y.atan2(w.x) - (b * t2.sin()).atan2(a + b * t2.cos()) - base.angle;
+        let t3 = phi - base.angle - t1 - t2;
+        let q: Option<Vec<f64>> = [t1, t2, t3]
+            .iter()
+            .zip(robot.joints())
+            .map(|(&t, j)| {
+                [t, t - std::f64::consts::TAU, t + std::f64::consts::TAU]
+                    .into_iter()
+                    .map(planar_geometry::wrap_angle)
+                    .chain([t, t - std::f64::consts::TAU, t + std::f64::consts::TAU])
+                    .find(|v| *v >= j.min() - 1e-9 && *v <= j.max() + 1e-9)
+            })
+            .collect();
+        if let Some(q) = q
+            && robot.fk(&q).translation.distance(x) < 1e-6
+        {
+            out.push(q);
+        }
+    }
+    out
+}
+
+/// Issue 21, item 3, not met yet: the seeded tail picks the branch
+/// nearest the seed in its own two joints (L1), ignoring the joint that
+/// then takes up the orientation, so on planar-3r 528 of 635 targets with
+/// two branches get the nearest (Euclidean, all joints). Run with
+/// `--ignored`.
+#[test]
+#[ignore = "issue 21 item 3: the seeded tail ignores the last joint (528 of 635 nearest)"]
+fn seeded_3r_pose_answers_are_the_nearest_branch() {
+    use planar_kinematics::Robot;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../configs/robots/planar-3r.toml"
+    );
+    let robot = Robot::load(path).unwrap();
+    let solver = Solver::new(&robot);
+    let dist = |a: &[f64], b: &[f64]| -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (mut checked, mut nearest) = (0, 0);
+    for (q, seed) in robot
+        .sample_seeded(11, 1000)
+        .into_iter()
+        .zip(robot.sample_seeded(12, 1000))
+    {
+        let end = robot.fk(&q);
+        let target = Target::Pose {
+            position: end.translation,
+            phi: end.angle,
+        };
+        let Outcome::Solved(s) = solver.solve_seeded(&target, &seed) else {
+            panic!("{target:?} not met");
+        };
+        let branches = branches_3r(&robot, end.translation, end.angle);
+        if branches.len() < 2 {
+            continue;
+        }
+        checked += 1;
+        let best = branches
+            .iter()
+            .map(|b| dist(b, &seed))
+            .fold(f64::INFINITY, f64::min);
+        if dist(&s.q, &seed) <= best + 1e-6 {
+            nearest += 1;
+        }
+    }
+    assert!(checked > 500, "{checked}");
+    assert_eq!(nearest, checked, "{nearest} of {checked} nearest");
+}
