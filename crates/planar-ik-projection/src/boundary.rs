@@ -44,6 +44,7 @@
 //! falls back to the sampled search.
 
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::ops::ControlFlow;
 
 use planar_geometry::{DVec2, angle_of};
 use planar_kinematics::{JointKind, Robot};
@@ -122,6 +123,8 @@ pub struct BoundaryCurves {
     complete: bool,
     /// Length scale for the sign tests.
     scale: f64,
+    /// A disc holding every curve: centre and radius.
+    extent: (DVec2, f64),
 }
 
 /// `theta + 2 pi k` inside `[lo, hi]` (widened by `eps`, then clamped), if
@@ -143,15 +146,15 @@ fn dir(a: f64) -> DVec2 {
 /// enumeration takes about a second at most and keeps at most some
 /// 130 MB; past the budget it stops and reports itself incomplete, and
 /// the caller falls back to the sampled search.
-pub(crate) const WORK_BUDGET: usize = 16_000_000;
+pub const WORK_BUDGET: usize = 16_000_000;
 
 /// The memory of one kept family or prefix beyond its joint values, in
 /// 8-byte words (the vector's header and the allocator's, the struct).
-pub(crate) const OVERHEAD: usize = 16;
+pub const OVERHEAD: usize = 16;
 
 /// The joints the enumeration can follow: its masks of merged joints hold
 /// 64. A robot with a movable joint beyond is incomplete at once.
-pub(crate) const MAX_JOINTS: usize = 64;
+pub const MAX_JOINTS: usize = 64;
 
 /// Angular tolerance of the alignment and limit fits, radians: the least
 /// one; a crossing on an arc of radius rho may also pass a limit by
@@ -162,14 +165,14 @@ const ANGLE_EPS: f64 = 1e-12;
 /// the end of its curve's range and still be taken (clamped to the end):
 /// some thousand times the rounding of a coordinate of that size, and far
 /// below the output's witness tolerance (1e-6 up to a reach of 1e7).
-pub(crate) const POSITION_EPS: f64 = 1e-13;
+pub const POSITION_EPS: f64 = 1e-13;
 
 /// Lengths below this fraction of the reach are zero: a piece of the chain
 /// that short is rounding (a chain of 64 pieces of the reach's length
 /// rounds to some 1e-14 of it), not a link, and is treated as a point
 /// about which the joints at its ends turn together. A real link of
 /// 1e-6 on an arm of reach 1e6 is 1e-12 of it and counts as a link.
-pub(crate) const ZERO_LENGTH: f64 = 1e-14;
+pub const ZERO_LENGTH: f64 = 1e-14;
 
 /// The angular tolerance, radians, for a crossing on an arc of radius
 /// `rho`: [`ANGLE_EPS`], or the angle that moves the end by `eps` (a
@@ -773,7 +776,7 @@ impl BoundaryCurves {
     /// As [`BoundaryCurves::new`], spending at most `budget` of work
     /// ([`WORK_BUDGET`]'s units; what is left is written back): several
     /// enumerations can share one budget.
-    pub(crate) fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
+    pub fn with_budget(robot: &Robot, budget: &mut usize) -> BoundaryCurves {
         let n = robot.dof();
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
         let mut families = Vec::new();
@@ -790,6 +793,7 @@ impl BoundaryCurves {
                 prefixes: prefix_columns,
                 complete: false,
                 scale,
+                extent: (robot.base().translation, 0.0),
             };
         }
         if robot.joints().iter().all(|j| j.min() == j.max()) {
@@ -918,18 +922,33 @@ impl BoundaryCurves {
             families = Vec::new();
             prefix_columns = Vec::new();
         }
+        let centre = robot.base().translation;
+        let radius = families
+            .iter()
+            .map(|family| match family.sweep {
+                Sweep::Point { at } => at.distance(centre),
+                Sweep::Arc { centre: c, w, .. } => c.distance(centre) + w.length(),
+                Sweep::Segment { start, dir: d } => {
+                    let joint = robot.joints()[family.s];
+                    (start + joint.min() * d)
+                        .distance(centre)
+                        .max((start + joint.max() * d).distance(centre))
+                }
+            })
+            .fold(0.0, f64::max);
         BoundaryCurves {
             families,
             prefixes: prefix_columns,
             complete,
             scale,
+            extent: (centre, radius),
         }
     }
 
     /// Sets the length scale of the tolerances (the enumeration's own robot
     /// may be a short sub-chain of a longer one, and can even be of length
     /// zero).
-    pub(crate) fn with_scale(mut self, scale: f64) -> BoundaryCurves {
+    pub fn with_scale(mut self, scale: f64) -> BoundaryCurves {
         self.scale = self.scale.max(scale);
         self
     }
@@ -955,8 +974,47 @@ impl BoundaryCurves {
     /// vector `u` with every family that passes the sign test there,
     /// unsorted.
     pub fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
+        self.on_segment(robot, origin, u, f64::INFINITY)
+    }
+
+    /// As [`BoundaryCurves::on_ray`], the crossings at r <= `len` only (up
+    /// to the rounding allowance of [`POSITION_EPS`] of the scale): those
+    /// of the segment from `origin` to `origin + len u`.
+    pub fn on_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
         let mut out = Vec::new();
+        let _ = self.crossings(robot, origin, u, len, &mut |c| {
+            out.push(c);
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// Whether the segment from `origin` to `origin + len u` meets a curve
+    /// (a crossing [`BoundaryCurves::on_segment`] would report): stops at
+    /// the first.
+    pub fn meets_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> bool {
+        self.crossings(robot, origin, u, len, &mut |_| ControlFlow::Break(()))
+            .is_break()
+    }
+
+    /// Hands every crossing of the segment to `visit`, in the families'
+    /// order, until it breaks (the result says whether it did).
+    pub fn crossings(
+        &self,
+        robot: &Robot,
+        origin: DVec2,
+        u: DVec2,
+        len: f64,
+        visit: &mut dyn FnMut(Candidate) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let r_eps = POSITION_EPS * self.scale;
+        let r_max = len + r_eps;
+        // The segment's nearest point to the disc holding every curve.
+        let (centre, radius) = self.extent;
+        let along = (centre - origin).dot(u).clamp(0.0, len.max(0.0));
+        if (origin + along * u).distance(centre) > radius + 2.0 * r_eps {
+            return ControlFlow::Continue(());
+        }
         for family in &self.families {
             let joint = robot.joints()[family.s];
             let mut crossings: [Option<Crossing>; 2] = [None, None];
@@ -989,7 +1047,7 @@ impl BoundaryCurves {
                     for (slot, side) in crossings.iter_mut().zip(sides) {
                         let h = side * half;
                         let r = along + h;
-                        if r < -r_eps {
+                        if r < -r_eps || r > r_max {
                             continue;
                         }
                         let x = h * u - off * u.perp();
@@ -1010,11 +1068,21 @@ impl BoundaryCurves {
                     if det.abs() <= ANGLE_EPS {
                         // Along the ray: its ends are the crossings.
                         if m.perp_dot(u).abs() <= r_eps {
-                            for (slot, h) in crossings.iter_mut().zip([joint.min(), joint.max()]) {
-                                let x = start + h * d;
-                                let r = (x - origin).dot(u);
-                                if r >= -r_eps {
-                                    *slot = Some((h, r, x, Some(d.perp())));
+                            let ends =
+                                [joint.min(), joint.max()].map(|h| (start + h * d - origin).dot(u));
+                            // A segment along the ray that overlaps the
+                            // piece asked for is reported by its ends, even
+                            // one beyond `len`.
+                            let overlaps =
+                                ends[0].max(ends[1]) >= -r_eps && ends[0].min(ends[1]) <= r_max;
+                            for ((slot, h), r) in crossings
+                                .iter_mut()
+                                .zip([joint.min(), joint.max()])
+                                .zip(ends)
+                            {
+                                if r >= -r_eps && overlaps {
+                                    let x = start + h * d;
+                                    *slot = Some((h, r.min(r_max), x, Some(d.perp())));
                                 }
                             }
                         }
@@ -1030,15 +1098,36 @@ impl BoundaryCurves {
                 }
             }
             for (value, r, x, normal) in crossings.into_iter().flatten() {
-                if self.prefix_holds(family, x, normal) {
-                    out.push(Candidate {
+                if r <= r_max && self.prefix_holds(family, x, normal) {
+                    visit(Candidate {
                         r: r.max(0.0),
                         q: witness(robot, family, value),
-                    });
+                    })?;
                 }
             }
         }
-        out
+        ControlFlow::Continue(())
+    }
+
+    /// Whether some curve may pass within `margin` of `point`: a
+    /// conservative test (an arc's whole circle, a segment's whole range,
+    /// no sign test), so `false` proves that the disc of radius `margin`
+    /// about `point` holds no boundary point of the workspace.
+    pub fn near(&self, robot: &Robot, point: DVec2, margin: f64) -> bool {
+        let m = margin + POSITION_EPS * self.scale;
+        let (centre, radius) = self.extent;
+        if point.distance(centre) > radius + 2.0 * m {
+            return false;
+        }
+        self.families.iter().any(|family| match family.sweep {
+            Sweep::Point { at } => at.distance(point) <= m,
+            Sweep::Arc { centre, w, .. } => (centre.distance(point) - w.length()).abs() <= m,
+            Sweep::Segment { start, dir: d } => {
+                let joint = robot.joints()[family.s];
+                let h = (point - start).dot(d).clamp(joint.min(), joint.max());
+                (start + h * d).distance(point) <= m
+            }
+        })
     }
 
     /// The points of the families where the end moves parallel to `w` (a
@@ -1047,7 +1136,7 @@ impl BoundaryCurves {
     /// slide along `w` appended to the chain adds a boundary segment (the
     /// constant-orientation reduction). A segment family parallel to `w`
     /// gives its two ends; one that is not, nothing.
-    pub(crate) fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
+    pub fn tangent_points(&self, robot: &Robot, w: DVec2) -> Vec<(DVec2, Vec<f64>)> {
         let mut out = Vec::new();
         let w = w.normalize();
         let r_eps = POSITION_EPS * self.scale;

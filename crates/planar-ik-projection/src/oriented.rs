@@ -52,6 +52,8 @@
 //! falls back to the sampled search.
 
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+use std::sync::Arc;
 
 use planar_geometry::{DVec2, wrap_angle};
 use planar_kinematics::{Joint, JointKind, Robot};
@@ -81,7 +83,7 @@ struct Tail {
     /// to the end, the turning joint's own link included.
     shift: DVec2,
     /// The tail's joint values, base to tip.
-    q: Vec<f64>,
+    q: Arc<[f64]>,
     /// A free slide: its index in `q`, world direction and stroke.
     slide: Option<(usize, DVec2, f64)>,
 }
@@ -101,9 +103,43 @@ struct Corner {
 #[derive(Debug, Clone)]
 struct Level {
     t: usize,
-    /// The sub-chain of joints 0..t (`None` for t = 0).
-    sub: Option<(Robot, BoundaryCurves)>,
+    /// The sub-chain of joints 0..t and its curves (`None` for t = 0),
+    /// shared with the [`OrientedFamilies`] they came from.
+    sub: Option<Arc<(Robot, BoundaryCurves)>>,
     tails: Vec<Tail>,
+    /// The sub-chain's corner ends, sorted by x (the lean curves' corner
+    /// points are these plus a tail's shift).
+    corner_ends: Arc<[DVec2]>,
+}
+
+/// What a level keeps whatever the orientation: the turning joint, the
+/// sub-chain's curves and its corners.
+#[derive(Debug, Clone)]
+struct BaseLevel {
+    t: usize,
+    sub: Option<Arc<(Robot, BoundaryCurves)>>,
+    corners: Vec<Corner>,
+    /// The corners' ends, sorted by x.
+    corner_ends: Arc<[DVec2]>,
+    /// The tails of the joints after t at orientation 0 (`None` past the
+    /// item budget): at phi each is turned by phi, for the lean curves.
+    tails0: Option<Vec<Tail>>,
+}
+
+/// The part of the reduction that does not depend on the orientation: the
+/// sub-chains' position boundary curves and corners, one level per free
+/// revolute joint. Built once per robot ([`OrientedFamilies::new`]); the
+/// curves at an orientation follow from it ([`OrientedFamilies::at`]) for
+/// the cost of the tails alone.
+#[derive(Debug, Clone)]
+pub struct OrientedFamilies {
+    levels: Vec<BaseLevel>,
+    complete: bool,
+    /// Length scale of the tolerances.
+    scale: f64,
+    /// What is left of the visit and item budgets.
+    visits: usize,
+    items: usize,
 }
 
 /// A boundary segment: the end at `start + s dir`, s in [0, len], with
@@ -118,9 +154,11 @@ struct Slide {
     q: Vec<f64>,
 }
 
-/// The boundary curves of the workspace of a robot at one orientation.
+/// The boundary curves of the workspace of a robot at one orientation
+/// (see the module docs): every point of the boundary of the
+/// constant-orientation workspace lies on them.
 #[derive(Debug, Clone)]
-pub(crate) struct OrientedCurves {
+pub struct OrientedCurves {
     levels: Vec<Level>,
     /// Isolated candidates: corners with a fixed tail (a workspace can be a
     /// single point), world.
@@ -129,6 +167,11 @@ pub(crate) struct OrientedCurves {
     complete: bool,
     /// Length scale of the tolerances.
     scale: f64,
+    /// Lean: the corner points of the levels (each sub-chain corner plus
+    /// a tail without a free slide) are not listed with their joint
+    /// vectors but kept as the levels' `corner_ends` and tails (see
+    /// [`OrientedFamilies::at_lean`]).
+    lean: bool,
 }
 
 /// Every tail of `joints[from..]` at end orientation `phi`: each joint at
@@ -140,7 +183,7 @@ fn tails(joints: &[Joint], from: usize, phi: f64, budget: &mut usize) -> Option<
     let start = Tail {
         c: phi,
         shift: DVec2::ZERO,
-        q: Vec::new(),
+        q: Arc::from(Vec::new()),
         slide: None,
     };
     walk_tail(joints, from, joints.len(), start, &mut q, &mut out, budget).then_some(out)
@@ -163,7 +206,7 @@ fn walk_tail(
         };
         *budget = left;
         out.push(Tail {
-            q: q.to_vec(),
+            q: q.into(),
             ..state
         });
         return true;
@@ -238,18 +281,104 @@ fn grow(corners: &[Corner], joint: &Joint, budget: &mut usize) -> Option<Vec<Cor
     Some(out)
 }
 
-impl OrientedCurves {
-    /// The reduction for `robot` at orientation `phi` (radians).
-    pub(crate) fn new(robot: &Robot, phi: f64) -> OrientedCurves {
+impl OrientedFamilies {
+    /// The orientation-free part of the reduction for `robot`: the
+    /// sub-chain enumerations (sharing [`crate::boundary::WORK_BUDGET`])
+    /// and their corners. Incomplete past a budget.
+    pub fn new(robot: &Robot) -> OrientedFamilies {
         let scale = robot.max_reach().max(f64::MIN_POSITIVE);
+        let mut families = OrientedFamilies {
+            levels: Vec::new(),
+            complete: false,
+            scale,
+            visits: WORK_BUDGET,
+            items: ITEM_BUDGET,
+        };
+        families.complete = families.build(robot).is_some();
+        if !families.complete {
+            families.levels.clear();
+        }
+        families
+    }
+
+    fn build(&mut self, robot: &Robot) -> Option<()> {
+        let joints = robot.joints();
+        let base = robot.base();
+        if joints.iter().skip(MAX_JOINTS).any(|j| j.min() != j.max()) {
+            // Past the sub-chains' enumeration (and any budget).
+            return None;
+        }
+        // The corners of joints 0..t, grown level by level.
+        let mut sub_corners = vec![Corner {
+            end: base.translation,
+            c: base.angle,
+            q: Vec::new(),
+        }];
+        for (t, turning) in joints.iter().enumerate() {
+            if turning.is_revolute() && turning.min() < turning.max() {
+                let sub = if t == 0 {
+                    None
+                } else {
+                    let sub = Robot::new(robot.name(), base, joints[..t].to_vec()).ok()?;
+                    let curves =
+                        BoundaryCurves::with_budget(&sub, &mut self.visits).with_scale(self.scale);
+                    if !curves.is_complete() {
+                        return None;
+                    }
+                    Some(Arc::new((sub, curves)))
+                };
+                let mut ends: Vec<DVec2> = sub_corners.iter().map(|c| c.end).collect();
+                ends.sort_by(|a, b| a.x.total_cmp(&b.x));
+                // The tails at orientation 0, within a budget of their own
+                // (the curves are complete without them).
+                let mut spare = ITEM_BUDGET;
+                let tails0 = tails(joints, t + 1, 0.0, &mut spare);
+                self.levels.push(BaseLevel {
+                    t,
+                    sub,
+                    corners: sub_corners.clone(),
+                    corner_ends: ends.into(),
+                    tails0,
+                });
+            }
+            sub_corners = grow(&sub_corners, turning, &mut self.items)?;
+        }
+        Some(())
+    }
+
+    /// Whether the enumeration stayed within its budgets.
+    pub fn is_complete(&self) -> bool {
+        self.complete
+    }
+
+    /// The boundary curves at orientation `phi` (radians) of `robot`, the
+    /// robot these families were built for.
+    pub fn at(&self, robot: &Robot, phi: f64) -> OrientedCurves {
+        self.at_with(robot, phi, false)
+    }
+
+    /// As [`OrientedFamilies::at`], for proofs: the isolated corner points
+    /// of the levels are not listed (their joint vectors, one per corner
+    /// and tail, are most of the cost on long chains), so
+    /// [`OrientedCurves::on_segment`] does not report them, while
+    /// [`OrientedCurves::near`] still sees them. A finite set of points
+    /// does not separate the plane: a segment that meets no curve or slide
+    /// joins two points of one component of the complement of the
+    /// boundary even if it passes through such a point.
+    pub fn at_lean(&self, robot: &Robot, phi: f64) -> OrientedCurves {
+        self.at_with(robot, phi, true)
+    }
+
+    fn at_with(&self, robot: &Robot, phi: f64, lean: bool) -> OrientedCurves {
         let mut curves = OrientedCurves {
             levels: Vec::new(),
             points: Vec::new(),
             slides: Vec::new(),
             complete: false,
-            scale,
+            scale: self.scale,
+            lean,
         };
-        curves.complete = curves.build(robot, phi).is_some();
+        curves.complete = self.complete && curves.build(self, robot, phi).is_some();
         if !curves.complete {
             curves.levels.clear();
             curves.points.clear();
@@ -257,63 +386,65 @@ impl OrientedCurves {
         }
         curves
     }
+}
 
-    /// Fills the levels, points and slides; `None` past a budget or where a
-    /// sub-chain enumeration is incomplete.
-    fn build(&mut self, robot: &Robot, phi: f64) -> Option<()> {
+impl OrientedCurves {
+    /// The reduction for `robot` at orientation `phi` (radians).
+    pub fn new(robot: &Robot, phi: f64) -> OrientedCurves {
+        OrientedFamilies::new(robot).at(robot, phi)
+    }
+
+    /// Fills the levels, points and slides; `None` past a budget.
+    fn build(&mut self, families: &OrientedFamilies, robot: &Robot, phi: f64) -> Option<()> {
         let joints = robot.joints();
-        let n = joints.len();
         let base = robot.base();
-        if joints.iter().skip(MAX_JOINTS).any(|j| j.min() != j.max()) {
-            // Past the sub-chains' enumeration (and any budget).
-            return None;
-        }
-        let mut visits = WORK_BUDGET;
-        let mut items = ITEM_BUDGET;
+        let mut visits = families.visits;
+        let mut items = families.items;
         let mut work = 0usize;
-        // The corners of joints 0..t, grown level by level.
-        let mut sub_corners = vec![Corner {
-            end: base.translation,
-            c: base.angle,
-            q: Vec::new(),
-        }];
-        for t in 0..n {
-            let turning = joints[t];
-            if turning.is_revolute() && turning.min() < turning.max() {
-                let sub = if t == 0 {
-                    None
-                } else {
-                    let sub = Robot::new(robot.name(), base, joints[..t].to_vec()).ok()?;
-                    let curves =
-                        BoundaryCurves::with_budget(&sub, &mut visits).with_scale(self.scale);
-                    if !curves.is_complete() {
-                        return None;
+        for base_level in &families.levels {
+            let t = base_level.t;
+            let mut level = Level {
+                t,
+                sub: base_level.sub.clone(),
+                tails: Vec::new(),
+                corner_ends: base_level.corner_ends.clone(),
+            };
+            let found = match (&base_level.tails0, self.lean) {
+                (Some(tails0), true) => {
+                    // Turned by phi: the tail's frames all turn with the
+                    // end (c - phi and the shift in the end's frame do not
+                    // depend on phi). The items are charged as if built.
+                    let rot = DVec2::from_angle(phi);
+                    let mut out = Vec::with_capacity(tails0.len());
+                    for tail in tails0 {
+                        items = items.checked_sub(tail.q.len() + OVERHEAD)?;
+                        out.push(Tail {
+                            c: tail.c + phi,
+                            shift: rot.rotate(tail.shift),
+                            q: tail.q.clone(),
+                            slide: tail.slide.map(|(k, dir, len)| (k, rot.rotate(dir), len)),
+                        });
                     }
-                    Some((sub, curves))
-                };
-                let mut level = Level {
-                    t,
-                    sub,
-                    tails: Vec::new(),
-                };
-                for tail in tails(joints, t + 1, phi, &mut items)? {
-                    self.add_tail(
-                        robot,
-                        &mut level,
-                        &sub_corners,
-                        tail,
-                        &mut items,
-                        &mut visits,
-                    )?;
+                    out
                 }
-                let families = level.sub.as_ref().map_or(0, |(_, c)| c.len());
-                work = work.saturating_add(level.tails.len().saturating_mul(families));
-                if work > RAY_WORK_BUDGET {
-                    return None;
-                }
-                self.levels.push(level);
+                _ => tails(joints, t + 1, phi, &mut items)?,
+            };
+            for tail in found {
+                self.add_tail(
+                    robot,
+                    &mut level,
+                    &base_level.corners,
+                    tail,
+                    &mut items,
+                    &mut visits,
+                )?;
             }
-            sub_corners = grow(&sub_corners, &turning, &mut items)?;
+            let count = level.sub.as_ref().map_or(0, |s| s.1.len());
+            work = work.saturating_add(level.tails.len().saturating_mul(count));
+            if work > RAY_WORK_BUDGET {
+                return None;
+            }
+            self.levels.push(level);
         }
         // No turning joint: every revolute joint at a limit, their sum
         // meeting phi.
@@ -322,7 +453,7 @@ impl OrientedCurves {
                 continue;
             }
             let start = base.translation + tail.shift;
-            self.push_item(start, tail.q.clone(), tail.slide, &mut items)?;
+            self.push_item(start, tail.q.to_vec(), tail.slide, &mut items)?;
         }
         if self.points.len() + self.slides.len() > RAY_WORK_BUDGET {
             return None;
@@ -375,13 +506,16 @@ impl OrientedCurves {
         let shift = tail.shift + link * DVec2::from_angle(tail.c);
         // The slide's index among all joints.
         let slide = tail.slide.map(|(k, dir, len)| (level.t + 1 + k, dir, len));
-        for corner in sub_corners {
-            if let Some(q) = self.turn(robot, level, &corner.q, corner.c, &tail) {
-                self.push_item(corner.end + shift, q, slide, items)?;
+        if !self.lean || slide.is_some() {
+            for corner in sub_corners {
+                if let Some(q) = self.turn(robot, level, &corner.q, corner.c, &tail) {
+                    self.push_item(corner.end + shift, q, slide, items)?;
+                }
             }
         }
         if let Some((_, dir, _)) = slide {
-            if let Some((sub, curves)) = &level.sub {
+            if let Some(found) = &level.sub {
+                let (sub, curves) = &**found;
                 *visits = visits.checked_sub(curves.len())?;
                 for (end, q_sub) in curves.tangent_points(sub, dir) {
                     let c = sub.fk(&q_sub).angle;
@@ -416,7 +550,8 @@ impl OrientedCurves {
         let mut spare = 0.0;
         let mut idle = Vec::new();
         let mut before = c_sub;
-        if let Some((sub, _)) = &level.sub {
+        if let Some(found) = &level.sub {
+            let sub = &found.0;
             let centres = sub.joint_centres(&q);
             let end = centres[level.t];
             let eps = ZERO_LENGTH * self.scale;
@@ -452,36 +587,108 @@ impl OrientedCurves {
     }
 
     /// Whether the candidates are a proof (see the module docs).
-    pub(crate) fn is_complete(&self) -> bool {
+    pub fn is_complete(&self) -> bool {
         self.complete
+    }
+
+    /// Whether some curve may pass within `margin` of `point`: a
+    /// conservative test (see [`BoundaryCurves::near`]; orientation fits
+    /// are not checked), so `false` proves that the disc of radius
+    /// `margin` about `point` holds no boundary point of the workspace at
+    /// this orientation.
+    pub fn near(&self, point: DVec2, margin: f64) -> bool {
+        let m = margin + POSITION_EPS * self.scale;
+        let levels = self.levels.iter().any(|level| {
+            let Some(found) = &level.sub else {
+                return false;
+            };
+            let (sub, curves) = &**found;
+            level
+                .tails
+                .iter()
+                .any(|tail| curves.near(sub, point - tail.shift, margin))
+        });
+        let corners = self.lean
+            && self.levels.iter().any(|level| {
+                let ends = &level.corner_ends;
+                level.tails.iter().any(|tail| {
+                    let p = point - tail.shift;
+                    let from = ends.partition_point(|e| e.x < p.x - m);
+                    ends[from..]
+                        .iter()
+                        .take_while(|e| e.x <= p.x + m)
+                        .any(|e| e.distance(p) <= m)
+                })
+            });
+        levels
+            || corners
+            || self.points.iter().any(|(at, _)| at.distance(point) <= m)
+            || self.slides.iter().any(|slide| {
+                let s = (point - slide.start).dot(slide.dir).clamp(0.0, slide.len);
+                (slide.start + s * slide.dir).distance(point) <= m
+            })
     }
 
     /// The crossings, at r >= 0, of the ray from `origin` along `u` with the
     /// boundary curves of the workspace, each with a full joint vector
     /// reaching it at the orientation.
-    pub(crate) fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
+    pub fn on_ray(&self, robot: &Robot, origin: DVec2, u: DVec2) -> Vec<Candidate> {
+        self.on_segment(robot, origin, u, f64::INFINITY)
+    }
+
+    /// As [`OrientedCurves::on_ray`], the crossings at r <= `len` only (up
+    /// to the rounding allowance of [`POSITION_EPS`] of the scale).
+    pub fn on_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> Vec<Candidate> {
         let mut out = Vec::new();
+        let _ = self.crossings(robot, origin, u, len, &mut |c| {
+            out.push(c);
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// Whether the segment from `origin` to `origin + len u` meets a curve
+    /// (a crossing [`OrientedCurves::on_segment`] would report): stops at
+    /// the first.
+    pub fn meets_segment(&self, robot: &Robot, origin: DVec2, u: DVec2, len: f64) -> bool {
+        self.crossings(robot, origin, u, len, &mut |_| ControlFlow::Break(()))
+            .is_break()
+    }
+
+    /// Hands every crossing of the segment to `visit` until it breaks (the
+    /// result says whether it did).
+    pub fn crossings(
+        &self,
+        robot: &Robot,
+        origin: DVec2,
+        u: DVec2,
+        len: f64,
+        visit: &mut dyn FnMut(Candidate) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let eps = POSITION_EPS * self.scale;
+        let r_max = len + eps;
         for level in &self.levels {
-            let Some((sub, curves)) = &level.sub else {
+            let Some(found) = &level.sub else {
                 continue;
             };
+            let (sub, curves) = &**found;
             for tail in &level.tails {
-                for found in curves.on_ray(sub, origin - tail.shift, u) {
+                curves.crossings(sub, origin - tail.shift, u, len, &mut |found| {
                     let c = sub.fk(&found.q).angle;
-                    if let Some(q) = self.turn(robot, level, &found.q, c, tail) {
-                        out.push(Candidate { r: found.r, q });
+                    match self.turn(robot, level, &found.q, c, tail) {
+                        Some(q) => visit(Candidate { r: found.r, q }),
+                        None => ControlFlow::Continue(()),
                     }
-                }
+                })?;
             }
         }
         for (at, q) in &self.points {
             let m = *at - origin;
-            if m.perp_dot(u).abs() <= eps && m.dot(u) >= -eps {
-                out.push(Candidate {
+            if m.perp_dot(u).abs() <= eps && m.dot(u) >= -eps && m.dot(u) <= r_max {
+                visit(Candidate {
                     r: m.dot(u).max(0.0),
                     q: q.clone(),
-                });
+                })?;
             }
         }
         for slide in &self.slides {
@@ -489,9 +696,18 @@ impl OrientedCurves {
             let m = origin - slide.start;
             let det = slide.dir.perp_dot(u);
             let mut hits: [Option<f64>; 2] = [None, None];
+            let mut along = false;
             if det.abs() <= ANGLE_EPS {
                 if m.perp_dot(u).abs() <= eps {
                     hits = [Some(0.0), Some(slide.len)];
+                    // Along the ray: reported by its ends when it overlaps
+                    // the piece asked for, even an end beyond `len`.
+                    let ends =
+                        [0.0, slide.len].map(|s| (slide.start + s * slide.dir - origin).dot(u));
+                    along = ends[0].max(ends[1]) >= -eps && ends[0].min(ends[1]) <= r_max;
+                    if !along {
+                        hits = [None, None];
+                    }
                 }
             } else {
                 let s = m.perp_dot(u) / det;
@@ -502,15 +718,15 @@ impl OrientedCurves {
             for s in hits.into_iter().flatten() {
                 let x = slide.start + s * slide.dir;
                 let r = (x - origin).dot(u);
-                if r < -eps || (x - origin).perp_dot(u).abs() > 1e4 * eps {
+                if r < -eps || (r > r_max && !along) || (x - origin).perp_dot(u).abs() > 1e4 * eps {
                     continue;
                 }
                 let mut q = slide.q.clone();
                 q[slide.joint] = slide.lo + s;
-                out.push(Candidate { r: r.max(0.0), q });
+                visit(Candidate { r: r.max(0.0), q })?;
             }
         }
-        out
+        ControlFlow::Continue(())
     }
 }
 
