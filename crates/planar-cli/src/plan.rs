@@ -129,7 +129,7 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
                     let q = if w.q.as_slice() == scene.start() {
                         exact_or(&scene, start_file.as_ref(), &w.q)
                     } else if let (true, Goal::Q(g)) = (i == last, scene.goal()) {
-                        exact_or(&scene, goal_file.as_ref(), g)
+                        goal_as_written(&scene, goal_file.as_ref(), g, &w.q)
                     } else {
                         robot.q_to_file_units(&w.q)
                     };
@@ -153,6 +153,18 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
                 .map_err(|e| Failure::io(format!("cannot format the plan: {e}")))?;
             return Ok(Outcome::ok(json + "\n"));
         }
+        Err(NoPath::GoalInCollision(planar_collision::Violation::SelfCollision(pair))) => {
+            // A goal configuration in self-collision is invalid input, as a
+            // start in self-collision is (issue 20).
+            return Err(Failure::input(format!(
+                "{}: key `goal.q`: links {} and {} are in self-collision (distance {}, they must be more than {} apart)",
+                args.scene.display(),
+                pair.first + 1,
+                pair.second + 1,
+                pair.distance,
+                pair.required
+            )));
+        }
         Err(reason) => serde_json::to_string(&NoPlan {
             status: "no_path",
             reason: with_hint(&reason),
@@ -163,6 +175,37 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         text: Some(text + "\n"),
         code: 3,
     })
+}
+
+/// The last waypoint of a joint-vector goal: `goal.q` as written where the
+/// plan ends at it exactly; where it ends at the goal plus whole turns of
+/// continuous joints (the goal is met modulo 360 there, docs/formats.md),
+/// those joints as written plus the turns in degrees.
+fn goal_as_written(scene: &Scene, file: Option<&Vec<f64>>, goal: &[f64], end: &[f64]) -> Vec<f64> {
+    if end == goal {
+        return exact_or(scene, file, goal);
+    }
+    let written = exact_or(scene, file, goal);
+    let converted = scene.robot().q_to_file_units(end);
+    scene
+        .robot()
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, joint)| {
+            let turns = ((end[i] - goal[i]) / std::f64::consts::TAU).round();
+            if end[i] == goal[i] {
+                written[i]
+            } else if joint.is_continuous()
+                && (end[i] - goal[i] - turns * std::f64::consts::TAU).abs()
+                    <= 1e-12 * (1.0 + end[i].abs().max(goal[i].abs()))
+            {
+                written[i] + 360.0 * turns
+            } else {
+                converted[i]
+            }
+        })
+        .collect()
 }
 
 fn no_negative_zero(v: f64) -> f64 {

@@ -13,6 +13,14 @@
 //! Expansions are capped ([`AStarOptions::max_expansions`]) and so is the
 //! time: the baseline reports failure instead of running for hours on a
 //! 12-joint grid.
+//!
+//! A continuous joint's grid closes round the circle: its step is the
+//! largest that divides 2 pi into whole steps no longer than the grid's,
+//! its cells are counted modulo the turn, and a neighbour across +-pi is a
+//! neighbour like any other. Configurations stay unwrapped (a node holds
+//! the image its parent reached it by), so every edge moves one step the
+//! short way round, and costs, the heuristic and the goal join measure
+//! continuous joints the short way round too.
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
@@ -111,15 +119,47 @@ pub(crate) fn plan(
     if n > 12 {
         return Err(AStarFailure::TooManyJoints);
     }
+    let tau = std::f64::consts::TAU;
+    // Cells round the turn of each continuous joint (0: the joint does not
+    // wrap on the grid).
+    let turn: Vec<i32> = (0..n)
+        .map(|i| {
+            let w = space.weights()[i];
+            if !space.is_continuous(i) || w <= 0.0 {
+                return 0;
+            }
+            let cells = (tau * w / options.resolution).ceil();
+            if (3.0..=1022.0).contains(&cells) {
+                cells as i32
+            } else {
+                0
+            }
+        })
+        .collect();
     let step: Vec<f64> = space
         .weights()
         .iter()
-        .map(|&w| if w > 0.0 { options.resolution / w } else { 0.0 })
+        .enumerate()
+        .map(|(i, &w)| {
+            if turn[i] > 0 {
+                tau / f64::from(turn[i])
+            } else if w > 0.0 {
+                options.resolution / w
+            } else {
+                0.0
+            }
+        })
         .collect();
+    // A continuous joint's cell, counted modulo its turn into
+    // [-turn/2, turn - turn/2).
+    let wrap_cell = |i: usize, c: i32| -> i32 {
+        let t = turn[i];
+        (c + t / 2).rem_euclid(t) - t / 2
+    };
     // Offsets range per joint.
     let range: Vec<(i32, i32)> = (0..n)
         .map(|i| {
-            if step[i] == 0.0 {
+            if step[i] == 0.0 || turn[i] > 0 {
                 (0, 0)
             } else {
                 let lo = ((space.min()[i] - start[i]) / step[i]).ceil().max(-511.0) as i32;
@@ -128,16 +168,26 @@ pub(crate) fn plan(
             }
         })
         .collect();
+    // The configuration of a cell: continuous joints at one image (the
+    // caller takes the one nearest the neighbour it comes from).
     let config = |k: &[i32]| -> Vec<f64> {
         (0..n)
-            .map(|i| (start[i] + k[i] as f64 * step[i]).clamp(space.min()[i], space.max()[i]))
+            .map(|i| {
+                let v = start[i] + f64::from(k[i]) * step[i];
+                if turn[i] > 0 {
+                    v
+                } else {
+                    v.clamp(space.min()[i], space.max()[i])
+                }
+            })
             .collect()
     };
     let l1 = |a: &[f64], b: &[f64]| -> f64 {
         a.iter()
             .zip(b)
             .zip(space.weights())
-            .map(|((x, y), w)| (x - y).abs() * w)
+            .enumerate()
+            .map(|(i, ((&x, &y), w))| space.delta(i, x, y).abs() * w)
             .sum()
     };
     let h = |q: &[f64]| -> f64 { goals.iter().map(|g| l1(q, g)).fold(f64::INFINITY, f64::min) };
@@ -174,6 +224,7 @@ pub(crate) fn plan(
         let q = configs[node].clone();
         // The goal test: join a nearby goal configuration.
         for goal in goals {
+            let goal = &space.toward(&q, goal);
             if space.distance(&q, goal) <= join && checker.check_motion(&q, goal).is_free() {
                 let mut path = vec![goal.clone()];
                 let mut i = Some(node);
@@ -189,7 +240,9 @@ pub(crate) fn plan(
             for dir in [-1i32, 1] {
                 let mut cell = cells[node].clone();
                 cell[joint] += dir;
-                if cell[joint] < range[joint].0 || cell[joint] > range[joint].1 {
+                if turn[joint] > 0 {
+                    cell[joint] = wrap_cell(joint, cell[joint]);
+                } else if cell[joint] < range[joint].0 || cell[joint] > range[joint].1 {
                     continue;
                 }
                 let k = key(&cell);
@@ -197,7 +250,8 @@ pub(crate) fn plan(
                 if existing.is_some_and(|e| closed[e]) {
                     continue;
                 }
-                let next_q = config(&cell);
+                // The image one step from `q` (continuous joints).
+                let next_q = space.toward(&q, &config(&cell));
                 let cost = g[node] + l1(&q, &next_q);
                 if existing.is_some_and(|e| g[e] <= cost) {
                     continue;
@@ -209,7 +263,7 @@ pub(crate) fn plan(
                     Some(e) => e,
                     None => {
                         cells.push(cell);
-                        configs.push(next_q);
+                        configs.push(Vec::new());
                         g.push(f64::INFINITY);
                         parent.push(None);
                         closed.push(false);
@@ -219,6 +273,9 @@ pub(crate) fn plan(
                 };
                 g[id] = cost;
                 parent[id] = Some(node);
+                // The image its parent reaches it by (the parent is
+                // expanded, so it stays).
+                configs[id] = next_q;
                 order += 1;
                 open.push(Open {
                     f: cost + h(&configs[id]),

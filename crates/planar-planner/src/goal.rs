@@ -34,7 +34,10 @@ pub(crate) enum GoalSpec {
 }
 
 impl GoalSpec {
-    /// Whether `q` meets the goal (within the planner's tolerances).
+    /// Whether `q` meets the goal (within the planner's tolerances). A
+    /// joint-vector goal is met exactly, modulo whole turns (2 pi k, to the
+    /// rounding of adding them: 1e-12 relative) on continuous joints
+    /// (docs/formats.md).
     pub(crate) fn met_by(&self, solver: &Solver, q: &[f64]) -> bool {
         match self {
             GoalSpec::Target { target, .. } => {
@@ -42,7 +45,17 @@ impl GoalSpec {
                 let (pe, oe) = (errors.position, errors.orientation);
                 pe <= POSITION_TOLERANCE && oe <= ORIENTATION_TOLERANCE
             }
-            GoalSpec::Q(g) => g.as_slice() == q,
+            GoalSpec::Q(g) => {
+                g.len() == q.len()
+                    && solver.robot().joints().iter().zip(g.iter().zip(q)).all(
+                        |(joint, (&a, &b))| {
+                            a == b
+                                || (joint.is_continuous()
+                                    && wrap_angle(b - a).abs()
+                                        <= 1e-12 * (1.0 + a.abs().max(b.abs())))
+                        },
+                    )
+            }
         }
     }
 

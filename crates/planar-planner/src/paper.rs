@@ -336,8 +336,10 @@ impl Compensator {
                 'turns: for turn in TURNS_DEG {
                     for s in [sign, -sign] {
                         let mut trial = current.clone();
-                        trial[j] =
-                            (current[j] + s * turn.to_radians()).clamp(joint.min(), joint.max());
+                        trial[j] = current[j] + s * turn.to_radians();
+                        if !joint.is_continuous() {
+                            trial[j] = trial[j].clamp(joint.min(), joint.max());
+                        }
                         if trial[j] == current[j] {
                             continue;
                         }
@@ -391,6 +393,18 @@ impl Compensator {
         }
         None
     }
+}
+
+/// `q` with every continuous joint's value moved by whole turns to within
+/// pi of `from`'s (kept as it is where it already is), so that the straight
+/// motion from `from` goes the short way round; other joints as they are.
+pub(crate) fn unwrap_toward(robot: &Robot, from: &[f64], mut q: Vec<f64>) -> Vec<f64> {
+    for ((joint, x), &a) in robot.joints().iter().zip(q.iter_mut()).zip(from) {
+        if joint.is_continuous() && (*x - a).abs() > std::f64::consts::PI {
+            *x = a + wrap_angle(*x - a);
+        }
+    }
+    q
 }
 
 /// The end point's straight path, as targets by fraction s in [0, 1].
@@ -518,10 +532,13 @@ impl PaperContext<'_> {
         }
         if let GoalSpec::Q(q) = goal {
             let last = path.last().cloned().unwrap_or_else(|| start.clone());
-            if !self.checker.check_motion(&last, q).is_free() {
+            // The goal's image nearest the last configuration: a continuous
+            // joint's goal value is met modulo 2 pi.
+            let q = unwrap_toward(robot, &last, q.clone());
+            if !self.checker.check_motion(&last, &q).is_free() {
                 return Err(PaperFailure::Blocked { s0: 1.0, s1: 1.0 });
             }
-            path.push(q.clone());
+            path.push(q);
         }
         Ok(())
     }
@@ -608,7 +625,12 @@ impl PaperContext<'_> {
         let Some(last) = path.last().cloned() else {
             return Err(PaperFailure::NoSolution { s: s0 });
         };
-        let attempt = self.solve_point(&line.at(s1), &last, s1);
+        // The IK answers continuous joints in [-pi, pi]: the solution's
+        // image nearest the previous configuration, so that the motion goes
+        // the short way round (never a spin of 2 pi between samples).
+        let attempt = self
+            .solve_point(&line.at(s1), &last, s1)
+            .map(|q| unwrap_toward(self.checker.robot(), &last, q));
         let bisect = |path: &mut Vec<Vec<f64>>, failure: PaperFailure| {
             if depth == 0 {
                 return Err(failure);

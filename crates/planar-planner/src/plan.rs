@@ -444,7 +444,8 @@ impl Planner {
                         ..planar_ik_projection::DlsOptions::default()
                     },
                 )?;
-                (goal.met_by(&self.solver, &g) && self.scene.checker().is_free(&g)).then_some(g)
+                (goal.met_by(&self.solver, &g) && self.scene.checker().is_free(&g))
+                    .then(|| self.space.toward(q, &g))
             };
             smooth::retarget_end(checker, &self.cost, path, spacing, nearest, budget)
         };
@@ -667,8 +668,11 @@ impl Planner {
                 .total_cmp(&self.space.distance2(&start, &configs[b]))
         });
         for &i in &order {
-            if checker.check_motion(&start, &configs[i]).is_free() {
-                return self.certified(vec![start, configs[i].clone()], Stage::Direct, started);
+            // The goal configuration's image nearest the start: continuous
+            // joints go the short way round.
+            let end = self.space.toward(&start, &configs[i]);
+            if checker.check_motion(&start, &end).is_free() {
+                return self.certified(vec![start, end], Stage::Direct, started);
             }
         }
 

@@ -18,6 +18,16 @@
 //! (its nodes no longer count as neighbours), and the search goes on. So
 //! every motion the planner returns is proven free, as before.
 //!
+//! **Continuous joints** go the short way round: the nearest node is
+//! found in the wrap-aware metric of [`Space`] and an extension heads for
+//! the image of its sample nearest that node ([`Space::toward`]), so every
+//! edge moves a continuous joint by at most pi. Node values stay unwrapped
+//! (they may leave [-pi, pi]): each tree is continuous in its own values,
+//! and where the trees meet the goal tree's branch is shifted by whole
+//! turns onto the start tree's values, so the path ends at a goal
+//! configuration plus whole turns on those joints (the goal met modulo
+//! 2 pi, docs/formats.md).
+//!
 //! Nearest neighbours are found by a scan over the live nodes in flat
 //! storage, in the weighted metric of [`Space`]. A k-d tree (the `kdtree`
 //! crate) was slower on the 20- to 30-joint horns: in that many
@@ -25,6 +35,7 @@
 //! vectorises.
 
 use planar_collision::CollisionChecker;
+use planar_geometry::wrap_angle;
 use rand::rngs::Xoshiro256PlusPlus;
 
 use crate::budget::Budget;
@@ -65,6 +76,8 @@ impl Default for RrtOptions {
 struct Tree {
     dof: usize,
     weights: Vec<f64>,
+    /// Which joints are continuous; `None` when none is (the plain scan).
+    continuous: Option<Vec<bool>>,
     q: Vec<f64>,
     parent: Vec<Option<usize>>,
     children: Vec<Vec<usize>>,
@@ -77,6 +90,9 @@ impl Tree {
         Tree {
             dof: space.dof(),
             weights: space.weights().to_vec(),
+            continuous: space
+                .has_continuous()
+                .then(|| (0..space.dof()).map(|i| space.is_continuous(i)).collect()),
             q: Vec::new(),
             parent: Vec::new(),
             children: Vec::new(),
@@ -106,7 +122,7 @@ impl Tree {
         i
     }
 
-    /// The live node nearest `q`.
+    /// The live node nearest `q` (continuous joints the short way round).
     fn nearest(&self, q: &[f64]) -> Option<usize> {
         let w = &self.weights;
         let mut best = None;
@@ -117,9 +133,19 @@ impl Tree {
             }
             let node = self.node(i);
             let mut d = 0.0;
-            for ((a, b), w) in node.iter().zip(q).zip(w) {
-                let x = (a - b) * w;
-                d += x * x;
+            match &self.continuous {
+                None => {
+                    for ((a, b), w) in node.iter().zip(q).zip(w) {
+                        let x = (a - b) * w;
+                        d += x * x;
+                    }
+                }
+                Some(wraps) => {
+                    for (((a, b), w), &c) in node.iter().zip(q).zip(w).zip(wraps) {
+                        let x = if c { wrap_angle(a - b) } else { a - b } * w;
+                        d += x * x;
+                    }
+                }
             }
             if d < best_d {
                 best_d = d;
@@ -196,9 +222,9 @@ pub(crate) fn free_prefix(
     }
 }
 
-/// Extends `tree` from its live node nearest `q` towards `q` by at most
-/// `step` (weighted joint-space units), judging the motion by its
-/// configurations.
+/// Extends `tree` from its live node nearest `q` towards `q` (its image
+/// nearest that node, for continuous joints) by at most `step` (weighted
+/// joint-space units), judging the motion by its configurations.
 #[allow(clippy::too_many_arguments)]
 fn extend(
     checker: &CollisionChecker,
@@ -213,6 +239,7 @@ fn extend(
         return Extend::Trapped;
     };
     let from = tree.node(near).to_vec();
+    let q = &space.toward(&from, q);
     let d = space.distance(&from, q);
     if d == 0.0 {
         return Extend::Reached(near);
@@ -328,8 +355,13 @@ pub(crate) fn plan(
                         .map(|k| goal_tree.node(k).to_vec())
                         .collect();
                     back.reverse();
-                    // The connection node appears at the end of one branch
-                    // and the start of the other.
+                    // The goal branch in the start branch's values (whole
+                    // turns on continuous joints); the connection node
+                    // appears at the end of one branch and the start of
+                    // the other.
+                    if let Some(joint) = path.last() {
+                        onto(space, joint, &mut back);
+                    }
                     if path.last() == back.first() {
                         back.remove(0);
                     }
@@ -342,6 +374,37 @@ pub(crate) fn plan(
         a_is_start = !a_is_start;
     }
     None
+}
+
+/// Shifts `branch` by whole turns on the continuous joints so that its
+/// first node is `joint`'s own value there (the node where two trees meet,
+/// written in each tree's values); the first node then becomes `joint`
+/// exactly where they are the same configuration. Other joints are left
+/// as they are.
+pub(crate) fn onto(space: &Space, joint: &[f64], branch: &mut [Vec<f64>]) {
+    let Some(first) = branch.first() else {
+        return;
+    };
+    let turns: Vec<f64> = (0..space.dof())
+        .map(|i| {
+            if space.is_continuous(i) {
+                ((joint[i] - first[i]) / std::f64::consts::TAU).round() * std::f64::consts::TAU
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    if turns.iter().all(|&t| t == 0.0) {
+        return;
+    }
+    for q in branch.iter_mut() {
+        for (x, t) in q.iter_mut().zip(&turns) {
+            *x += t;
+        }
+    }
+    if space.distance(joint, &branch[0]) <= 1e-12 {
+        branch[0] = joint.to_vec();
+    }
 }
 
 /// A joint vector near the first whose end point is at the given point,
@@ -391,7 +454,7 @@ pub(crate) fn plan_to_target(
     let mut tried_at = f64::INFINITY;
     let mut iteration = 0usize;
     let try_node = |tree: &mut Tree, i: usize, find: &mut dyn FnMut(&[f64]) -> Option<Vec<f64>>| {
-        let g = find(tree.node(i))?;
+        let g = space.toward(tree.node(i), &find(tree.node(i))?);
         if free_prefix(checker, tree.node(i), &g, resolution) < 1.0
             || !checker.check_motion(tree.node(i), &g).is_free()
             || !tree.certify(checker, i)

@@ -9,6 +9,16 @@
 //! Fewer vertices mean fewer stops in the time parameterisation (the arm
 //! rests at every corner), so shortcutting also shortens the motion's
 //! duration.
+//!
+//! **Continuous joints.** A path's values are unwrapped and its motions
+//! are the straight lines between them as written. A new motion between
+//! two points of the path goes the short way round: where the path turns
+//! a continuous joint by more than pi between them, the motion heads for
+//! the far point's image nearest the near one and the rest of the path is
+//! shifted by the same whole turns (the same configurations, so its
+//! motions stay free; they are certified again all the same). So no
+//! shortcut moves a continuous joint by more than pi, and the path's end
+//! may move by whole turns (the goal is met modulo 2 pi there).
 
 use planar_collision::CollisionChecker;
 use std::collections::HashSet;
@@ -19,6 +29,29 @@ use rand::rngs::Xoshiro256PlusPlus;
 use crate::budget::Budget;
 use crate::rrt::free_prefix;
 use crate::space::Space;
+
+/// The whole turns (multiples of 2 pi, 0 elsewhere) that bring `b`'s
+/// continuous joints (only `joint`, where given) to within pi of `a`'s.
+fn turns(space: &Space, a: &[f64], b: &[f64], joint: Option<usize>) -> Vec<f64> {
+    (0..a.len())
+        .map(|i| {
+            let d = b[i] - a[i];
+            if space.is_continuous(i)
+                && joint.is_none_or(|j| j == i)
+                && d.abs() > std::f64::consts::PI
+            {
+                -(d / std::f64::consts::TAU).round() * std::f64::consts::TAU
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// `q + shift`, element by element.
+fn shifted(q: &[f64], shift: &[f64]) -> Vec<f64> {
+    q.iter().zip(shift).map(|(x, s)| x + s).collect()
+}
 
 /// The cost shortcutting lowers: the time a polyline takes at the joints'
 /// velocity limits (each segment as long as its slowest joint needs),
@@ -86,6 +119,8 @@ pub(crate) fn shortcut(
     budget: &Budget,
 ) -> Vec<Vec<f64>> {
     let dof = path.first().map_or(0, Vec::len);
+    let space = Space::new(checker.robot());
+    let wraps = space.has_continuous();
     let mut certified = Certified::new(checker);
     let mut settled = path.clone();
     let mut pending: Vec<Vec<Vec<f64>>> = Vec::new();
@@ -116,8 +151,23 @@ pub(crate) fn shortcut(
         let mut old_part = vec![a.clone()];
         old_part.extend_from_slice(&path[i + 1..=j]);
         old_part.push(b.clone());
+        // The whole turns that make the new motion go the short way round;
+        // the rest of the path moves by them too.
+        let shift = if wraps {
+            turns(&space, &a, &b, (joint < dof).then_some(joint))
+        } else {
+            Vec::new()
+        };
+        let turned = shift.iter().any(|&t| t != 0.0);
         let new_part = if joint < dof {
-            partial(&old_part, joint)
+            let mut part = old_part.clone();
+            if turned {
+                let last = part.len() - 1;
+                part[last] = shifted(&part[last], &shift);
+            }
+            partial(&part, joint)
+        } else if turned {
+            vec![a, shifted(&b, &shift)]
         } else {
             vec![a, b]
         };
@@ -131,7 +181,11 @@ pub(crate) fn shortcut(
         let mut next = Vec::with_capacity(path.len());
         next.extend_from_slice(&path[..=i]);
         next.extend(new_part);
-        next.extend_from_slice(&path[j + 1..]);
+        if turned {
+            next.extend(path[j + 1..].iter().map(|q| shifted(q, &shift)));
+        } else {
+            next.extend_from_slice(&path[j + 1..]);
+        }
         path = next;
         in_vain = 0;
         pending.push(path.clone());
@@ -241,6 +295,7 @@ pub(crate) fn retarget_end(
 ) -> Vec<Vec<f64>> {
     // At most TRIES vertices, evenly spread, on a long path.
     const TRIES: usize = 8;
+    let space = Space::new(checker.robot());
     let last = path.len().saturating_sub(1);
     let stride = last.div_ceil(TRIES).max(1);
     for k in (0..last).step_by(stride) {
@@ -250,6 +305,9 @@ pub(crate) fn retarget_end(
         let Some(goal) = nearest_goal(&path[k]) else {
             continue;
         };
+        // Continuous joints the short way round (the goal is met modulo
+        // whole turns).
+        let goal = space.toward(&path[k], &goal);
         if cost.segment(&path[k], &goal) >= cost.path(&path[k..]) - 1e-9
             || free_prefix(checker, &path[k], &goal, resolution) < 1.0
             || !checker.check_motion(&path[k], &goal).is_free()
@@ -266,7 +324,10 @@ pub(crate) fn retarget_end(
 /// Greedy shortcut from the start: the farthest vertex reachable in one
 /// certified straight motion (tried by samples `resolution` apart first),
 /// again and again. Past `budget`'s deadline (which cancels the plan) the
-/// rest of the path is kept as it is.
+/// rest of the path is kept as it is. A motion to a vertex that the path
+/// reaches by turning a continuous joint more than pi heads for the
+/// vertex's image nearest instead, and the rest of the path follows by the
+/// same whole turns (see the module documentation).
 pub(crate) fn greedy(
     checker: &CollisionChecker,
     path: &[Vec<f64>],
@@ -276,24 +337,116 @@ pub(crate) fn greedy(
     let Some(first) = path.first() else {
         return Vec::new();
     };
+    let space = Space::new(checker.robot());
+    let wraps = space.has_continuous();
+    // The whole turns the rest of the path is moved by.
+    let mut shift = vec![0.0; first.len()];
+    let at = |k: usize, shift: &[f64]| -> Vec<f64> {
+        if wraps {
+            shifted(&path[k], shift)
+        } else {
+            path[k].clone()
+        }
+    };
     let mut out = vec![first.clone()];
     let mut i = 0;
     while i + 1 < path.len() {
         if budget.expired() {
-            out.extend_from_slice(&path[i + 1..]);
+            out.extend((i + 1..path.len()).map(|k| at(k, &shift)));
             break;
         }
-        let mut next = i + 1;
+        let here = at(i, &shift);
+        let mut next = (i + 1, at(i + 1, &shift), shift.clone());
         for j in (i + 2..path.len()).rev() {
-            if free_prefix(checker, &path[i], &path[j], resolution) == 1.0
-                && checker.check_motion(&path[i], &path[j]).is_free()
+            let (there, moved) = if wraps {
+                let extra = turns(&space, &here, &at(j, &shift), None);
+                let moved: Vec<f64> = shift.iter().zip(&extra).map(|(s, e)| s + e).collect();
+                (at(j, &moved), moved)
+            } else {
+                (path[j].clone(), Vec::new())
+            };
+            if free_prefix(checker, &here, &there, resolution) == 1.0
+                && checker.check_motion(&here, &there).is_free()
             {
-                next = j;
+                next = (j, there, moved);
                 break;
             }
         }
-        out.push(path[next].clone());
-        i = next;
+        let (j, there, moved) = next;
+        out.push(there);
+        if wraps {
+            shift = moved;
+        }
+        i = j;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planar_geometry::Transform2;
+    use planar_kinematics::{Joint, Robot};
+    use rand::SeedableRng;
+    use std::f64::consts::PI;
+    use std::time::Duration;
+
+    /// A continuous joint and a revolute one, no obstacles.
+    fn checker() -> CollisionChecker {
+        let joints = vec![
+            Joint::continuous(1.0).unwrap(),
+            Joint::revolute(0.5, [-3.0, 3.0]).unwrap(),
+        ];
+        let robot = Robot::new("w", Transform2::IDENTITY, joints).unwrap();
+        CollisionChecker::new(robot, vec![], 0.0).unwrap()
+    }
+
+    /// Every motion turns the continuous joint by at most pi, the start
+    /// stays and the end is `end` modulo 2 pi there (exactly on joint 2).
+    fn short_way(path: &[Vec<f64>], start: &[f64], end: &[f64]) {
+        assert_eq!(path[0], start);
+        for w in path.windows(2) {
+            assert!((w[1][0] - w[0][0]).abs() <= PI, "{path:?}");
+        }
+        let last = path.last().unwrap();
+        assert!(planar_geometry::wrap_angle(last[0] - end[0]).abs() < 1e-12);
+        assert_eq!(last[1], end[1]);
+    }
+
+    /// The path turns joint 1 by 4 rad (as written, each motion the short
+    /// way): the greedy pass joins its ends the short way round (2 pi - 4),
+    /// not by one motion of 4 rad.
+    #[test]
+    fn greedy_joins_the_short_way_round() {
+        let checker = checker();
+        let path = vec![vec![0.0, 0.0], vec![2.0, 0.5], vec![4.0, 0.0]];
+        let budget = Budget::new(Duration::from_secs(10));
+        let out = greedy(&checker, &path, 0.01, &budget);
+        assert_eq!(out.len(), 2, "{out:?}");
+        short_way(&out, &path[0], &path[2]);
+        assert!((out[1][0] - (4.0 - 2.0 * PI)).abs() < 1e-12);
+    }
+
+    /// Random full and partial shortcuts on the same kind of path never
+    /// make a motion that turns the continuous joint by more than pi, and
+    /// lower the time cost.
+    #[test]
+    fn shortcuts_go_the_short_way_round() {
+        let checker = checker();
+        let cost = TimeCost::new(&[1.0, 1.0]);
+        let path = vec![
+            vec![0.0, 0.0],
+            vec![1.5, 0.6],
+            vec![3.0, -0.4],
+            vec![4.5, 0.3],
+            vec![5.5, 0.0],
+        ];
+        let budget = Budget::new(Duration::from_secs(10));
+        for seed in 0..8 {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let out = shortcut(&checker, &cost, path.clone(), 200, 0.01, &mut rng, &budget);
+            short_way(&out, &path[0], &path[4]);
+            assert!(cost.path(&out) < cost.path(&path), "{out:?}");
+        }
+    }
 }

@@ -92,15 +92,16 @@ impl Space {
     }
 
     /// The image of `to` nearest `from`: every continuous joint's value
-    /// moved by a multiple of 2 pi to within pi of `from`'s (exactly
-    /// `from + delta`); other joints as they are. The straight motion from
-    /// `from` to the result goes the short way round.
+    /// moved by a multiple of 2 pi to within pi of `from`'s (`from +
+    /// delta`; a value already within pi of `from`'s is kept bit for bit);
+    /// other joints as they are. The straight motion from `from` to the
+    /// result goes the short way round.
     pub fn toward(&self, from: &[f64], to: &[f64]) -> Vec<f64> {
         from.iter()
             .zip(to)
             .enumerate()
             .map(|(i, (&a, &b))| {
-                if self.continuous[i] {
+                if self.continuous[i] && (b - a).abs() > std::f64::consts::PI {
                     a + wrap_angle(b - a)
                 } else {
                     b
@@ -109,9 +110,17 @@ impl Space {
             .collect()
     }
 
-    /// The diagonal of the limits box in the weighted metric.
+    /// The diagonal of the limits box in the weighted metric (a continuous
+    /// joint counts its whole turn, 2 pi, not the short way round from
+    /// -pi to pi, which is no way at all).
     pub fn extent(&self) -> f64 {
-        self.distance(&self.min, &self.max)
+        self.min
+            .iter()
+            .zip(&self.max)
+            .zip(&self.weights)
+            .map(|((a, b), w)| ((b - a) * w).powi(2))
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// Squared weighted distance between two joint vectors (continuous
@@ -253,6 +262,11 @@ mod tests {
                 &[0.5 + 10.0 * std::f64::consts::PI, 0.0]
             ) < 1e-12
         );
+        // The extent counts a continuous joint's whole turn (it was 0 by
+        // the short way round from -pi to pi, and RRT-Connect's step with
+        // it on an arm of continuous joints).
+        let turn = 2.0 * std::f64::consts::PI;
+        assert!((space.extent() - (turn * turn + 36.0).sqrt()).abs() < 1e-12);
         // A path's length is that of its motions as written.
         let path = vec![a.to_vec(), b.to_vec()];
         assert!((space.path_length(&path) - 72f64.sqrt()).abs() < 1e-12);

@@ -43,7 +43,20 @@ fn recheck(scene_path: &str, plan: &serde_json::Value) {
             );
         }
         Goal::Target(Target::Position(p)) => assert!(end.translation.distance(*p) <= 1e-6),
-        Goal::Q(q) => assert_eq!(&points[points.len() - 1].1, q),
+        Goal::Q(q) => {
+            // Exactly, modulo 360 on continuous joints.
+            let last = &points[points.len() - 1].1;
+            for ((a, b), joint) in last.iter().zip(q).zip(robot.joints()) {
+                if joint.is_continuous() {
+                    assert!(
+                        planar_geometry::wrap_angle(a - b).abs() <= 1e-12,
+                        "{a} for {b}"
+                    );
+                } else {
+                    assert_eq!(a, b);
+                }
+            }
+        }
     }
     let k = scene.safety_distance();
     for pair in points.windows(2) {
@@ -451,4 +464,74 @@ fn plan_output_is_byte_identical_idle_and_under_load() {
             assert!(!stdout(&idle).contains("no path found within"), "{scene}");
         }
     }
+}
+
+/// A three-link arm of continuous joints, with self-collision where asked,
+/// and a block below the base that closes the long way from 170 to -170
+/// degrees.
+fn continuous_scene(name: &str, self_collision: bool, start: &str, goal: &str) -> String {
+    let robot = format!(
+        "name = \"cont-3r\"\n{}[[joints]]\ntype = \"revolute\"\nlink = 1.0\ncontinuous = true\n[[joints]]\ntype = \"revolute\"\nlink = 0.8\ncontinuous = true\n[[joints]]\ntype = \"revolute\"\nlink = 0.5\ncontinuous = true\n",
+        if self_collision {
+            "self_collision = true\n"
+        } else {
+            ""
+        }
+    );
+    let robot = temp(&format!("{name}-robot.toml"), &robot);
+    let text = format!(
+        "robot = \"{}\"\nsafety_distance = 0.05\n[[obstacles]]\npolygon = [[-0.3, -0.3], [0.3, -0.3], [0.3, -2.5], [-0.3, -2.5]]\n[start]\nq = {start}\n[goal]\nq = {goal}\n",
+        robot.display()
+    );
+    temp(name, &text).display().to_string()
+}
+
+/// Issue 20: a continuous joint's `goal.q` is met modulo 360, the short
+/// way round: from 170 to -170 degrees the plan turns 20 degrees across
+/// 180 and ends at 190 (-170 + 360, written as the goal plus the turn).
+#[test]
+fn a_continuous_goal_is_met_modulo_360_the_short_way() {
+    let path = continuous_scene(
+        "wrap.toml",
+        false,
+        "[170.0, 10.0, 0.0]",
+        "[-170.0, 10.0, 0.0]",
+    );
+    let out = planar(&["plan", &path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let plan = json(&out);
+    recheck(&path, &plan);
+    let waypoints = plan["waypoints"].as_array().unwrap();
+    let q1: Vec<f64> = waypoints
+        .iter()
+        .map(|w| w["q"][0].as_f64().unwrap())
+        .collect();
+    let travel: f64 = q1.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    assert!(travel < 40.0, "the first joint travels {travel} degrees");
+    assert_eq!(
+        waypoints[waypoints.len() - 1]["q"],
+        serde_json::json!([190.0, 10.0, 0.0])
+    );
+}
+
+/// Issue 20: a goal configuration in self-collision is invalid input, as a
+/// start in self-collision is: exit 2 naming the two links.
+#[test]
+fn a_goal_in_self_collision_is_exit_2_naming_the_links() {
+    let path = continuous_scene(
+        "self-goal.toml",
+        true,
+        "[170.0, 10.0, 0.0]",
+        "[0.0, 170.0, 170.0]",
+    );
+    let out = planar(&["plan", &path]);
+    assert_input_error(
+        &out,
+        &[
+            "self-goal.toml",
+            "goal.q",
+            "links 1 and 3",
+            "self-collision",
+        ],
+    );
 }

@@ -33,8 +33,14 @@ pub fn recheck(scene: &Scene, plan: &Plan) {
             assert!(end.translation.distance(*p) <= 1e-6, "goal position")
         }
         Goal::Q(q) => {
-            for (a, b) in last.iter().zip(q) {
-                assert!((a - b).abs() <= 1e-9, "goal q");
+            // A continuous joint's goal value is met modulo 2 pi.
+            for ((a, b), joint) in last.iter().zip(q).zip(robot.joints()) {
+                let d = if joint.is_continuous() {
+                    planar_geometry::wrap_angle(a - b)
+                } else {
+                    a - b
+                };
+                assert!(d.abs() <= 1e-9, "goal q: {a} for {b}");
             }
         }
     }
