@@ -3,6 +3,8 @@
 //! the limits, in collision), and several collision-free goal
 //! configurations for the sampling planners.
 
+use std::collections::HashMap;
+
 use planar_collision::{Goal, Scene, Violation};
 use planar_geometry::{DVec2, Segment, wrap_angle};
 use planar_ik_projection::{Outcome, Solver, Target, Unreachable};
@@ -413,6 +415,12 @@ pub(crate) fn configurations(
     let mut closest: Option<(f64, Violation)> = None;
     // Solutions that collide, for the clearance ascent.
     let mut colliding: Vec<Vec<f64>> = Vec::new();
+    // The solutions considered so far, bit for bit, and whether each went
+    // to `colliding`: the IK answers most seeds with the very same
+    // solution (359 of 361 on cluttered.toml), and considering it again
+    // would repeat the same work to the same end (its repair is
+    // deterministic, so it would only find a configuration already kept).
+    let mut seen: HashMap<Vec<u64>, bool> = HashMap::new();
     let mut consider = |q: Vec<f64>, configs: &mut Vec<Vec<f64>>| {
         let errors = solver.errors(&target, &q);
         let (pe, oe) = (errors.position, errors.orientation);
@@ -423,6 +431,17 @@ pub(crate) fn configurations(
             return;
         }
         solved += 1;
+        let key: Vec<u64> = q.iter().map(|x| x.to_bits()).collect();
+        if let Some(&went_colliding) = seen.get(&key) {
+            // The same outcome as the first time: nothing new kept, the
+            // same closest miss; a colliding one counts again for the
+            // clearance ascent's ranking, as it did.
+            if went_colliding {
+                colliding.push(q);
+            }
+            return;
+        }
+        seen.insert(key.clone(), false);
         let q = if checker.is_free(&q) {
             q
         } else {
@@ -435,6 +454,7 @@ pub(crate) fn configurations(
             match compensator.repair_within(checker, &target, &q, budget, &Work::unlimited()) {
                 Some(r) => r,
                 None => {
+                    seen.insert(key, true);
                     colliding.push(q);
                     return;
                 }
@@ -452,6 +472,7 @@ pub(crate) fn configurations(
         if configs.len() >= count || (attempt > 0 && budget.expired()) {
             break;
         }
+
         let seed = if attempt == 0 {
             mid.clone()
         } else {
@@ -474,10 +495,16 @@ pub(crate) fn configurations(
             .map(|q| (intrusion(scene, &q, margin), q))
             .collect();
         ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // An ascent from a solution already tried ends where it did.
+        let mut tried: Vec<Vec<f64>> = Vec::new();
         for (_, q) in ranked.into_iter().take(8) {
             if configs.len() >= count || budget.expired() {
                 break;
             }
+            if tried.contains(&q) {
+                continue;
+            }
+            tried.push(q.clone());
             if let Some(free) = clearance_ascent(scene, &target, &q, budget)
                 && configs.iter().all(|c| space.distance(c, &free) > 0.1)
             {
