@@ -99,8 +99,12 @@ impl TimeCost {
 /// linearly, in step with the path, while the others keep theirs), which
 /// straightens paths whose joints are blocked at different places. The
 /// endpoints stay. A quarter of `attempts` in a row without a shortcut
-/// ends the search. The attempts are the only bound on the work; past
-/// `budget`'s deadline the search stops (and the plan is cancelled).
+/// ends the search, and so does a window of `attempts / WINDOWS` attempts
+/// that lowered the cost by less than [`PAYING`] (0.2%) of it: the search
+/// stops when it stops paying (counts, not the clock, so the same path
+/// and seed give the same result). The attempts are the only bound on the
+/// work; past `budget`'s deadline the search stops (and the plan is
+/// cancelled).
 ///
 /// New motions are accepted on samples `resolution` apart (no point of
 /// the arm moves farther between two), which rejects most blocked ones
@@ -126,9 +130,21 @@ pub(crate) fn shortcut(
     let mut pending: Vec<Vec<Vec<f64>>> = Vec::new();
     // Stop early once a quarter of the attempts in a row found nothing.
     let (patience, mut in_vain) = (attempts / 4, 0);
-    for _ in 0..attempts {
+    // Stop once it stops paying: a window of attempts that lowered the
+    // cost by less than PAYING of it ends the search (the cost of the
+    // path as it stands, certified or pending).
+    let window = (attempts / WINDOWS).max(1);
+    let mut window_cost = cost.path(&path);
+    for attempt in 0..attempts {
         if in_vain > patience || budget.expired() {
             break;
+        }
+        if attempt > 0 && attempt % window == 0 {
+            let now = cost.path(&path);
+            if stops_paying(window_cost, now) {
+                break;
+            }
+            window_cost = now;
         }
         in_vain += 1;
         let segments = path.len().saturating_sub(1);
@@ -196,8 +212,26 @@ pub(crate) fn shortcut(
     certified.settle(&mut settled, &mut pending)
 }
 
-/// Shortcuts certified together; see [`shortcut`].
-pub(crate) const BATCH: usize = 16;
+/// Whether a window of shortcut attempts that took the cost from `before`
+/// to `now` saved less than [`PAYING`] of it (so the search stops).
+fn stops_paying(before: f64, now: f64) -> bool {
+    before - now < PAYING * now
+}
+
+/// Shortcuts certified together; see [`shortcut`]. 64: most accepted
+/// motions are replaced within a batch, so longer batches certify fewer
+/// transient paths (16 certified several times as many); a batch whose
+/// last path fails is certified shortcut by shortcut, as before.
+pub(crate) const BATCH: usize = 64;
+
+/// [`shortcut`]'s attempts come in this many windows; one that lowers the
+/// cost by less than [`PAYING`] of it ends the search (300 attempts on an
+/// arm of up to 10 joints).
+pub(crate) const WINDOWS: usize = 5;
+
+/// The least fraction of the cost a window of shortcut attempts must save
+/// for the search to go on (0.2%).
+pub(crate) const PAYING: f64 = 0.002;
 
 /// The motions certified free so far, by their endpoints' bits.
 struct Certified<'a> {
@@ -448,5 +482,16 @@ mod tests {
             short_way(&out, &path[0], &path[4]);
             assert!(cost.path(&out) < cost.path(&path), "{out:?}");
         }
+    }
+
+    /// The rule that ends shortcutting: a window that saved 0.1% of the
+    /// cost stops it, one that saved 1% goes on, one that lost (a batch
+    /// that failed its certification) stops it.
+    #[test]
+    fn shortcutting_stops_when_a_window_saves_under_a_fifth_of_a_percent() {
+        assert!(stops_paying(1.001, 1.0));
+        assert!(!stops_paying(1.01, 1.0));
+        assert!(stops_paying(1.0, 1.0));
+        assert!(stops_paying(1.0, 1.1));
     }
 }
