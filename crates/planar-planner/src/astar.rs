@@ -182,13 +182,22 @@ pub(crate) fn plan(
             })
             .collect()
     };
+    let wraps = space.has_continuous();
     let l1 = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .zip(space.weights())
-            .enumerate()
-            .map(|(i, ((&x, &y), w))| space.delta(i, x, y).abs() * w)
-            .sum()
+        if wraps {
+            a.iter()
+                .zip(b)
+                .zip(space.weights())
+                .enumerate()
+                .map(|(i, ((&x, &y), w))| space.delta(i, x, y).abs() * w)
+                .sum()
+        } else {
+            a.iter()
+                .zip(b)
+                .zip(space.weights())
+                .map(|((x, y), w)| (x - y).abs() * w)
+                .sum()
+        }
     };
     let h = |q: &[f64]| -> f64 { goals.iter().map(|g| l1(q, g)).fold(f64::INFINITY, f64::min) };
     let join = options.goal_radius * options.resolution;
@@ -224,7 +233,13 @@ pub(crate) fn plan(
         let q = configs[node].clone();
         // The goal test: join a nearby goal configuration.
         for goal in goals {
-            let goal = &space.toward(&q, goal);
+            let image;
+            let goal = if wraps {
+                image = space.toward(&q, goal);
+                &image
+            } else {
+                goal
+            };
             if space.distance(&q, goal) <= join && checker.check_motion(&q, goal).is_free() {
                 let mut path = vec![goal.clone()];
                 let mut i = Some(node);
@@ -251,7 +266,11 @@ pub(crate) fn plan(
                     continue;
                 }
                 // The image one step from `q` (continuous joints).
-                let next_q = space.toward(&q, &config(&cell));
+                let next_q = if wraps {
+                    space.toward(&q, &config(&cell))
+                } else {
+                    config(&cell)
+                };
                 let cost = g[node] + l1(&q, &next_q);
                 if existing.is_some_and(|e| g[e] <= cost) {
                     continue;
