@@ -69,6 +69,7 @@ pub mod prelude {
 pub mod astar;
 mod budget;
 mod goal;
+pub mod kpiece;
 pub mod paper;
 mod plan;
 pub mod rrt;
@@ -79,10 +80,11 @@ pub mod trajectory;
 
 pub use astar::{AStarFailure, AStarOptions};
 pub use goal::UnreachableGoal;
+pub use kpiece::KpieceOptions;
 pub use paper::{Compensator, PaperFailure, PaperOptions};
 pub use plan::{
-    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, OptionsError, PLANNING_MARGIN, Plan, Planner,
-    PlannerOptions, Stage,
+    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, OptionsError, PLANNING_MARGIN,
+    PROJECTION_MIN_JOINTS, Plan, Planner, PlannerOptions, Stage,
 };
 pub use rrt::RrtOptions;
 pub use space::Space;

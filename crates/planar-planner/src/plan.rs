@@ -12,6 +12,7 @@ use planar_kinematics::seeded_rng;
 use crate::astar::{self, AStarFailure, AStarOptions};
 use crate::budget::{Budget, Work};
 use crate::goal::{self, GoalConfigs, UnreachableGoal};
+use crate::kpiece::{self, KpieceOptions};
 use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
@@ -25,6 +26,14 @@ use crate::trajectory::{Trajectory, TrajectoryOptions, smooth_trajectory};
 /// checkers with other geometry.
 pub const PLANNING_MARGIN: f64 = 1e-6;
 
+/// The least joint count for which [`Method::Full`] searches with the
+/// projection planner ([`crate::kpiece`]) rather than RRT-Connect, on arms
+/// whose links may not cross: on the 15- to 30-link self-collision horns
+/// it plans where RRT-Connect mostly runs out of time; on 10 links
+/// RRT-Connect is as fast, and on the walls-only horns its motions are
+/// shorter (docs/planner.md).
+pub const PROJECTION_MIN_JOINTS: usize = 15;
+
 /// The default seed of [`PlannerOptions`] (and of `planar plan`).
 pub const DEFAULT_SEED: u64 = 1;
 
@@ -35,7 +44,10 @@ pub const DEFAULT_TIMEOUT_MS: u64 = 5000;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// The paper's method first; where it fails, RRT-Connect from the start
-    /// to several goal configurations; then shortcutting (the default).
+    /// to several goal configurations (the projection planner of
+    /// [`crate::kpiece`] for self-collision arms of
+    /// [`PROJECTION_MIN_JOINTS`] joints or more); then shortcutting (the
+    /// default).
     #[default]
     Full,
     /// The paper's method alone (Section 4.2): no fallback, no shortcuts.
@@ -44,19 +56,26 @@ pub enum Method {
     Rrt,
     /// A* on a joint-space grid (the paper's comparison baseline).
     AStar,
+    /// The bidirectional projection planner ([`crate::kpiece`]) and
+    /// shortcutting, without trying the paper's method. Library only: not
+    /// a `--method` name of `planar plan`.
+    Kpiece,
 }
 
 impl Method {
-    /// Every method, in the order the benchmarks report them.
+    /// Every method `planar plan --method` names, in the order the
+    /// benchmarks report them.
+    /// ([`Method::Kpiece`], library only, is not among them.)
     pub const ALL: [Method; 4] = [Method::Paper, Method::Full, Method::Rrt, Method::AStar];
 
-    /// A short name: `paper`, `full`, `rrt`, `astar`.
+    /// A short name: `paper`, `full`, `rrt`, `astar`, `kpiece`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Full => "full",
             Method::Paper => "paper",
             Method::Rrt => "rrt",
             Method::AStar => "astar",
+            Method::Kpiece => "kpiece",
         }
     }
 }
@@ -70,7 +89,8 @@ pub struct PlannerOptions {
     /// within it is [`NoPath::Timeout`], never a different plan. What is
     /// computed is bounded by counts of work, never by the clock:
     /// [`PaperOptions::max_solves`], [`PaperOptions::via_attempts`],
-    /// [`RrtOptions::max_nodes`], [`AStarOptions::max_expansions`],
+    /// [`RrtOptions::max_nodes`], [`KpieceOptions::max_expansions`],
+    /// [`AStarOptions::max_expansions`],
     /// [`PlannerOptions::goal_configurations`] and
     /// [`PlannerOptions::shortcut_attempts`]; so the same scene, seed and
     /// options give the same plan on any machine and under any load.
@@ -87,6 +107,8 @@ pub struct PlannerOptions {
     pub rrt: RrtOptions,
     /// A* on a grid.
     pub astar: AStarOptions,
+    /// The projection planner.
+    pub kpiece: KpieceOptions,
     /// How many distinct collision-free goal configurations the sampling
     /// planners aim at (for pose and position goals).
     pub goal_configurations: usize,
@@ -120,6 +142,14 @@ pub enum OptionsError {
         /// Its value.
         value: f64,
     },
+    /// A fraction that must lie in [0, 1] (NaN is not one).
+    #[error("{field} = {value} must be a number in [0, 1]")]
+    NotAFraction {
+        /// The field, as `kpiece.goal_bias`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// A count below its least useful value.
     #[error("{field} = {value} must be at least {least}")]
     TooFew {
@@ -145,6 +175,9 @@ impl PlannerOptions {
             ("paper.step", self.paper.step),
             ("paper.angle_step", self.paper.angle_step),
             ("astar.resolution", self.astar.resolution),
+            ("kpiece.range", self.kpiece.range),
+            ("kpiece.resolution", self.kpiece.resolution),
+            ("kpiece.cell_size", self.kpiece.cell_size),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -159,9 +192,23 @@ impl PlannerOptions {
                 return Err(OptionsError::Negative { field, value });
             }
         }
+        for (field, value) in [
+            ("kpiece.min_valid_fraction", self.kpiece.min_valid_fraction),
+            ("kpiece.border_fraction", self.kpiece.border_fraction),
+            (
+                "kpiece.failed_expansion_factor",
+                self.kpiece.failed_expansion_factor,
+            ),
+            ("kpiece.goal_bias", self.kpiece.goal_bias),
+        ] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(OptionsError::NotAFraction { field, value });
+            }
+        }
         for (field, value, least) in [
             ("rrt.max_nodes", self.rrt.max_nodes, 2),
             ("paper.max_solves", self.paper.max_solves, 1),
+            ("kpiece.max_expansions", self.kpiece.max_expansions, 1),
         ] {
             if value < least {
                 return Err(OptionsError::TooFew {
@@ -186,6 +233,7 @@ impl Default for PlannerOptions {
             paper: PaperOptions::default(),
             rrt: RrtOptions::default(),
             astar: AStarOptions::default(),
+            kpiece: KpieceOptions::default(),
             goal_configurations: 4,
             shortcut_attempts: 1500,
             retreat: 0.5,
@@ -215,6 +263,8 @@ pub enum Stage {
     /// A* on the grid.
     #[cfg_attr(feature = "serde", serde(rename = "astar"))]
     AStar,
+    /// The projection planner ([`crate::kpiece`]).
+    Kpiece,
 }
 
 impl Stage {
@@ -227,6 +277,7 @@ impl Stage {
             Stage::Direct => "direct",
             Stage::Rrt => "rrt",
             Stage::AStar => "astar",
+            Stage::Kpiece => "kpiece",
         }
     }
 }
@@ -349,6 +400,15 @@ pub enum NoPath {
     /// rather than emitted).
     #[error("internal error: {0}; please report it with the scene")]
     Internal(String),
+    /// The projection planner used its expansions without joining the
+    /// start to the goal.
+    #[error(
+        "the projection planner made {expansions} expansions without connecting the start to the goal: the goal may be unreachable without collision"
+    )]
+    ProjectionExhausted {
+        /// The expansion limit.
+        expansions: usize,
+    },
     /// The budget ran out.
     #[error("no path found within {ms} ms: the goal may be unreachable without collision")]
     Timeout {
@@ -622,7 +682,10 @@ impl Planner {
             Ok(g) => g,
             Err(_) if budget.expired() => return Err(timeout),
             Err(e @ (NoPath::NoFreeGoalConfiguration { .. } | NoPath::GoalNotSolved))
-                if matches!(self.options.method, Method::Full | Method::Rrt) =>
+                if matches!(
+                    self.options.method,
+                    Method::Full | Method::Rrt | Method::Kpiece
+                ) =>
             {
                 // Free goal configurations are rare: look for them from
                 // the start tree's nodes that come near the goal, up to
@@ -689,23 +752,61 @@ impl Planner {
             .iter()
             .map(|g| retreating.retreat(g, self.options.retreat * reach))
             .collect();
-        match rrt::plan(
-            checker,
-            &self.space,
-            &start_branch,
-            &branches,
-            &self.options.rrt,
-            &mut rng,
-            budget,
-        ) {
+        let projection = self.uses_projection();
+        let found = if projection {
+            kpiece::plan(
+                checker,
+                &self.space,
+                &start_branch,
+                &branches,
+                &self.options.kpiece,
+                &mut rng,
+                budget,
+            )
+        } else {
+            rrt::plan(
+                checker,
+                &self.space,
+                &start_branch,
+                &branches,
+                &self.options.rrt,
+                &mut rng,
+                budget,
+            )
+        };
+        let stage = if projection {
+            Stage::Kpiece
+        } else {
+            Stage::Rrt
+        };
+        match found {
             Some(path) => {
                 let path = self.shorten(checker, &goal, path, &mut rng, budget);
-                self.certified(path, Stage::Rrt, started)
+                self.certified(path, stage, started)
             }
             None if budget.expired() => Err(timeout),
+            None if projection => Err(NoPath::ProjectionExhausted {
+                expansions: self.options.kpiece.max_expansions,
+            }),
             None => Err(NoPath::SearchExhausted {
                 nodes: self.options.rrt.max_nodes,
             }),
+        }
+    }
+
+    /// Whether the sampling stage runs the projection planner
+    /// ([`crate::kpiece`]) rather than RRT-Connect: always for
+    /// [`Method::Kpiece`]; for [`Method::Full`] on self-collision arms of
+    /// at least [`PROJECTION_MIN_JOINTS`] joints, where it wins (measured,
+    /// docs/planner.md); never for [`Method::Rrt`].
+    fn uses_projection(&self) -> bool {
+        match self.options.method {
+            Method::Kpiece => true,
+            Method::Full => {
+                self.scene.checker().self_collision()
+                    && self.scene.robot().dof() >= PROJECTION_MIN_JOINTS
+            }
+            _ => false,
         }
     }
 

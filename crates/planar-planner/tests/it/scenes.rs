@@ -309,6 +309,28 @@ fn a_long_arm_keeps_to_its_budget() {
     }
 }
 
+/// The projection planner plans the 10-link self-collision horn (OMPL's
+/// chain problem with self-intersection), and the whole plan passes the
+/// independent re-check (every motion free of walls and of
+/// self-collision); the same seed gives the same plan.
+#[test]
+fn the_projection_planner_plans_the_self_collision_horn() {
+    let scene = scene("horn-10-self");
+    let plan = Planner::new(scene.clone(), options(Method::Kpiece, 2))
+        .plan()
+        .unwrap();
+    assert_eq!(plan.stage, Stage::Kpiece);
+    recheck(&scene, &plan);
+    for w in plan.path.windows(2) {
+        assert!(scene.checker().check_motion(&w[0], &w[1]).is_free());
+    }
+    let again = Planner::new(scene.clone(), options(Method::Kpiece, 2))
+        .plan()
+        .unwrap();
+    assert_eq!(again.path, plan.path);
+    assert_eq!(again.waypoints, plan.waypoints);
+}
+
 /// Options a library user passes are validated before any search: a NaN
 /// or zero step is an error at once, not a silent burn of the budget.
 #[test]
@@ -346,6 +368,41 @@ fn invalid_options_are_refused_at_once() {
         PlannerOptions {
             paper: planar_planner::PaperOptions {
                 max_solves: 0,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            kpiece: planar_planner::KpieceOptions {
+                range: f64::NAN,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            kpiece: planar_planner::KpieceOptions {
+                cell_size: 0.0,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            kpiece: planar_planner::KpieceOptions {
+                goal_bias: 1.5,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            kpiece: planar_planner::KpieceOptions {
+                min_valid_fraction: f64::NAN,
+                ..Default::default()
+            },
+            ..PlannerOptions::default()
+        },
+        PlannerOptions {
+            kpiece: planar_planner::KpieceOptions {
+                max_expansions: 0,
                 ..Default::default()
             },
             ..PlannerOptions::default()

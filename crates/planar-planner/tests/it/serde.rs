@@ -72,6 +72,7 @@ fn the_parts_round_trip() {
         Stage::Direct,
         Stage::Rrt,
         Stage::AStar,
+        Stage::Kpiece,
     ] {
         assert_eq!(serde_json::to_value(stage).unwrap(), json!(stage.name()));
         assert_eq!(round_trip(&stage), stage);

@@ -1,0 +1,1018 @@
+//! A bidirectional projection planner after KPIECE (Şucan and Kavraki,
+//! 2009; OMPL's BKPIECE1), searched with cheap checks and certified on the
+//! path it returns.
+//!
+//! **Why.** RRT-Connect extends the node nearest a uniform sample: on a
+//! long chain in a tight channel with self-collision almost every uniform
+//! sample is a knotted chain, and the nearest node is pulled towards it
+//! and blocked at once. A projection planner instead chooses *where* to
+//! expand from: every node is put in a cell of a coarse grid over a
+//! projection of the configuration, here the plane positions of the
+//! chain's middle joint and its end point (workspace-guided: two chain
+//! points say where the arm is, whatever its joint count), and the planner
+//! expands from the cells that are least covered and on the frontier of
+//! what has been reached, from a recent node of the cell, towards a sample
+//! near it. Motions that are blocked keep their free part when it is long
+//! enough; cells whose expansions fail lose score, so the search turns to
+//! the ones that make progress.
+//!
+//! **Two trees.** One tree grows from the start (its branch from the
+//! paper's method), one from every goal configuration (with its retreat
+//! branch), alternately. A node that lands in a cell the other tree also
+//! covers is joined to that cell's nearest node of the other tree by one
+//! straight motion, and now and then a new node tries the nearest node of
+//! the other tree anywhere (the goal bias of KPIECE1).
+//!
+//! **Lazy certification**, as in [`crate::rrt`]: while searching, a motion
+//! is judged by its configurations at a spacing of
+//! [`KpieceOptions::resolution`] (no point of the arm moves farther than
+//! that between two of them); when the trees meet, every edge of the path
+//! is certified by [`CollisionChecker::check_motion`] (each edge once). An
+//! edge that fails cuts its child's subtree off its tree and the search
+//! goes on; so every motion returned is proven free.
+//!
+//! **Continuous joints** are steered the short way round
+//! ([`Space::toward`]): a sample near a node is drawn around its value as
+//! written, a joining motion goes to the image of the other tree's node
+//! nearest this one, and the goal tree's branch is then shifted by the
+//! same whole turns (a shift that leaves every configuration, and so every
+//! certified motion, the same; the shifted edges are certified again all
+//! the same).
+//!
+//! **Deterministic**: every choice comes from the seeded generator and the
+//! grid is only looked up, never iterated, so the same inputs give the
+//! same path; the search stops by its count of expansions
+//! ([`KpieceOptions::max_expansions`]), the wall clock only cancels.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+
+use planar_collision::CollisionChecker;
+use planar_geometry::DVec2;
+use rand::RngExt;
+use rand::rngs::Xoshiro256PlusPlus;
+
+use crate::budget::Budget;
+use crate::rrt::free_prefix;
+use crate::space::Space;
+
+/// Options of the projection planner ([`crate::Method::Kpiece`], and the
+/// sampling stage of [`crate::Method::Full`] for long chains).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpieceOptions {
+    /// Half-width of the box around a node a target is drawn from, per
+    /// joint, as a fraction of the joint space's extent (the diagonal of
+    /// the limits box in the weighted metric of [`Space`]), clamped to the
+    /// limits. OMPL's 0.2 makes it nearly the whole box on a long chain.
+    pub range: f64,
+    /// Most expansions (one lazily checked motion each, blocked or not)
+    /// before giving up: the planner's count of work.
+    pub max_expansions: usize,
+    /// Spacing of the configurations a motion is judged by while
+    /// searching, as a fraction of the robot's reach: the largest distance
+    /// any point of the arm moves between two of them. Paths are certified
+    /// exactly whatever it is.
+    pub resolution: f64,
+    /// Side of a grid cell of the projection, as a fraction of the robot's
+    /// maximum reach (the projection is in length units).
+    pub cell_size: f64,
+    /// The least free fraction of a blocked motion that is kept as a new
+    /// node (OMPL: 0.2).
+    pub min_valid_fraction: f64,
+    /// The least fraction of expansions from the frontier cells (those
+    /// with a missing neighbour) (OMPL: 0.9).
+    pub border_fraction: f64,
+    /// What a cell's score is multiplied by when an expansion from it fails
+    /// (OMPL: 0.5).
+    pub failed_expansion_factor: f64,
+    /// The fraction of new nodes that try the nearest node of the other
+    /// tree, wherever it is (the goal bias).
+    pub goal_bias: f64,
+    /// Whether the goal tree grows too (else only the start tree grows,
+    /// as in KPIECE1, and the goal branches are targets).
+    pub bidirectional: bool,
+    /// Whether the grid is over a random projection of the joint values
+    /// (cells `cell_size` / 2 of the extent of samples) rather than the
+    /// chain's points.
+    pub random_projection: bool,
+    /// OMPL's sampling near a node: every joint within range x the
+    /// extent (nearly the whole box on a long chain).
+    pub wide: bool,
+    /// Expansions of the first search; when it fails, the search starts
+    /// again from fresh trees with a fresh projection, each round half as
+    /// long again as the last (0: one search). A search's time to success
+    /// has a long tail, which restarts cut.
+    pub restart_expansions: usize,
+    /// A search whose trees hold more nodes than this starts again (0: no
+    /// bound): spreading over a wide free region without meeting is the
+    /// usual way a search fails.
+    pub restart_nodes: usize,
+}
+
+impl Default for KpieceOptions {
+    fn default() -> KpieceOptions {
+        KpieceOptions {
+            range: 0.2,
+            max_expansions: 200_000,
+            resolution: 0.1,
+            cell_size: 0.15,
+            min_valid_fraction: 0.2,
+            border_fraction: 0.9,
+            failed_expansion_factor: 0.5,
+            goal_bias: 0.05,
+            bidirectional: false,
+            random_projection: true,
+            wide: true,
+            restart_expansions: 30_000,
+            restart_nodes: 2000,
+        }
+    }
+}
+
+/// Grid coordinates of a cell (unused dimensions stay 0).
+type Coord = [i32; 4];
+
+/// One cell of a tree's grid.
+#[derive(Debug)]
+struct Cell {
+    /// Nodes in the cell, oldest first.
+    motions: Vec<usize>,
+    /// How many nodes were added (OMPL's coverage).
+    coverage: f64,
+    selections: f64,
+    score: f64,
+    /// Expansion count when it was made.
+    iteration: usize,
+    /// Neighbour cells (along each axis of the grid) that exist.
+    neighbors: usize,
+    /// Bumped at every change: older heap entries are stale.
+    version: u32,
+    /// No live node left.
+    dead: bool,
+}
+
+impl Cell {
+    fn importance(&self) -> f64 {
+        self.score / ((self.neighbors as f64 + 1.0) * self.coverage * self.selections)
+    }
+}
+
+/// A heap entry: a cell's importance when it was pushed.
+#[derive(Debug, PartialEq)]
+struct Entry {
+    importance: f64,
+    cell: usize,
+    version: u32,
+}
+
+impl Eq for Entry {}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Entry) -> Ordering {
+        self.importance
+            .total_cmp(&other.importance)
+            .then_with(|| other.cell.cmp(&self.cell))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Entry) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// One tree (or forest) with its grid.
+#[derive(Debug)]
+struct Tree {
+    dof: usize,
+    q: Vec<f64>,
+    parent: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
+    certified: Vec<bool>,
+    alive: Vec<bool>,
+    /// The cell of each node.
+    cell_of: Vec<usize>,
+    cells: Vec<Cell>,
+    index: HashMap<Coord, usize>,
+    /// Frontier cells (a neighbour missing) and interior ones.
+    exterior: BinaryHeap<Entry>,
+    interior: BinaryHeap<Entry>,
+    exterior_count: usize,
+}
+
+impl Tree {
+    fn new(dof: usize) -> Tree {
+        Tree {
+            dof,
+            q: Vec::new(),
+            parent: Vec::new(),
+            children: Vec::new(),
+            certified: Vec::new(),
+            alive: Vec::new(),
+            cell_of: Vec::new(),
+            cells: Vec::new(),
+            index: HashMap::new(),
+            exterior: BinaryHeap::new(),
+            interior: BinaryHeap::new(),
+            exterior_count: 0,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    fn node(&self, i: usize) -> &[f64] {
+        &self.q[i * self.dof..(i + 1) * self.dof]
+    }
+
+    /// Whether a cell is on the frontier (`dims` axes of the grid).
+    fn is_exterior(&self, c: usize, dims: usize) -> bool {
+        self.cells[c].neighbors < 2 * dims
+    }
+
+    /// Pushes a cell's current importance into its heap.
+    fn push(&mut self, c: usize, dims: usize) {
+        let cell = &mut self.cells[c];
+        cell.version = cell.version.wrapping_add(1);
+        let entry = Entry {
+            importance: cell.importance(),
+            cell: c,
+            version: cell.version,
+        };
+        if self.is_exterior(c, dims) {
+            self.exterior.push(entry);
+        } else {
+            self.interior.push(entry);
+        }
+    }
+
+    /// Adds a node in the cell at `coord`; a new cell's score falls with
+    /// the node's `goal_distance`.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        q: &[f64],
+        parent: Option<usize>,
+        certified: bool,
+        coord: Coord,
+        dims: usize,
+        iteration: usize,
+        goal_distance: f64,
+    ) -> usize {
+        let i = self.len();
+        self.q.extend_from_slice(q);
+        self.parent.push(parent);
+        self.children.push(Vec::new());
+        self.certified.push(certified || parent.is_none());
+        self.alive.push(true);
+        if let Some(p) = parent {
+            self.children[p].push(i);
+        }
+        let c = match self.index.get(&coord) {
+            Some(&c) => {
+                let cell = &mut self.cells[c];
+                cell.motions.push(i);
+                cell.coverage += 1.0;
+                if cell.dead {
+                    cell.dead = false;
+                }
+                c
+            }
+            None => {
+                let c = self.cells.len();
+                let mut neighbors = 0;
+                for axis in 0..dims {
+                    for side in [-1, 1] {
+                        let mut n = coord;
+                        n[axis] += side;
+                        if let Some(&m) = self.index.get(&n) {
+                            neighbors += 1;
+                            let was = self.is_exterior(m, dims);
+                            self.cells[m].neighbors += 1;
+                            if was && !self.is_exterior(m, dims) {
+                                self.exterior_count -= 1;
+                            }
+                            self.push(m, dims);
+                        }
+                    }
+                }
+                self.cells.push(Cell {
+                    motions: vec![i],
+                    coverage: 1.0,
+                    selections: 1.0,
+                    score: (1.0 + (iteration as f64).ln_1p()) / (1.0 + goal_distance),
+                    iteration,
+                    neighbors,
+                    version: 0,
+                    dead: false,
+                });
+                self.index.insert(coord, c);
+                if self.is_exterior(c, dims) {
+                    self.exterior_count += 1;
+                }
+                c
+            }
+        };
+        self.cell_of.push(c);
+        self.push(c, dims);
+        i
+    }
+
+    /// The best cell of a heap, stale entries dropped.
+    fn top(&mut self, exterior: bool) -> Option<usize> {
+        loop {
+            let heap = if exterior {
+                &mut self.exterior
+            } else {
+                &mut self.interior
+            };
+            let e = heap.peek()?;
+            let cell = &self.cells[e.cell];
+            if e.version == cell.version && !cell.dead {
+                return Some(e.cell);
+            }
+            heap.pop();
+        }
+    }
+
+    /// Chooses a cell (the frontier with probability at least
+    /// `border`) and a live node in it, recent ones favoured.
+    fn select(
+        &mut self,
+        rng: &mut Xoshiro256PlusPlus,
+        border: f64,
+        dims: usize,
+    ) -> Option<(usize, usize)> {
+        let cells = self.cells.len().max(1);
+        let frac = self.exterior_count as f64 / cells as f64;
+        let want_exterior = rng.random::<f64>() < border.max(frac);
+        loop {
+            let c = match self.top(want_exterior) {
+                Some(c) => c,
+                None => self.top(!want_exterior)?,
+            };
+            if self.cells[c].score < f64::EPSILON {
+                // Every score has decayed: give them all back their
+                // starting scores (OMPL does the same).
+                for k in 0..self.cells.len() {
+                    let it = self.cells[k].iteration as f64;
+                    self.cells[k].score += 1.0 + it.ln_1p();
+                    if !self.cells[k].dead {
+                        self.push(k, dims);
+                    }
+                }
+                continue;
+            }
+            // A node of the cell, the newest favoured: half-normal from
+            // the end with sigma a third of the count.
+            let live: Vec<usize> = self.cells[c]
+                .motions
+                .iter()
+                .copied()
+                .filter(|&m| self.alive[m])
+                .collect();
+            if live.is_empty() {
+                self.cells[c].dead = true;
+                continue;
+            }
+            let n = live.len();
+            let sigma = (n as f64 - 1.0) / 3.0;
+            let back = (normal(rng) * sigma).abs().floor() as usize;
+            let m = live[n - 1 - back.min(n - 1)];
+            self.cells[c].selections += 1.0;
+            self.push(c, dims);
+            return Some((c, m));
+        }
+    }
+
+    /// Cuts `i` and its descendants off the tree.
+    fn cut(&mut self, i: usize) {
+        let mut stack = vec![i];
+        while let Some(j) = stack.pop() {
+            if self.alive[j] {
+                self.alive[j] = false;
+                stack.extend_from_slice(&self.children[j]);
+            }
+        }
+    }
+
+    /// The nodes from the root to `i`.
+    fn branch(&self, mut i: usize) -> Vec<usize> {
+        let mut out = vec![i];
+        while let Some(p) = self.parent[i] {
+            out.push(p);
+            i = p;
+        }
+        out.reverse();
+        out
+    }
+
+    /// Certifies the edges from the root to `i`, root side first; the
+    /// first that fails is cut off (with its subtree) and `false` returned.
+    fn certify(&mut self, checker: &CollisionChecker, i: usize) -> bool {
+        for j in self.branch(i) {
+            if self.certified[j] {
+                continue;
+            }
+            let Some(p) = self.parent[j] else {
+                continue;
+            };
+            if checker.check_motion(self.node(p), self.node(j)).is_free() {
+                self.certified[j] = true;
+            } else {
+                self.cut(j);
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The live node nearest `q` among `nodes`.
+    fn nearest_of(
+        &self,
+        space: &Space,
+        q: &[f64],
+        nodes: impl Iterator<Item = usize>,
+    ) -> Option<usize> {
+        let mut best = None;
+        let mut best_d = f64::INFINITY;
+        for i in nodes {
+            if !self.alive[i] {
+                continue;
+            }
+            let d = space.distance2(self.node(i), q);
+            if d < best_d {
+                best_d = d;
+                best = Some(i);
+            }
+        }
+        best
+    }
+}
+
+/// A standard normal deviate (Box–Muller).
+fn normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    let u: f64 = 1.0 - rng.random::<f64>();
+    let v: f64 = rng.random::<f64>();
+    (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+}
+
+/// The projection: the plane positions of the chain's middle joint and of
+/// its end point, in cells of `cell` length units; or (`random`) a random
+/// orthonormal projection of the joint values onto a few axes, as OMPL's
+/// chain benchmark uses.
+#[derive(Debug)]
+struct Projection {
+    /// Index into the joint centres of the middle point (none for arms of
+    /// fewer than 3 joints).
+    middle: Option<usize>,
+    cell: f64,
+    /// Rows of a random projection of the joint values, with their cells.
+    random: Vec<(Vec<f64>, f64)>,
+}
+
+impl Projection {
+    fn new(
+        checker: &CollisionChecker,
+        space: &Space,
+        options: &KpieceOptions,
+        rng: &mut Xoshiro256PlusPlus,
+    ) -> Projection {
+        let robot = checker.robot();
+        let n = robot.dof();
+        let mut random = Vec::new();
+        if options.random_projection && n >= 2 {
+            let dims = ((n as f64).ln().ceil() as usize).clamp(2, 4);
+            let mut rows: Vec<Vec<f64>> = Vec::new();
+            for _ in 0..dims {
+                let mut r: Vec<f64> = (0..n).map(|_| normal(rng)).collect();
+                for prev in &rows {
+                    let dot: f64 = r.iter().zip(prev).map(|(x, y)| x * y).sum();
+                    for (x, y) in r.iter_mut().zip(prev) {
+                        *x -= dot * y;
+                    }
+                }
+                let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-12);
+                r.iter_mut().for_each(|x| *x /= norm);
+                rows.push(r);
+            }
+            // Cells: a twentieth of the extent of 100 samples (OMPL's
+            // default cell sizes).
+            let samples: Vec<Vec<f64>> = (0..100).map(|_| robot.sample(rng)).collect();
+            for r in rows {
+                let p: Vec<f64> = samples
+                    .iter()
+                    .map(|q| {
+                        q.iter()
+                            .zip(&r)
+                            .zip(space.weights())
+                            .map(|((x, y), w)| x * y * w)
+                            .sum()
+                    })
+                    .collect();
+                let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let cell = ((hi - lo) * options.cell_size * 0.5).max(1e-9);
+                random.push((r, cell));
+            }
+        }
+        Projection {
+            middle: (n >= 3).then_some(n / 2),
+            cell: (options.cell_size * robot.max_reach()).max(f64::MIN_POSITIVE),
+            random,
+        }
+    }
+
+    /// Axes of the grid.
+    fn dims(&self) -> usize {
+        if !self.random.is_empty() {
+            self.random.len()
+        } else if self.middle.is_some() {
+            4
+        } else {
+            2
+        }
+    }
+
+    fn coord(&self, checker: &CollisionChecker, q: &[f64], scratch: &mut Vec<DVec2>) -> Coord {
+        let cell = |x: f64, size: f64| (x / size).floor().clamp(-1e9, 1e9) as i32;
+        if !self.random.is_empty() {
+            let mut c = [0; 4];
+            for (k, (r, size)) in self.random.iter().enumerate() {
+                let p: f64 = q.iter().zip(r).map(|(x, y)| x * y).sum();
+                c[k] = cell(p, *size);
+            }
+            return c;
+        }
+        let robot = checker.robot();
+        robot.joint_centres_into(q, scratch);
+        let tip = scratch[scratch.len() - 1];
+        match self.middle {
+            Some(m) => {
+                let p = scratch[m];
+                [
+                    cell(p.x, self.cell),
+                    cell(p.y, self.cell),
+                    cell(tip.x, self.cell),
+                    cell(tip.y, self.cell),
+                ]
+            }
+            None => [cell(tip.x, self.cell), cell(tip.y, self.cell), 0, 0],
+        }
+    }
+}
+
+/// Plans from the start branch (a chain of free configurations from the
+/// start, consecutive motions certified, the start first) to any of the
+/// goal branches (each a chain of free configurations from a goal
+/// configuration, consecutive motions certified, the goal first); the
+/// path's vertices, every motion between them certified, or `None` when
+/// the budget or the expansion count runs out. The path ends at a goal
+/// configuration, or at an image of one by whole turns of continuous
+/// joints.
+pub(crate) fn plan(
+    checker: &CollisionChecker,
+    space: &Space,
+    start: &[Vec<f64>],
+    goals: &[Vec<Vec<f64>>],
+    options: &KpieceOptions,
+    rng: &mut Xoshiro256PlusPlus,
+    budget: &Budget,
+) -> Option<Vec<Vec<f64>>> {
+    let mut left = options.max_expansions;
+    let mut round = if options.restart_expansions == 0 {
+        usize::MAX
+    } else {
+        options.restart_expansions
+    };
+    while left > 0 && !budget.expired() {
+        let n = round.min(left);
+        match attempt(checker, space, start, goals, options, rng, budget, n) {
+            Ok(path) => return Some(path),
+            Err(used) => left -= used.clamp(1, n),
+        }
+        round = round.saturating_add(round / 2);
+    }
+    None
+}
+
+/// One search from fresh trees with a fresh projection, of at most
+/// `expansions` expansions.
+#[allow(clippy::too_many_arguments)]
+fn attempt(
+    checker: &CollisionChecker,
+    space: &Space,
+    start: &[Vec<f64>],
+    goals: &[Vec<Vec<f64>>],
+    options: &KpieceOptions,
+    rng: &mut Xoshiro256PlusPlus,
+    budget: &Budget,
+    expansions: usize,
+) -> Result<Vec<Vec<f64>>, usize> {
+    let dof = space.dof();
+    let projection = Projection::new(checker, space, options, rng);
+    let dims = projection.dims();
+    let mut scratch = Vec::with_capacity(dof + 1);
+    let mut a = Tree::new(dof);
+    let mut parent = None;
+    for q in start {
+        let c = projection.coord(checker, q, &mut scratch);
+        parent = Some(a.add(q, parent, true, c, dims, 0, 0.0));
+    }
+    let mut b = Tree::new(dof);
+    for branch in goals {
+        let mut parent = None;
+        for q in branch {
+            let c = projection.coord(checker, q, &mut scratch);
+            parent = Some(b.add(q, parent, true, c, dims, 0, 0.0));
+        }
+    }
+    if a.len() == 0 || b.len() == 0 {
+        return Err(expansions);
+    }
+    let robot = checker.robot();
+    let resolution = (options.resolution * robot.max_reach()).max(f64::MIN_POSITIVE);
+    // Each joint may move the points beyond it by about `range` x the
+    // reach: a revolute joint by range x reach / (the reach beyond it), a
+    // prismatic one by range x reach.
+    let reach = robot.max_reach().max(f64::MIN_POSITIVE);
+    let joints = robot.joints();
+    let half_width: Vec<f64> = (0..dof)
+        .map(|i| {
+            if space.weights()[i] == 0.0 {
+                0.0
+            } else if options.wide {
+                options.range * space.extent() / space.weights()[i]
+            } else if joints[i].is_revolute() {
+                let beyond: f64 = joints[i..].iter().map(|j| j.max_h()).sum();
+                (options.range * reach / beyond.max(1e-3 * reach)).min(std::f64::consts::PI)
+            } else {
+                options.range * reach
+            }
+        })
+        .collect();
+    let goal_centres: Vec<Vec<DVec2>> = goals
+        .iter()
+        .filter_map(|g| g.first())
+        .map(|g| robot.joint_centres(g))
+        .collect();
+    // Whether `a` is the start tree.
+    let mut a_is_start = true;
+    let mut target = vec![0.0; dof];
+    for iteration in 1..=expansions {
+        if iteration.is_multiple_of(8) && budget.expired() {
+            return Err(expansions);
+        }
+        if options.restart_nodes > 0 && a.len() + b.len() > options.restart_nodes {
+            // The trees spread over a wide free region without meeting.
+            return Err(iteration);
+        }
+        let Some((cell, from)) = a.select(rng, options.border_fraction, dims) else {
+            return Err(expansions);
+        };
+        // A target near the node, within the limits; now and then the
+        // other tree's nearest root (KPIECE1's goal bias).
+        let q = a.node(from).to_vec();
+        let toward_other = rng.random::<f64>() < options.goal_bias;
+        if toward_other {
+            let roots = (0..b.len()).filter(|&k| b.parent[k].is_none());
+            if let Some(r) = b.nearest_of(space, &q, roots) {
+                target = space.toward(&q, b.node(r));
+            }
+        } else {
+            for (i, t) in target.iter_mut().enumerate() {
+                let h = half_width[i];
+                let x = q[i] + h * (2.0 * rng.random::<f64>() - 1.0);
+                *t = if space.is_continuous(i) {
+                    x
+                } else {
+                    x.clamp(space.min()[i], space.max()[i])
+                };
+            }
+        }
+        // A motion blocked at the least fraction kept is rejected whatever
+        // comes before: one configuration decides most expansions.
+        let s = if options.min_valid_fraction > 0.0
+            && options.min_valid_fraction < 1.0
+            && !checker.is_free(&Space::lerp(&q, &target, options.min_valid_fraction))
+        {
+            0.0
+        } else {
+            free_prefix(checker, &q, &target, resolution)
+        };
+        if s < options.min_valid_fraction || s <= 0.0 {
+            let c = &mut a.cells[cell];
+            c.score *= options.failed_expansion_factor;
+            a.push(cell, dims);
+        } else {
+            let new_q = if s >= 1.0 {
+                target.clone()
+            } else {
+                Space::lerp(&q, &target, s)
+            };
+            let coord = projection.coord(checker, &new_q, &mut scratch);
+            // KPIECE1 favours new cells near the goal (one tree only):
+            // the chain's distance from the nearest goal root, the joint
+            // centres' distances summed, in reaches.
+            let d = if options.bidirectional {
+                0.0
+            } else {
+                robot.joint_centres_into(&new_q, &mut scratch);
+                goal_centres
+                    .iter()
+                    .map(|g| {
+                        g.iter()
+                            .zip(&scratch)
+                            .map(|(x, y)| x.distance(*y))
+                            .sum::<f64>()
+                    })
+                    .fold(f64::INFINITY, f64::min)
+                    / reach
+            };
+            let new = a.add(&new_q, Some(from), false, coord, dims, iteration, d);
+            // Join the other tree: its nearest node in the same cell, or,
+            // now and then, its nearest node anywhere.
+            let other = match b.index.get(&coord) {
+                Some(&c) => b.nearest_of(space, &new_q, b.cells[c].motions.iter().copied()),
+                None => None,
+            };
+            let other = match other {
+                Some(o) => Some(o),
+                None if toward_other || rng.random::<f64>() < options.goal_bias => {
+                    b.nearest_of(space, &new_q, 0..b.len())
+                }
+                None => None,
+            };
+            if let Some(o) = other {
+                let found = if a_is_start {
+                    join(checker, space, (&mut a, new), (&mut b, o), resolution)
+                } else {
+                    join(checker, space, (&mut b, o), (&mut a, new), resolution)
+                };
+                if let Some(path) = found {
+                    return Ok(pre_shorten(checker, space, path, resolution, budget));
+                }
+            }
+        }
+        if options.bidirectional {
+            std::mem::swap(&mut a, &mut b);
+            a_is_start = !a_is_start;
+        }
+    }
+    Err(expansions)
+}
+
+/// A cheap shortening of the path the trees gave (their edges zigzag
+/// towards random targets): from each vertex, the farthest later vertex
+/// that one straight motion reaches, judged lazily first and then
+/// certified; a motion that fails certification is passed over for a
+/// nearer vertex, down to the next one, whose motion is already
+/// certified. Every motion of the result is certified.
+pub(crate) fn pre_shorten(
+    checker: &CollisionChecker,
+    space: &Space,
+    path: Vec<Vec<f64>>,
+    resolution: f64,
+    budget: &Budget,
+) -> Vec<Vec<f64>> {
+    if path.len() <= 2 {
+        return path;
+    }
+    let mut out = vec![path[0].clone()];
+    let mut i = 0;
+    while i + 1 < path.len() {
+        let mut next = i + 1;
+        if !budget.expired() {
+            for j in (i + 2..path.len()).rev() {
+                // Whole turns of continuous joints stay as the path has
+                // them: the motion is the one between the values written.
+                let (a, b) = (&path[i], &path[j]);
+                if space.distance2(a, b) == 0.0 && a != b {
+                    continue;
+                }
+                if free_prefix(checker, a, b, resolution) >= 1.0
+                    && checker.check_motion(a, b).is_free()
+                {
+                    next = j;
+                    break;
+                }
+            }
+        }
+        out.push(path[next].clone());
+        i = next;
+    }
+    out
+}
+
+/// Tries to join node `si` of the start tree to node `gi` of the goal
+/// tree by one straight motion (to the image of `gi` nearest `si`),
+/// certifying both branches and the joining motion; the path from the
+/// start to a goal, or `None` (failed edges cut off their subtrees).
+fn join(
+    checker: &CollisionChecker,
+    space: &Space,
+    (start, si): (&mut Tree, usize),
+    (goal, gi): (&mut Tree, usize),
+    resolution: f64,
+) -> Option<Vec<Vec<f64>>> {
+    let qs = start.node(si).to_vec();
+    let image = space.toward(&qs, goal.node(gi));
+    if free_prefix(checker, &qs, &image, resolution) < 1.0 {
+        return None;
+    }
+    if !(start.certify(checker, si) && goal.certify(checker, gi)) {
+        return None;
+    }
+    if !checker.check_motion(&qs, &image).is_free() {
+        return None;
+    }
+    // The goal tree's branch from `gi` to its root, shifted by the whole
+    // turns that took `gi` to its image.
+    let shift: Vec<f64> = image
+        .iter()
+        .zip(goal.node(gi))
+        .map(|(x, y)| x - y)
+        .collect();
+    let shifted = shift.iter().any(|&d| d != 0.0);
+    let mut back: Vec<Vec<f64>> = goal
+        .branch(gi)
+        .into_iter()
+        .rev()
+        .map(|k| {
+            let mut q = goal.node(k).to_vec();
+            if shifted {
+                for (x, d) in q.iter_mut().zip(&shift) {
+                    *x += d;
+                }
+            }
+            q
+        })
+        .collect();
+    back[0] = image;
+    // A shift by whole turns leaves every configuration as it was, but
+    // rounds the values: certify the shifted motions again.
+    if shifted
+        && !back
+            .windows(2)
+            .all(|w| checker.check_motion(&w[0], &w[1]).is_free())
+    {
+        return None;
+    }
+    let mut path: Vec<Vec<f64>> = start
+        .branch(si)
+        .into_iter()
+        .map(|k| start.node(k).to_vec())
+        .collect();
+    path.extend(back);
+    Some(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use planar_collision::{Goal, Scene};
+    use planar_geometry::{Polygon, Transform2};
+    use planar_kinematics::{Joint, Robot, seeded_rng};
+
+    use super::*;
+
+    fn config_scene(name: &str) -> Scene {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../../configs/scenes/{name}.toml"));
+        Scene::load(path).unwrap()
+    }
+
+    fn search(scene: &Scene, seed: u64) -> Option<Vec<Vec<f64>>> {
+        let Goal::Q(goal) = scene.goal() else {
+            panic!("a joint goal")
+        };
+        plan(
+            scene.checker(),
+            &Space::new(scene.robot()),
+            &[scene.start().to_vec()],
+            &[vec![goal.clone()]],
+            &KpieceOptions::default(),
+            &mut seeded_rng(seed),
+            &Budget::new(Duration::from_secs(60)),
+        )
+    }
+
+    /// Every motion of `path` proven free by the certified check.
+    fn assert_certified(scene: &Scene, path: &[Vec<f64>]) {
+        for (k, w) in path.windows(2).enumerate() {
+            assert!(
+                scene.checker().check_motion(&w[0], &w[1]).is_free(),
+                "motion {k} of {} is not free",
+                path.len() - 1
+            );
+        }
+    }
+
+    #[test]
+    fn the_self_collision_horn_is_solved_certified_and_deterministic() {
+        let scene = config_scene("horn-10-self");
+        let Goal::Q(goal) = scene.goal() else {
+            panic!("a joint goal")
+        };
+        let path = search(&scene, 3).expect("a path");
+        assert_eq!(path[0].as_slice(), scene.start());
+        assert_eq!(path.last(), Some(goal));
+        assert_certified(&scene, &path);
+        assert_eq!(
+            search(&scene, 3),
+            Some(path.clone()),
+            "same seed, same path"
+        );
+        // Another seed searches differently (and is certified too).
+        let other = search(&scene, 4).expect("a path");
+        assert_certified(&scene, &other);
+        assert_ne!(other, path);
+    }
+
+    /// A two-link arm whose first joint is continuous, from 3 rad to -3 rad
+    /// (as written, 6 rad apart; the short way, 0.28 rad through pi), with
+    /// a block on the long way (where the first link points along +x).
+    fn wrap_scene() -> Scene {
+        let robot = Robot::new(
+            "wrap",
+            Transform2::IDENTITY,
+            vec![
+                Joint::continuous(1.0).unwrap(),
+                Joint::revolute(1.0, [-1.5, 1.5]).unwrap(),
+            ],
+        )
+        .unwrap();
+        let block = Polygon::new(vec![
+            DVec2::new(0.5, -0.3),
+            DVec2::new(1.6, -0.3),
+            DVec2::new(1.6, 0.3),
+            DVec2::new(0.5, 0.3),
+        ])
+        .unwrap();
+        Scene::new(
+            robot,
+            vec![block],
+            0.0,
+            vec![3.0, 0.0],
+            Goal::Q(vec![-3.0, 0.0]),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_continuous_joint_goes_the_short_way_round() {
+        let scene = wrap_scene();
+        // The straight motion as written turns the long way, into the block.
+        assert!(
+            !scene
+                .checker()
+                .check_motion(&[3.0, 0.0], &[-3.0, 0.0])
+                .is_free()
+        );
+        for seed in 0..4 {
+            let path = search(&scene, seed).expect("a path");
+            assert_eq!(path[0], vec![3.0, 0.0]);
+            assert_certified(&scene, &path);
+            // The goal is met modulo a turn.
+            let last = path.last().unwrap();
+            let turns = (last[0] + 3.0) / std::f64::consts::TAU;
+            assert!((turns - turns.round()).abs() < 1e-9, "{last:?}");
+            assert!((last[1]).abs() < 1e-12, "{last:?}");
+            // Through pi: joint 1 never comes near 0 (where the block is).
+            for q in &path {
+                assert!(q[0] > 1.0, "the long way round: {path:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn pre_shortening_keeps_every_motion_certified() {
+        let scene = config_scene("horn-10-self");
+        let checker = scene.checker();
+        let space = Space::new(scene.robot());
+        // A certified zigzag: the start, a point a little way along each
+        // joint and back, repeated.
+        let start = scene.start().to_vec();
+        let mut path = vec![start.clone()];
+        for k in 0..6 {
+            let mut q = start.clone();
+            q[k % 3 + 7] += 0.02;
+            path.push(q);
+            path.push(start.clone());
+        }
+        assert_certified(&scene, &path);
+        let short = pre_shorten(
+            checker,
+            &space,
+            path.clone(),
+            0.1 * scene.robot().max_reach(),
+            &Budget::new(Duration::from_secs(60)),
+        );
+        assert_certified(&scene, &short);
+        assert!(short.len() < path.len(), "{} vertices", short.len());
+        assert_eq!(short.first(), path.first());
+        assert_eq!(short.last(), path.last());
+    }
+}
