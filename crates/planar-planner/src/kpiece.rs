@@ -451,6 +451,42 @@ impl Tree {
     }
 }
 
+/// Per joint, the half-width of the box a target is drawn from around a
+/// node: with [`KpieceOptions::wide`], `range` x the diagonal of the
+/// limits box (a continuous joint spanning its turn: [`Space::extent`]
+/// measures it the short way round, 0) over the joint's weight; else each
+/// joint moves the points beyond it by about `range` x the reach (a
+/// revolute joint by range x reach / the reach beyond it, at most pi; a
+/// prismatic one by range x reach). A joint of zero weight (a fixed
+/// range) does not move.
+fn half_widths(
+    robot: &planar_kinematics::Robot,
+    space: &Space,
+    options: &KpieceOptions,
+) -> Vec<f64> {
+    let dof = space.dof();
+    let reach = robot.max_reach().max(f64::MIN_POSITIVE);
+    let joints = robot.joints();
+    let extent = (0..dof)
+        .map(|i| ((space.max()[i] - space.min()[i]) * space.weights()[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    (0..dof)
+        .map(|i| {
+            if space.weights()[i] == 0.0 {
+                0.0
+            } else if options.wide {
+                options.range * extent / space.weights()[i]
+            } else if joints[i].is_revolute() {
+                let beyond: f64 = joints[i..].iter().map(|j| j.max_h()).sum();
+                (options.range * reach / beyond.max(1e-3 * reach)).min(std::f64::consts::PI)
+            } else {
+                options.range * reach
+            }
+        })
+        .collect()
+}
+
 /// A standard normal deviate (Box–Muller).
 fn normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
     let u: f64 = 1.0 - rng.random::<f64>();
@@ -633,25 +669,8 @@ fn attempt(
     }
     let robot = checker.robot();
     let resolution = (options.resolution * robot.max_reach()).max(f64::MIN_POSITIVE);
-    // Each joint may move the points beyond it by about `range` x the
-    // reach: a revolute joint by range x reach / (the reach beyond it), a
-    // prismatic one by range x reach.
     let reach = robot.max_reach().max(f64::MIN_POSITIVE);
-    let joints = robot.joints();
-    let half_width: Vec<f64> = (0..dof)
-        .map(|i| {
-            if space.weights()[i] == 0.0 {
-                0.0
-            } else if options.wide {
-                options.range * space.extent() / space.weights()[i]
-            } else if joints[i].is_revolute() {
-                let beyond: f64 = joints[i..].iter().map(|j| j.max_h()).sum();
-                (options.range * reach / beyond.max(1e-3 * reach)).min(std::f64::consts::PI)
-            } else {
-                options.range * reach
-            }
-        })
-        .collect();
+    let half_width = half_widths(robot, space, options);
     let goal_centres: Vec<Vec<DVec2>> = goals
         .iter()
         .filter_map(|g| g.first())
@@ -984,6 +1003,33 @@ mod tests {
             for q in &path {
                 assert!(q[0] > 1.0, "the long way round: {path:?}");
             }
+        }
+    }
+
+    /// An arm of continuous joints only: its sampling box is as wide as for
+    /// limits of one turn (it was 0, the extent measured the short way
+    /// round, and the search never moved off its roots).
+    #[test]
+    fn continuous_joints_sample_over_their_turn() {
+        let limited = Robot::new(
+            "r",
+            Transform2::IDENTITY,
+            vec![Joint::revolute(1.0, [-std::f64::consts::PI, std::f64::consts::PI]).unwrap(); 4],
+        )
+        .unwrap();
+        let endless = Robot::new(
+            "c",
+            Transform2::IDENTITY,
+            vec![Joint::continuous(1.0).unwrap(); 4],
+        )
+        .unwrap();
+        let options = KpieceOptions::default();
+        let a = half_widths(&limited, &Space::new(&limited), &options);
+        let b = half_widths(&endless, &Space::new(&endless), &options);
+        let expected = options.range * 4.0 * std::f64::consts::PI;
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - expected).abs() < 1e-12, "{a:?}");
+            assert!((y - expected).abs() < 1e-12, "{b:?}");
         }
     }
 
