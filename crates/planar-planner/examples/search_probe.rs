@@ -67,6 +67,12 @@ fn main() {
             if let Some(v) = env("KP_RNODES") {
                 options.kpiece.restart_nodes = v as usize;
             }
+            if let Some(v) = env("KP_LOCAL") {
+                options.kpiece.local_fraction = v;
+            }
+            if let Some(v) = env("KP_LRANGE") {
+                options.kpiece.local_range = v;
+            }
             if let Some(v) = env("KP_BORDER") {
                 options.kpiece.border_fraction = v;
             }

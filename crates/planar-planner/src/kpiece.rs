@@ -107,6 +107,13 @@ pub struct KpieceOptions {
     /// bound): spreading over a wide free region without meeting is the
     /// usual way a search fails.
     pub restart_nodes: usize,
+    /// The fraction of expansions that draw their target near the node
+    /// instead: each joint moving the points beyond it by about
+    /// `local_range` x the reach. A chain lying in a corridor moves only
+    /// so; a chain in a horn needs the wide targets.
+    pub local_fraction: f64,
+    /// See [`KpieceOptions::local_fraction`].
+    pub local_range: f64,
 }
 
 impl Default for KpieceOptions {
@@ -125,6 +132,8 @@ impl Default for KpieceOptions {
             wide: true,
             restart_expansions: 30_000,
             restart_nodes: 2000,
+            local_fraction: 0.0,
+            local_range: 0.05,
         }
     }
 }
@@ -452,9 +461,10 @@ impl Tree {
 }
 
 /// Per joint, the half-width of the box a target is drawn from around a
-/// node: with [`KpieceOptions::wide`], `range` x the diagonal of the
-/// limits box (a continuous joint spanning its turn: [`Space::extent`]
-/// measures it the short way round, 0) over the joint's weight; else each
+/// node: `wide`, `range` x the diagonal of the limits box (a continuous
+/// joint spanning its turn: [`Space::extent`] measures it the short way
+/// round, 0) over the joint's weight, at most pi for a continuous joint;
+/// else each
 /// joint moves the points beyond it by about `range` x the reach (a
 /// revolute joint by range x reach / the reach beyond it, at most pi; a
 /// prismatic one by range x reach). A joint of zero weight (a fixed
@@ -463,6 +473,7 @@ fn half_widths(
     robot: &planar_kinematics::Robot,
     space: &Space,
     options: &KpieceOptions,
+    wide: bool,
 ) -> Vec<f64> {
     let dof = space.dof();
     let reach = robot.max_reach().max(f64::MIN_POSITIVE);
@@ -475,8 +486,15 @@ fn half_widths(
         .map(|i| {
             if space.weights()[i] == 0.0 {
                 0.0
-            } else if options.wide {
-                options.range * extent / space.weights()[i]
+            } else if wide {
+                // A continuous joint has nothing beyond half a turn either
+                // way; a limited one is clamped to its limits.
+                let h = options.range * extent / space.weights()[i];
+                if space.is_continuous(i) {
+                    h.min(std::f64::consts::PI)
+                } else {
+                    h
+                }
             } else if joints[i].is_revolute() {
                 let beyond: f64 = joints[i..].iter().map(|j| j.max_h()).sum();
                 (options.range * reach / beyond.max(1e-3 * reach)).min(std::f64::consts::PI)
@@ -607,11 +625,13 @@ impl Projection {
 /// the budget or the expansion count runs out. The path ends at a goal
 /// configuration, or at an image of one by whole turns of continuous
 /// joints.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn plan(
     checker: &CollisionChecker,
     space: &Space,
     start: &[Vec<f64>],
     goals: &[Vec<Vec<f64>>],
+    mut target: Option<&mut TargetGoal<'_>>,
     options: &KpieceOptions,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
@@ -624,7 +644,8 @@ pub(crate) fn plan(
     };
     while left > 0 && !budget.expired() {
         let n = round.min(left);
-        match attempt(checker, space, start, goals, options, rng, budget, n) {
+        let hook = target.as_deref_mut();
+        match attempt(checker, space, start, goals, hook, options, rng, budget, n) {
             Ok(path) => return Some(path),
             Err(used) => left -= used.clamp(1, n),
         }
@@ -641,6 +662,7 @@ fn attempt(
     space: &Space,
     start: &[Vec<f64>],
     goals: &[Vec<Vec<f64>>],
+    mut goal_point: Option<&mut TargetGoal<'_>>,
     options: &KpieceOptions,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
@@ -670,7 +692,16 @@ fn attempt(
     let robot = checker.robot();
     let resolution = (options.resolution * robot.max_reach()).max(f64::MIN_POSITIVE);
     let reach = robot.max_reach().max(f64::MIN_POSITIVE);
-    let half_width = half_widths(robot, space, options);
+    let half_width = half_widths(robot, space, options, options.wide);
+    let near_width = half_widths(
+        robot,
+        space,
+        &KpieceOptions {
+            range: options.local_range,
+            ..*options
+        },
+        false,
+    );
     let goal_centres: Vec<Vec<DVec2>> = goals
         .iter()
         .filter_map(|g| g.first())
@@ -678,6 +709,9 @@ fn attempt(
         .collect();
     // Whether `a` is the start tree.
     let mut a_is_start = true;
+    // The end point's least distance from a task-space goal at which the
+    // IK was asked.
+    let mut tried_at = f64::INFINITY;
     let mut target = vec![0.0; dof];
     for iteration in 1..=expansions {
         if iteration.is_multiple_of(8) && budget.expired() {
@@ -700,8 +734,13 @@ fn attempt(
                 target = space.toward(&q, b.node(r));
             }
         } else {
+            let widths = if rng.random::<f64>() < options.local_fraction {
+                &near_width
+            } else {
+                &half_width
+            };
             for (i, t) in target.iter_mut().enumerate() {
-                let h = half_width[i];
+                let h = widths[i];
                 let x = q[i] + h * (2.0 * rng.random::<f64>() - 1.0);
                 *t = if space.is_continuous(i) {
                     x
@@ -773,6 +812,25 @@ fn attempt(
                     return Ok(pre_shorten(checker, space, path, resolution, budget));
                 }
             }
+            if a_is_start && let Some(goal) = goal_point.as_deref_mut() {
+                let gap = robot.fk(&new_q).translation.distance(goal.point);
+                if gap < 0.9 * tried_at {
+                    tried_at = gap;
+                    if let Some(g) = (goal.find)(&new_q)
+                        && free_prefix(checker, &new_q, &g, resolution) >= 1.0
+                        && checker.check_motion(&new_q, &g).is_free()
+                        && a.certify(checker, new)
+                    {
+                        let mut path: Vec<Vec<f64>> = a
+                            .branch(new)
+                            .into_iter()
+                            .map(|k| a.node(k).to_vec())
+                            .collect();
+                        path.push(g);
+                        return Ok(pre_shorten(checker, space, path, resolution, budget));
+                    }
+                }
+            }
         }
         if options.bidirectional {
             std::mem::swap(&mut a, &mut b);
@@ -822,6 +880,20 @@ pub(crate) fn pre_shorten(
         i = next;
     }
     out
+}
+
+/// A task-space goal (a pose or position of the end point), besides its
+/// goal configurations: a node of the start tree that brings the end point
+/// clearly nearer `point` than any before is handed to `find` (the IK
+/// seeded by the node), and a free goal configuration its straight motion
+/// reaches, certified, ends the path (as [`crate::rrt::plan_to_target`]
+/// does). Goals whose configurations are many find them this way where
+/// the few drawn beforehand are hard to reach.
+pub(crate) struct TargetGoal<'a> {
+    /// The goal's end point.
+    pub(crate) point: DVec2,
+    /// A free configuration meeting the goal near the one given.
+    pub(crate) find: &'a mut dyn FnMut(&[f64]) -> Option<Vec<f64>>,
 }
 
 /// Tries to join node `si` of the start tree to node `gi` of the goal
@@ -912,6 +984,7 @@ mod tests {
             &Space::new(scene.robot()),
             &[scene.start().to_vec()],
             &[vec![goal.clone()]],
+            None,
             &KpieceOptions::default(),
             &mut seeded_rng(seed),
             &Budget::new(Duration::from_secs(60)),
@@ -1024,9 +1097,10 @@ mod tests {
         )
         .unwrap();
         let options = KpieceOptions::default();
-        let a = half_widths(&limited, &Space::new(&limited), &options);
-        let b = half_widths(&endless, &Space::new(&endless), &options);
+        let a = half_widths(&limited, &Space::new(&limited), &options, true);
+        let b = half_widths(&endless, &Space::new(&endless), &options, true);
         let expected = options.range * 4.0 * std::f64::consts::PI;
+        assert!(expected < std::f64::consts::PI);
         for (x, y) in a.iter().zip(&b) {
             assert!((x - expected).abs() < 1e-12, "{a:?}");
             assert!((y - expected).abs() < 1e-12, "{b:?}");

@@ -754,11 +754,32 @@ impl Planner {
             .collect();
         let projection = self.uses_projection();
         let found = if projection {
+            // A task-space goal is also met by configurations the IK finds
+            // from the tree's nodes, as for rare goals.
+            let target = match &goal {
+                goal::GoalSpec::Target { target, .. } => Some(*target),
+                _ => None,
+            };
+            let solver = self.quick();
+            let mut find = |q: &[f64]| -> Option<Vec<f64>> {
+                let target = target.as_ref()?;
+                let planar_ik_projection::Outcome::Solved(s) = solver.solve_seeded(target, q)
+                else {
+                    return None;
+                };
+                (goal.met_by(&self.solver, &s.q) && exact.is_free(&s.q) && checker.is_free(&s.q))
+                    .then_some(s.q)
+            };
+            let mut hook = target.as_ref().map(|t| kpiece::TargetGoal {
+                point: t.position(),
+                find: &mut find,
+            });
             kpiece::plan(
                 checker,
                 &self.space,
                 &start_branch,
                 &branches,
+                hook.as_mut(),
                 &self.options.kpiece,
                 &mut rng,
                 budget,

@@ -33,17 +33,16 @@ struct Report {
 /// so the snapshot would cost the suite up to 30 s each and depend on the
 /// machine). Remove this list when the planner step of issue 20 lands.
 /// The collision crate's start-clearance snapshots and `planar check` still
-/// cover these scenes.
-const NOT_YET_PLANNED: [&str; 9] = [
+/// cover these scenes. (horn-15-self, horn-20-self and horn-20-continuous
+/// plan with the projection planner, seed 1, in 0.7-1.0 s of `planar plan`
+/// on a machine with a load of 7 on 2 cores.)
+const NOT_YET_PLANNED: [&str; 6] = [
     "constricted-10-self", // 1.7 s
-    "constricted-20-self", // no path within 3 s
-    "corridor-20-self",    // no path within 3 s
-    "horn-15-self",        // 1.4 s
-    "horn-20-self",        // 3.8 s
-    "horn-25-self",        // no path within 3 s
-    "horn-30-self",        // no path within 3 s
-    "horn-20-continuous",  // no path within 3 s
-    "horn-30-continuous",  // no path within 3 s
+    "constricted-20-self", // 0 of 5 seeds in 5 s (the projection planner)
+    "corridor-20-self",    // 3 of 5 seeds in 5 s, median 3.3 s
+    "horn-25-self",        // 2-3 of 5 seeds in 5 s
+    "horn-30-self",        // 0-1 of 5 seeds in 5 s
+    "horn-30-continuous",  // 0 of 5 seeds in 5 s
 ];
 
 #[test]
