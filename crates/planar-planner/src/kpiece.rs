@@ -120,7 +120,7 @@ impl Default for KpieceOptions {
     fn default() -> KpieceOptions {
         KpieceOptions {
             range: 0.2,
-            max_expansions: 200_000,
+            max_expansions: 2_000_000,
             resolution: 0.1,
             cell_size: 0.15,
             min_valid_fraction: 0.2,
@@ -131,7 +131,7 @@ impl Default for KpieceOptions {
             random_projection: true,
             wide: true,
             restart_expansions: 30_000,
-            restart_nodes: 2000,
+            restart_nodes: 1000,
             local_fraction: 0.0,
             local_range: 0.05,
         }

@@ -178,6 +178,7 @@ impl PlannerOptions {
             ("kpiece.range", self.kpiece.range),
             ("kpiece.resolution", self.kpiece.resolution),
             ("kpiece.cell_size", self.kpiece.cell_size),
+            ("kpiece.local_range", self.kpiece.local_range),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -200,6 +201,7 @@ impl PlannerOptions {
                 self.kpiece.failed_expansion_factor,
             ),
             ("kpiece.goal_bias", self.kpiece.goal_bias),
+            ("kpiece.local_fraction", self.kpiece.local_fraction),
         ] {
             if !(0.0..=1.0).contains(&value) {
                 return Err(OptionsError::NotAFraction { field, value });
