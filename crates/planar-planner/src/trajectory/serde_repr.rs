@@ -1,13 +1,15 @@
 //! The `serde` feature's validating proxy of [`Trajectory`]: it serialises
 //! its fields as they are and deserialises through [`TrajectoryRepr`],
-//! checked for the shape every method relies on (one section per sampling
-//! step, pieces of the trajectory's dimension, grids that are finite and
+//! checked for the shape every method relies on (at least one section,
+//! one per sampling step, pieces of the trajectory's dimension, grids that are finite and
 //! non-decreasing), so that data no planner could have produced is a
 //! deserialisation error rather than a trajectory whose methods panic.
 
 use serde::Deserialize;
 
-use super::{Piece, Profile, Section, Trajectory};
+use super::Trajectory;
+use super::path::{Piece, Section};
+use super::topp::Profile;
 
 /// A [`Trajectory`] as data, with the same fields.
 #[derive(Deserialize)]
@@ -81,6 +83,11 @@ impl TryFrom<TrajectoryRepr> for Trajectory {
         let invalid = |message: String| InvalidTrajectory(message);
         if !(scale.is_finite() && scale > 0.0) {
             return Err(invalid(format!("`scale` {scale} must be finite and > 0")));
+        }
+        if sections.is_empty() {
+            return Err(invalid(
+                "a trajectory has at least one section (a plan that starts at its goal has one of length 0)".to_string(),
+            ));
         }
         if steps.len() != sections.len()
             || dwells.len() != sections.len().saturating_sub(1)

@@ -12,3 +12,4 @@ mod recheck;
 mod scenes;
 mod serde;
 mod snapshots;
+mod trajectory;

@@ -117,6 +117,15 @@ fn malformed_trajectories_do_not_deserialise() {
             edited(&|v| v["sections"][0][1]["t"][1] = json!(-1.0)),
             "non-decreasing",
         ),
+        (
+            // No section at all: not even a plan at its goal has none.
+            edited(&|v| {
+                v["sections"] = json!([]);
+                v["steps"] = json!([]);
+                v["dwells"] = json!([]);
+            }),
+            "at least one section",
+        ),
         (edited(&|v| v["extra"] = json!(1)), "unknown field `extra`"),
     ] {
         assert!(message.contains(expected), "{expected}: {message}");
