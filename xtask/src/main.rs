@@ -193,7 +193,13 @@ fn bench(rest: &[String]) -> Result<(), String> {
     let criterion_args: Vec<&String> = rest.iter().filter(|a| *a != "--report-only").collect();
     if !report_only {
         let mut command = cargo();
-        command.args(["bench", "--package", "planar-benches"]);
+        command.args([
+            "bench",
+            "--package",
+            "planar-benches",
+            "--features",
+            "criterion",
+        ]);
         if !criterion_args.is_empty() {
             command.arg("--").args(criterion_args);
         }
