@@ -1099,8 +1099,17 @@ mod tests {
             })
     }
 
+    /// The case count of a property test: `default` (cheap, for `cargo test`),
+    /// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
+    fn cases(default: u32) -> u32 {
+        std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    }
+
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(2_000))]
+        #![proptest_config(ProptestConfig::with_cases(cases(2_000)))]
 
         #[test]
         fn broad_phase_check_matches_the_quadratic_one(points in degenerate_vertices()) {

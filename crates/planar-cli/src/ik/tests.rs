@@ -166,8 +166,17 @@ fn file() -> impl Strategy<Value = Vec<u8>> {
         })
 }
 
+/// The case count of a property test: `default` (cheap, for `cargo test`),
+/// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases(32)))]
 
     #[test]
     fn chunks_read_every_file_as_the_csv_reader_does(

@@ -6,6 +6,7 @@
 use planar_collision::{Blocking, CollisionChecker, MotionCheck, MotionOptions};
 use proptest::prelude::*;
 
+use crate::common::cases;
 use crate::common::{
     Bezier, lerp, poly, q_from_fractions, reference_free, revolute_robot, scene_strategy, segments,
 };
@@ -24,7 +25,7 @@ fn first_sampled_collision(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
 
     #[test]
     fn never_calls_a_colliding_motion_free(

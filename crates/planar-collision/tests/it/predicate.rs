@@ -4,6 +4,7 @@
 use planar_collision::{BroadPhase, CollisionChecker, Violation};
 use proptest::prelude::*;
 
+use crate::common::cases;
 use crate::common::{q_from_fractions, reference_free, scene_strategy, segments, star_polygon};
 
 fn fractions() -> impl Strategy<Value = Vec<f64>> {
@@ -11,7 +12,7 @@ fn fractions() -> impl Strategy<Value = Vec<f64>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    #![proptest_config(ProptestConfig::with_cases(cases(512)))]
 
     #[test]
     fn predicate_matches_brute_force(checker in scene_strategy(), f in fractions()) {

@@ -6,6 +6,7 @@ use std::path::Path;
 use planar_collision::{Goal, ObstacleError, Scene, SceneError, SceneLoadError, check_scene};
 use proptest::prelude::*;
 
+use crate::common::cases;
 use crate::common::scenes_dir;
 use planar_kinematics::Target;
 
@@ -676,7 +677,7 @@ fn every_config_scene_is_valid() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
 
     /// No text panics the loader.
     #[test]

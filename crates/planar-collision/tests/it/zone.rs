@@ -6,6 +6,7 @@ use planar_collision::{Piece, SafetyZone};
 use planar_geometry::DVec2;
 use proptest::prelude::*;
 
+use crate::common::cases;
 use crate::common::{poly, star_polygon, v};
 
 /// Points along every piece of every loop.
@@ -31,7 +32,7 @@ fn contains(polygons: &[Vec<DVec2>], p: DVec2) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(ProptestConfig::with_cases(cases(128)))]
 
     #[test]
     fn outline_is_at_distance_k(p in star_polygon(3.0, 2.0), k in 0.05f64..2.0) {
@@ -126,7 +127,7 @@ fn c_shape_encloses_a_hole() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
 
     /// Any scale, any k: no panic, and the outline stays at distance k.
     #[test]

@@ -69,8 +69,17 @@ fn robot_and_q() -> impl Strategy<Value = (Robot, Vec<f64>)> {
         })
 }
 
+/// The case count of a property test: `default` (cheap, for `cargo test`),
+/// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    #![proptest_config(ProptestConfig::with_cases(cases(512)))]
 
     #[test]
     fn fk_matches_product_of_unit_matrices((robot, q) in robot_and_q()) {

@@ -181,8 +181,17 @@ mod random_robots {
             })
     }
 
+    /// The case count of a property test: `default` (cheap, for `cargo test`),
+    /// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
+    fn cases(default: u32) -> u32 {
+        std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    }
+
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig { cases: cases(16), ..ProptestConfig::default() })]
 
         /// The same at a fixed orientation, exact by the reduction to the
         /// sub-chains, prismatic joints anywhere.

@@ -223,9 +223,18 @@ mod random_scales {
         })
     }
 
+    /// The case count of a property test: `default` (cheap, for `cargo test`),
+    /// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
+    fn cases(default: u32) -> u32 {
+        std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    }
+
     proptest! {
         // PROPTEST_CASES overrides the count for a deep run.
-        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig { cases: cases(24), ..ProptestConfig::default() })]
 
         /// Scale-free checks of the exact method: every witness meets its
         /// radius to the output tolerance, no radius passes the maximum
