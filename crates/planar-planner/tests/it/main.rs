@@ -12,4 +12,5 @@ mod recheck;
 mod scenes;
 mod serde;
 mod snapshots;
+mod trajectory;
 mod wrap;
