@@ -61,6 +61,18 @@ pub use robot::{
     Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, random_robot, seeded_rng,
 };
 
+/// The case count of a property test over random robots (see
+/// [`random_robot`]): `default`, cheap enough for `cargo test`, or the
+/// `PROPTEST_CASES` environment variable where it is set to a count, for a
+/// deep run (`.ci/run` sets it). Every crate's property tests read it
+/// through here, so one variable deepens them all.
+pub fn proptest_cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
 /// The paper's 5-DOF robot (Table 1), as embedded in the binary: links 50,
 /// 40, 30, 10, 5 cm; limits ±70, ±90, ±60, ±100, ±90 degrees. The crate
 /// keeps its own copy (`data/paper-5dof.toml`, so that it packages on its

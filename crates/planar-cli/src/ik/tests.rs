@@ -166,14 +166,7 @@ fn file() -> impl Strategy<Value = Vec<u8>> {
         })
 }
 
-/// The case count of a property test: `default` (cheap, for `cargo test`),
-/// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
+use planar_kinematics::proptest_cases as cases;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(32)))]

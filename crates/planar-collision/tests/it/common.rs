@@ -125,14 +125,7 @@ pub fn deep_inside(polygon: &Polygon, p: DVec2, eps: f64) -> bool {
             > eps
 }
 
-/// The case count of a property test: `default`, or `PROPTEST_CASES` from
-/// the environment for a deeper run.
-pub fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
+pub use planar_kinematics::proptest_cases as cases;
 
 /// A random robot whose links have widths and may not touch each other: 3
 /// to 9 joints, mostly revolute (links 0 to 4, one in ten of length zero),

@@ -17,12 +17,7 @@ use rand::RngExt;
 
 const ROBOTS: [&str; 4] = ["paper-5dof", "mixed-rprpr", "redundant-7r", "snake-12"];
 
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
+use planar_kinematics::proptest_cases as cases;
 
 /// One solver per robot, built once for the whole test binary.
 fn solvers() -> &'static [Solver] {

@@ -15,13 +15,7 @@ use planar_ik_projection::{IkOptions, Outcome, Solver, Target, Tolerance};
 use planar_kinematics::{Joint, Robot};
 use proptest::prelude::*;
 
-/// Proptest cases: `default`, or `PROPTEST_CASES` where set.
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
+use planar_kinematics::proptest_cases as cases;
 
 /// One joint of an arm of overall scale `scale`: its length `scale` x
 /// 10^(0..6) (`decades`), revolute (+-170 degrees, or random limits) or

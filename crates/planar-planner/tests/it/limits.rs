@@ -17,13 +17,7 @@ use rand::RngExt;
 /// Relative tolerance of the limit checks (the planner keeps 2% away).
 const TOL: f64 = 1e-9;
 
-/// The case count: `default`, or `PROPTEST_CASES` where set.
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
+use planar_kinematics::proptest_cases as cases;
 
 /// 10^x with x uniform in [lo, hi].
 fn log_uniform(rng: &mut rand::rngs::Xoshiro256PlusPlus, lo: f64, hi: f64) -> f64 {

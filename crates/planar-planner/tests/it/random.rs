@@ -86,14 +86,7 @@ fn random_scene(seed: u64) -> Option<Scene> {
     Scene::new(robot, obstacles, k, start, goal).ok()
 }
 
-/// The case count of a property test: `default` (cheap, for `cargo test`),
-/// or `PROPTEST_CASES` from the environment for a deep run (`.ci/run`).
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
+use planar_kinematics::proptest_cases as cases;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: cases(40), ..ProptestConfig::default() })]

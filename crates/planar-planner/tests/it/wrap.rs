@@ -13,13 +13,7 @@ use rand::RngExt;
 
 use crate::recheck::recheck;
 
-/// The case count: `default`, or `PROPTEST_CASES` where set.
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
+use planar_kinematics::proptest_cases as cases;
 
 /// A three-link arm of continuous joints (links 1, 0.8, 0.5).
 fn arm() -> Robot {
