@@ -53,6 +53,7 @@ use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 
 use crate::budget::Budget;
+use crate::nodes::Nodes;
 use crate::rrt::free_prefix;
 use crate::space::Space;
 
@@ -193,12 +194,7 @@ impl PartialOrd for Entry {
 /// One tree (or forest) with its grid.
 #[derive(Debug)]
 struct Tree {
-    dof: usize,
-    q: Vec<f64>,
-    parent: Vec<Option<usize>>,
-    children: Vec<Vec<usize>>,
-    certified: Vec<bool>,
-    alive: Vec<bool>,
+    nodes: Nodes,
     /// The cell of each node.
     cell_of: Vec<usize>,
     cells: Vec<Cell>,
@@ -209,15 +205,25 @@ struct Tree {
     exterior_count: usize,
 }
 
+/// A tree is its nodes and the grid over them: node storage, cutting and
+/// certification come from [`Nodes`].
+impl std::ops::Deref for Tree {
+    type Target = Nodes;
+    fn deref(&self) -> &Nodes {
+        &self.nodes
+    }
+}
+
+impl std::ops::DerefMut for Tree {
+    fn deref_mut(&mut self) -> &mut Nodes {
+        &mut self.nodes
+    }
+}
+
 impl Tree {
     fn new(dof: usize) -> Tree {
         Tree {
-            dof,
-            q: Vec::new(),
-            parent: Vec::new(),
-            children: Vec::new(),
-            certified: Vec::new(),
-            alive: Vec::new(),
+            nodes: Nodes::new(dof),
             cell_of: Vec::new(),
             cells: Vec::new(),
             index: HashMap::new(),
@@ -225,14 +231,6 @@ impl Tree {
             interior: BinaryHeap::new(),
             exterior_count: 0,
         }
-    }
-
-    fn len(&self) -> usize {
-        self.parent.len()
-    }
-
-    fn node(&self, i: usize) -> &[f64] {
-        &self.q[i * self.dof..(i + 1) * self.dof]
     }
 
     /// Whether a cell is on the frontier (`dims` axes of the grid).
@@ -269,15 +267,7 @@ impl Tree {
         iteration: usize,
         goal_distance: f64,
     ) -> usize {
-        let i = self.len();
-        self.q.extend_from_slice(q);
-        self.parent.push(parent);
-        self.children.push(Vec::new());
-        self.certified.push(certified || parent.is_none());
-        self.alive.push(true);
-        if let Some(p) = parent {
-            self.children[p].push(i);
-        }
+        let i = self.nodes.add(q, parent, certified);
         let c = match self.index.get(&coord) {
             Some(&c) => {
                 let cell = &mut self.cells[c];
@@ -393,48 +383,6 @@ impl Tree {
             self.push(c, dims);
             return Some((c, m));
         }
-    }
-
-    /// Cuts `i` and its descendants off the tree.
-    fn cut(&mut self, i: usize) {
-        let mut stack = vec![i];
-        while let Some(j) = stack.pop() {
-            if self.alive[j] {
-                self.alive[j] = false;
-                stack.extend_from_slice(&self.children[j]);
-            }
-        }
-    }
-
-    /// The nodes from the root to `i`.
-    fn branch(&self, mut i: usize) -> Vec<usize> {
-        let mut out = vec![i];
-        while let Some(p) = self.parent[i] {
-            out.push(p);
-            i = p;
-        }
-        out.reverse();
-        out
-    }
-
-    /// Certifies the edges from the root to `i`, root side first; the
-    /// first that fails is cut off (with its subtree) and `false` returned.
-    fn certify(&mut self, checker: &CollisionChecker, i: usize) -> bool {
-        for j in self.branch(i) {
-            if self.certified[j] {
-                continue;
-            }
-            let Some(p) = self.parent[j] else {
-                continue;
-            };
-            if checker.check_motion(self.node(p), self.node(j)).is_free() {
-                self.certified[j] = true;
-            } else {
-                self.cut(j);
-                return false;
-            }
-        }
-        true
     }
 
     /// The live node nearest `q` among `nodes`.

@@ -70,6 +70,7 @@ pub mod astar;
 mod budget;
 mod goal;
 pub mod kpiece;
+mod nodes;
 pub mod paper;
 mod plan;
 pub mod rrt;

@@ -39,6 +39,7 @@ use planar_geometry::wrap_angle;
 use rand::rngs::Xoshiro256PlusPlus;
 
 use crate::budget::Budget;
+use crate::nodes::Nodes;
 use crate::space::Space;
 
 /// Options of RRT-Connect.
@@ -69,57 +70,25 @@ impl Default for RrtOptions {
     }
 }
 
-/// One tree (or forest): nodes in flat storage, their parents, whether the
-/// edge to the parent is certified, and whether the node still hangs on a
-/// root through edges not proven blocked.
+/// One tree (or forest): its [`Nodes`] and the weighted metric of its
+/// nearest-neighbour scan.
 #[derive(Debug)]
 struct Tree {
-    dof: usize,
     weights: Vec<f64>,
     /// Which joints are continuous; `None` when none is (the plain scan).
     continuous: Option<Vec<bool>>,
-    q: Vec<f64>,
-    parent: Vec<Option<usize>>,
-    children: Vec<Vec<usize>>,
-    certified: Vec<bool>,
-    alive: Vec<bool>,
+    nodes: Nodes,
 }
 
 impl Tree {
     fn new(space: &Space) -> Tree {
         Tree {
-            dof: space.dof(),
             weights: space.weights().to_vec(),
             continuous: space
                 .has_continuous()
                 .then(|| (0..space.dof()).map(|i| space.is_continuous(i)).collect()),
-            q: Vec::new(),
-            parent: Vec::new(),
-            children: Vec::new(),
-            certified: Vec::new(),
-            alive: Vec::new(),
+            nodes: Nodes::new(space.dof()),
         }
-    }
-
-    fn len(&self) -> usize {
-        self.parent.len()
-    }
-
-    fn node(&self, i: usize) -> &[f64] {
-        &self.q[i * self.dof..(i + 1) * self.dof]
-    }
-
-    fn add(&mut self, q: &[f64], parent: Option<usize>, certified: bool) -> usize {
-        let i = self.len();
-        self.q.extend_from_slice(q);
-        self.parent.push(parent);
-        self.children.push(Vec::new());
-        self.certified.push(certified || parent.is_none());
-        self.alive.push(true);
-        if let Some(p) = parent {
-            self.children[p].push(i);
-        }
-        i
     }
 
     /// The live node nearest `q` (continuous joints the short way round).
@@ -154,47 +123,20 @@ impl Tree {
         }
         best
     }
+}
 
-    /// Cuts `i` and its descendants off the tree.
-    fn cut(&mut self, i: usize) {
-        let mut stack = vec![i];
-        while let Some(j) = stack.pop() {
-            if self.alive[j] {
-                self.alive[j] = false;
-                stack.extend_from_slice(&self.children[j]);
-            }
-        }
+/// A tree is its nodes and what its search adds to them: node storage,
+/// cutting and certification come from [`Nodes`].
+impl std::ops::Deref for Tree {
+    type Target = Nodes;
+    fn deref(&self) -> &Nodes {
+        &self.nodes
     }
+}
 
-    /// The nodes from the root to `i`.
-    fn branch(&self, mut i: usize) -> Vec<usize> {
-        let mut out = vec![i];
-        while let Some(p) = self.parent[i] {
-            out.push(p);
-            i = p;
-        }
-        out.reverse();
-        out
-    }
-
-    /// Certifies the edges from the root to `i`, root side first; the
-    /// first that fails is cut off (with its subtree) and `false` returned.
-    fn certify(&mut self, checker: &CollisionChecker, i: usize) -> bool {
-        for j in self.branch(i) {
-            if self.certified[j] {
-                continue;
-            }
-            let Some(p) = self.parent[j] else {
-                continue;
-            };
-            if checker.check_motion(self.node(p), self.node(j)).is_free() {
-                self.certified[j] = true;
-            } else {
-                self.cut(j);
-                return false;
-            }
-        }
-        true
+impl std::ops::DerefMut for Tree {
+    fn deref_mut(&mut self) -> &mut Nodes {
+        &mut self.nodes
     }
 }
 
