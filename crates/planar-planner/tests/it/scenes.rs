@@ -15,10 +15,14 @@ fn scene(name: &str) -> Scene {
     Scene::load(path).unwrap()
 }
 
+/// The default options with `method` and `seed`, and a deadline generous
+/// enough that a loaded machine cannot turn a plan into a timeout: what a
+/// plan computes is bounded by counts of work, the clock only cancels.
 fn options(method: Method, seed: u64) -> PlannerOptions {
     PlannerOptions {
         method,
         seed,
+        timeout: std::time::Duration::from_secs(600),
         ..PlannerOptions::default()
     }
 }
