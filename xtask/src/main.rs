@@ -157,6 +157,8 @@ fn workspace_version(root: &Path) -> Result<String, String> {
 fn package(rest: &[String]) -> Result<(), String> {
     let root = root();
     let libraries: Vec<&str> = xtask::ALLOWED.iter().map(|(name, _)| *name).collect();
+    let version = workspace_version(&root)?;
+    forget_unpacked(&libraries, &version)?;
     let mut command = cargo();
     command.args(["package"]);
     for name in &libraries {
@@ -164,7 +166,6 @@ fn package(rest: &[String]) -> Result<(), String> {
     }
     command.args(rest);
     run(command)?;
-    let version = workspace_version(&root)?;
     let unpacked = |name: &str| {
         root.join("target/package")
             .join(format!("{name}-{version}"))
@@ -185,6 +186,37 @@ fn package(rest: &[String]) -> Result<(), String> {
         run(command)?;
     }
     eprintln!("xtask: every library crate packages, verifies and passes its doc tests");
+    Ok(())
+}
+
+/// Removes cargo's unpacked copies of our library crates at `version` from
+/// its registry cache (`$CARGO_HOME/registry/src/*/NAME-VERSION`).
+/// `cargo package` verifies each crate against the others as packaged,
+/// through a temporary registry, and cargo unpacks those into the cache
+/// only where no copy of that name and version is there yet: an earlier
+/// run's copy (older sources, same version 0.1.0) would be verified
+/// against instead, and fail on items added since. No real dependency has
+/// these names.
+fn forget_unpacked(libraries: &[&str], version: &str) -> Result<(), String> {
+    let home = match std::env::var_os("CARGO_HOME") {
+        Some(home) => PathBuf::from(home),
+        None => match std::env::var_os("HOME") {
+            Some(home) => PathBuf::from(home).join(".cargo"),
+            None => return Ok(()),
+        },
+    };
+    let Ok(registries) = std::fs::read_dir(home.join("registry/src")) else {
+        return Ok(());
+    };
+    for registry in registries.flatten() {
+        for name in libraries {
+            let copy = registry.path().join(format!("{name}-{version}"));
+            if copy.is_dir() {
+                std::fs::remove_dir_all(&copy)
+                    .map_err(|e| format!("cannot remove {}: {e}", copy.display()))?;
+            }
+        }
+    }
     Ok(())
 }
 
