@@ -284,8 +284,10 @@ impl Stage {
     }
 }
 
-/// A plan: the geometric path and its timed waypoints.
-#[derive(Debug, Clone, PartialEq)]
+/// A plan: the geometric path and its timed waypoints. Two plans are
+/// equal when everything but [`Plan::elapsed`] is: the same scene, seed
+/// and options give equal plans.
+#[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Plan {
     /// The path's vertices, internal units, from the start to a
@@ -305,6 +307,16 @@ pub struct Plan {
     pub stage: Stage,
     /// Wall-clock planning time (not part of the deterministic output).
     pub elapsed: Duration,
+}
+
+impl PartialEq for Plan {
+    /// Everything but the wall-clock `elapsed`.
+    fn eq(&self, other: &Plan) -> bool {
+        self.path == other.path
+            && self.waypoints == other.waypoints
+            && self.trajectory == other.trajectory
+            && self.stage == other.stage
+    }
 }
 
 /// Why there is no plan: each reads as a sentence a user can act on.

@@ -87,7 +87,7 @@ use disprove::Proven;
 use reversed::Reversed;
 
 pub(crate) use outcome::check_seed;
-pub use outcome::{IkStage, Outcome, SeedError, Solution, Target, Unreachable};
+pub use outcome::{IkStage, NotSolved, Outcome, SeedError, Solution, Target, Unreachable};
 pub(crate) use verify::tight_position_tolerance;
 
 /// How closely an answer must meet its target, and how much room a proof

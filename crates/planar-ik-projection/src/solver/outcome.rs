@@ -131,6 +131,49 @@ impl Outcome {
             _ => None,
         }
     }
+
+    /// The outcome as a `Result`, for `?`: the solution, or why there is
+    /// none ([`NotSolved`], an error).
+    ///
+    /// # Errors
+    /// [`NotSolved::Unreachable`] with the proof, or [`NotSolved::Failed`].
+    pub fn into_result(self) -> Result<Solution, NotSolved> {
+        match self {
+            Outcome::Solved(s) => Ok(s),
+            Outcome::Unreachable(why) => Err(NotSolved::Unreachable(why)),
+            Outcome::Failed => Err(NotSolved::Failed),
+        }
+    }
+}
+
+/// Why [`Outcome::into_result`] has no solution.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum NotSolved {
+    /// Proven out of reach.
+    Unreachable(Unreachable),
+    /// Not solved within the budget; reachability undecided.
+    Failed,
+}
+
+impl std::fmt::Display for NotSolved {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotSolved::Unreachable(why) => write!(f, "the target is out of reach: {why}"),
+            NotSolved::Failed => f.write_str(
+                "the target was not solved within the budget (its reachability is undecided)",
+            ),
+        }
+    }
+}
+
+impl std::error::Error for NotSolved {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            NotSolved::Unreachable(why) => Some(why),
+            NotSolved::Failed => None,
+        }
+    }
 }
 
 /// Why a joint-vector seed was refused ([`Solver::try_solve_seeded`],

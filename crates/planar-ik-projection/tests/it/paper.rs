@@ -113,3 +113,31 @@ fn projection_answers_nearly_every_paper_pose_target() {
         samples.len()
     );
 }
+
+/// `Outcome::into_result`: the solution for `?`, or why there is none with
+/// the proof as its source.
+#[test]
+fn outcomes_convert_into_results() {
+    use planar_ik_projection::NotSolved;
+    use std::error::Error;
+    let solver = Solver::new(&paper_robot());
+    let solved = solver.solve(&eq5());
+    let q = solved.solution().map(|s| s.q.clone());
+    let solution = solved.into_result().expect("Eq. (5) is solved");
+    assert_eq!(Some(solution.q), q);
+    let far = Target::Pose {
+        position: DVec2::new(500.0, 0.0),
+        phi: 0.0,
+    };
+    let err = solver.solve(&far).into_result().unwrap_err();
+    assert!(matches!(err, NotSolved::Unreachable(_)), "{err:?}");
+    assert!(
+        err.to_string().starts_with("the target is out of reach: "),
+        "{err}"
+    );
+    assert!(err.source().is_some());
+    assert_eq!(
+        Outcome::Failed.into_result().unwrap_err(),
+        NotSolved::Failed
+    );
+}

@@ -243,3 +243,20 @@ fn a_cancelled_plan_is_a_timeout() {
         );
     }
 }
+
+/// Issue 22: `Plan: PartialEq` leaves the wall-clock `elapsed` out, so two
+/// plans of the same scene, seed and options compare equal, and another
+/// seed's plan does not.
+#[test]
+fn same_seed_plans_compare_equal() {
+    let scene = scene("u-trap");
+    let plan = |seed| {
+        Planner::new(scene.clone(), options(seed, 600_000))
+            .plan()
+            .unwrap()
+    };
+    let (a, mut b) = (plan(3), plan(3));
+    b.elapsed += Duration::from_secs(1);
+    assert_eq!(a, b);
+    assert_ne!(a, plan(4));
+}
