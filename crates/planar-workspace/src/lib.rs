@@ -48,7 +48,7 @@ pub use paper::{paper_max, paper_min};
 pub use planar_ik_projection::boundary::{self, BoundaryCurves, Candidate};
 pub use planar_ik_projection::oriented;
 pub use polar::{
-    Interval, MAX_COARSE, MAX_SAMPLES, Workspace, WorkspaceMethod, WorkspaceOptions,
+    Interval, MAX_COARSE, MAX_SAMPLES, PolarMap, Workspace, WorkspaceMethod, WorkspaceOptions,
     WorkspaceOptionsError, area, monte_carlo_radii,
 };
 

@@ -771,6 +771,18 @@ impl Workspace {
         self.sampled_ray(alpha)
     }
 
+    /// The workspace on `n` equally spaced rays over the full turn, at the
+    /// angles of `planar workspace --rays n` (ray k at 360 k / n degrees,
+    /// in radians), with its [`area`](PolarMap::area). `n = 0` gives no
+    /// rays and area 0.
+    pub fn rays(&self, n: usize) -> PolarMap {
+        let alpha: Vec<f64> = (0..n)
+            .map(|k| ((360.0 * k as f64 / n as f64) % 360.0).to_radians())
+            .collect();
+        let intervals = alpha.iter().map(|&a| self.ray(a)).collect();
+        PolarMap { alpha, intervals }
+    }
+
     /// The sampled search: coarse radii and Monte Carlo crossings, then
     /// bisection at every change of membership.
     fn sampled_ray(&self, alpha: f64) -> Vec<Interval> {
@@ -841,6 +853,26 @@ impl Workspace {
             i = j + 1;
         }
         intervals
+    }
+}
+
+/// The workspace on equally spaced rays over the full turn
+/// ([`Workspace::rays`]).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PolarMap {
+    /// The rays' polar angles, radians, world frame, from the base:
+    /// 2 pi k / n for k = 0..n.
+    pub alpha: Vec<f64>,
+    /// The reachable intervals of each ray, in the order of `alpha`.
+    pub intervals: Vec<Vec<Interval>>,
+}
+
+impl PolarMap {
+    /// The area of the workspace, length units squared, by [`area`]
+    /// (each ray stands for its wedge of 2 pi / n).
+    pub fn area(&self) -> f64 {
+        area(&self.intervals)
     }
 }
 

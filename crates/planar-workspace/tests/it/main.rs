@@ -93,6 +93,15 @@ fn stretched_arm_and_area() {
     assert!(rays[18].is_empty() || rays[18][0].r[1] < 135.0);
     let a = area(&rays);
     assert!(a > 0.0 && a < std::f64::consts::PI * 135.0 * 135.0);
+    // `Workspace::rays` is the same 36 rays (at the CLI's angles) and area.
+    let map = ws.rays(36);
+    assert_eq!(map.alpha.len(), 36);
+    for (k, (&alpha, intervals)) in map.alpha.iter().zip(&map.intervals).enumerate() {
+        assert_eq!(alpha, (k as f64 * 10.0).to_radians());
+        assert_eq!(intervals, &rays[k]);
+    }
+    assert_eq!(map.area(), a);
+    assert_eq!(ws.rays(0).area(), 0.0);
 }
 
 #[test]
