@@ -462,6 +462,39 @@ impl Solver {
         self.solve_near(target, None, Vec::new())
     }
 
+    /// Solves every target, on `threads` threads (at least 1; 0 means all
+    /// the machine's cores), in input order: `out[i]` is exactly
+    /// `self.solve(&targets[i])`, whatever the thread count. The targets
+    /// are cut into one contiguous chunk per thread (std's scoped threads:
+    /// no pool, no dependency), so a batch much larger than the thread
+    /// count keeps every core busy.
+    pub fn solve_batch(&self, targets: &[Target], threads: usize) -> Vec<Outcome> {
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
+        let chunk = targets.len().div_ceil(threads.max(1)).max(1);
+        if threads <= 1 || targets.len() <= chunk {
+            return targets.iter().map(|t| self.solve(t)).collect();
+        }
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = targets
+                .chunks(chunk)
+                .map(|part| {
+                    scope.spawn(move || part.iter().map(|t| self.solve(t)).collect::<Vec<_>>())
+                })
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| match h.join() {
+                    Ok(part) => part,
+                    Err(panic) => std::panic::resume_unwind(panic),
+                })
+                .collect()
+        })
+    }
+
     /// As [`Solver::solve`], or [`Solver::solve_seeded`] with a `seed`, the
     /// answer's joint vector built in `buffer`'s allocation (its contents do
     /// not matter). A batch that hands each answer's vector back solves its

@@ -141,3 +141,37 @@ fn outcomes_convert_into_results() {
         NotSolved::Failed
     );
 }
+
+/// `Solver::solve_batch` answers every target as `solve` does, in input
+/// order, on any number of threads.
+#[test]
+fn batches_answer_in_order_as_single_solves_do() {
+    let robot = paper_robot();
+    let solver = Solver::new(&robot);
+    let mut rng = planar_kinematics::seeded_rng(7);
+    let targets: Vec<Target> = (0..97)
+        .map(|k| {
+            use rand::RngExt;
+            let x: f64 = rng.random_range(-140.0..140.0);
+            let y: f64 = rng.random_range(-140.0..140.0);
+            if k % 3 == 0 {
+                Target::Position(DVec2::new(x, y))
+            } else {
+                Target::Pose {
+                    position: DVec2::new(x, y),
+                    phi: rng.random_range(-3.0..3.0),
+                }
+            }
+        })
+        .collect();
+    let single: Vec<Outcome> = targets.iter().map(|t| solver.solve(t)).collect();
+    assert!(single.iter().any(|o| o.solution().is_some()));
+    for threads in [0, 1, 2, 5, 200] {
+        assert_eq!(
+            solver.solve_batch(&targets, threads),
+            single,
+            "{threads} threads"
+        );
+    }
+    assert!(solver.solve_batch(&[], 3).is_empty());
+}
