@@ -106,6 +106,22 @@ impl Default for Timing {
     }
 }
 
+impl Timing {
+    /// `safety` where it is in (0, 1], else the default 0.98.
+    pub(crate) fn used_safety(&self) -> f64 {
+        if self.safety > 0.0 && self.safety <= 1.0 {
+            self.safety
+        } else {
+            0.98
+        }
+    }
+
+    /// `dt` where it is positive, else the default 0.01 s.
+    pub(crate) fn used_dt(&self) -> f64 {
+        if self.dt > 0.0 { self.dt } else { 0.01 }
+    }
+}
+
 /// A configuration at a time, with its velocity.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -566,12 +582,8 @@ pub fn parameterise(
         velocity: vmax,
         acceleration: amax,
     } = limits(robot);
-    let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
-        timing.safety
-    } else {
-        0.98
-    };
-    let dt_max = if timing.dt > 0.0 { timing.dt } else { 0.01 };
+    let safety = timing.used_safety();
+    let dt_max = timing.used_dt();
     let Some(first) = path.first() else {
         return Ok(Vec::new());
     };

@@ -77,17 +77,13 @@ pub fn smooth_trajectory(
         velocity: vmax,
         acceleration: amax,
     } = limits(robot);
-    let safety = if timing.safety > 0.0 && timing.safety <= 1.0 {
-        timing.safety
-    } else {
-        0.98
-    };
+    let safety = timing.used_safety();
     // Limits beyond RATE_CAP (file limits may be any finite number) are
     // taken as RATE_CAP: a lower limit is kept too, and the squares of
     // the time law stay finite.
     let vmax: Vec<f64> = vmax.iter().map(|v| (safety * v).min(RATE_CAP)).collect();
     let amax: Vec<f64> = amax.iter().map(|a| (safety * a).min(RATE_CAP)).collect();
-    let dt_max = if timing.dt > 0.0 { timing.dt } else { 0.01 };
+    let dt_max = timing.used_dt();
     // Consecutive duplicates removed.
     let mut vertices: Vec<Vec<f64>> = Vec::with_capacity(path.len());
     for q in path {
