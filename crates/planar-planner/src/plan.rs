@@ -16,7 +16,7 @@ use crate::kpiece::{self, KpieceOptions};
 use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
-use crate::space::{Space, simplify};
+use crate::space::Space;
 use crate::timing::{PathError, Timing, Waypoint};
 use crate::trajectory::{Trajectory, TrajectoryOptions, smooth_trajectory};
 
@@ -955,7 +955,7 @@ impl Planner {
         stage: Stage,
         started: Instant,
     ) -> Result<Plan, NoPath> {
-        let path = simplify(path);
+        let path = self.space.simplify(path);
         let checker = self.scene.checker();
         for w in path.windows(2) {
             if let MotionCheck::Blocked { t, cause, .. } = checker.check_motion(&w[0], &w[1]) {

@@ -163,6 +163,31 @@ impl Space {
     pub fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
         a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect()
     }
+
+    /// Removes repeated vertices and merges consecutive collinear segments
+    /// (same direction), keeping the first and last vertex exactly. Two
+    /// segments whose merged motion would turn a continuous joint by more
+    /// than pi stay apart, so every motion of the result still goes the
+    /// short way round (docs/formats.md).
+    pub fn simplify(&self, path: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(path.len());
+        for q in path {
+            if out.last().is_some_and(|p| p == &q) {
+                continue;
+            }
+            if out.len() >= 2 {
+                let a = &out[out.len() - 2];
+                let b = &out[out.len() - 1];
+                let short = (0..q.len())
+                    .all(|i| !self.is_continuous(i) || (q[i] - a[i]).abs() <= std::f64::consts::PI);
+                if short && collinear(a, b, &q) {
+                    out.pop();
+                }
+            }
+            out.push(q);
+        }
+        out
+    }
 }
 
 /// Unweighted Euclidean joint-space length of a polyline (radians and
@@ -195,26 +220,6 @@ pub fn end_path_length(robot: &Robot, path: &[Vec<f64>], per_segment: usize) -> 
         }
     }
     total
-}
-
-/// Removes repeated vertices and merges consecutive collinear segments
-/// (same direction), keeping the first and last vertex exactly.
-pub fn simplify(path: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
-    let mut out: Vec<Vec<f64>> = Vec::with_capacity(path.len());
-    for q in path {
-        if out.last().is_some_and(|p| p == &q) {
-            continue;
-        }
-        if out.len() >= 2 {
-            let a = &out[out.len() - 2];
-            let b = &out[out.len() - 1];
-            if collinear(a, b, &q) {
-                out.pop();
-            }
-        }
-        out.push(q);
-    }
-    out
 }
 
 /// Whether b lies on the segment from a to c, going the same way (up to
@@ -270,5 +275,33 @@ mod tests {
         // A path's length is that of its motions as written.
         let path = vec![a.to_vec(), b.to_vec()];
         assert!((space.path_length(&path) - 72f64.sqrt()).abs() < 1e-12);
+    }
+
+    /// Collinear motions merge, but never into one that turns a
+    /// continuous joint by more than pi (it was found on a random arm:
+    /// two turns of 2.0 and 2.04 rad became one of 4.04).
+    #[test]
+    fn simplify_merges_collinear_motions_but_keeps_the_short_way() {
+        let space = wrapped();
+        let path = |xs: &[f64]| xs.iter().map(|&x| vec![x, 0.5 * x]).collect::<Vec<_>>();
+        // On the limited joint alone any run merges.
+        let merged = space.simplify(vec![
+            vec![0.0, 0.0],
+            vec![0.0, 1.0],
+            vec![0.0, 1.0],
+            vec![0.0, 2.5],
+        ]);
+        assert_eq!(merged, vec![vec![0.0, 0.0], vec![0.0, 2.5]]);
+        // 1.0 + 1.0 rad on the continuous joint merges; 2.0 + 2.0 does not.
+        assert_eq!(space.simplify(path(&[0.0, 1.0, 2.0])), path(&[0.0, 2.0]));
+        assert_eq!(
+            space.simplify(path(&[0.0, 2.0, 4.0])),
+            path(&[0.0, 2.0, 4.0])
+        );
+        // A run of four is merged as far as pi allows.
+        assert_eq!(
+            space.simplify(path(&[0.0, 1.0, 2.0, 3.0, 4.0])),
+            path(&[0.0, 3.0, 4.0])
+        );
     }
 }
