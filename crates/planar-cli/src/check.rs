@@ -288,15 +288,8 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
         Goal::Q(_) => None,
     };
     if let Some(point) = goal_point {
-        let zone = scene.obstacles().iter().enumerate().find(|(_, p)| {
-            let d = p.distance_to_point(point);
-            if k > 0.0 {
-                d < k
-            } else {
-                d == 0.0 && !p.edges().any(|e| e.contains_point(point))
-            }
-        });
-        if let Some((i, p)) = zone {
+        // The planner's rule (a point on the zone's edge is left to it).
+        if let Some((i, d)) = scene.zone_holding(point) {
             let _ = writeln!(
                 text,
                 "  note: the goal point is {} obstacle {} (distance {}{unit}): no free configuration reaches it",
@@ -306,7 +299,7 @@ fn check_scene(path: &Path, scene: &Scene) -> Result<Outcome, Failure> {
                     "inside"
                 },
                 i + 1,
-                short(p.distance_to_point(point))
+                short(d)
             );
         }
         let reach = point.distance(robot.base().translation);

@@ -95,7 +95,12 @@ pub(crate) fn load_timed(path: &Path, robot: &Robot) -> Result<Vec<(f64, Vec<f64
         .enumerate()
         .map(|(i, w)| {
             let bad = |field: &str, what: &str| {
-                Failure::input(format!("{name}: `waypoints[{i}].{field}` {what}"))
+                // The JSON index (from 0), then the waypoint counted from 1
+                // as joints and values are.
+                Failure::input(format!(
+                    "{name}: `waypoints[{i}].{field}` (waypoint {}) {what}",
+                    i + 1
+                ))
             };
             let t = w
                 .get("t")

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use planar_geometry::Polygon;
+use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::toml_util::{ReadError, read_to_string_capped};
 use planar_kinematics::{Robot, Target};
 
@@ -258,6 +258,32 @@ impl Scene {
             .iter()
             .map(|p| SafetyZone::new(p, self.safety_distance()))
             .collect()
+    }
+
+    /// The first obstacle (0-based index) whose safety zone clearly holds
+    /// `point`, with the point's distance from it, length units: closer
+    /// than k by more than 1e-9 of the reach (at least 1e-9), or for
+    /// k = 0 strictly inside the polygon by that much. A point on the
+    /// zone's edge is not held: no configuration whose end point is there
+    /// is free, but the search decides, so `planar check` and `planar
+    /// plan` both leave it to the planner.
+    pub fn zone_holding(&self, point: DVec2) -> Option<(usize, f64)> {
+        let k = self.safety_distance();
+        let eps = 1e-9 * self.robot().max_reach().max(1.0);
+        self.obstacles()
+            .iter()
+            .enumerate()
+            .find_map(|(i, obstacle)| {
+                let d = obstacle.distance_to_point(point);
+                let inside = if k > 0.0 {
+                    d < k - eps
+                } else {
+                    obstacle.contains_point(point)
+                        && d == 0.0
+                        && obstacle.edges().all(|e| e.distance_to_point(point) > eps)
+                };
+                inside.then_some((i, d))
+            })
     }
 }
 

@@ -112,25 +112,15 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
     };
     let point = target.position();
     // Claimed only when clearly inside: a goal on the zone's boundary is
-    // left to the search.
-    let eps = 1e-9 * robot.max_reach().max(1.0);
-    for (i, obstacle) in scene.obstacles().iter().enumerate() {
-        let d = obstacle.distance_to_point(point);
-        let inside = if k > 0.0 {
-            d < k - eps
-        } else {
-            obstacle.contains_point(point)
-                && d == 0.0
-                && obstacle.edges().all(|e| e.distance_to_point(point) > eps)
-        };
-        if inside {
-            return Err(NoPath::GoalInZone {
-                obstacle: i + 1,
-                distance: d,
-                safety_distance: k,
-            });
-        }
+    // left to the search (`planar check` says the same).
+    if let Some((i, d)) = scene.zone_holding(point) {
+        return Err(NoPath::GoalInZone {
+            obstacle: i + 1,
+            distance: d,
+            safety_distance: k,
+        });
     }
+    let eps = 1e-9 * robot.max_reach().max(1.0);
     if let (Target::Pose { position, phi }, Some(last)) = (target, robot.joints().last())
         && last.is_revolute()
         && k > 0.0

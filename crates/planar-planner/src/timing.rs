@@ -442,7 +442,8 @@ pub fn pacing(robot: &Robot, path: &[Vec<f64>]) -> (usize, &'static str) {
 /// waypoints at equal steps (to 1e-9 relative).
 ///
 /// # Errors
-/// A sentence naming the first waypoint and joint at fault.
+/// A sentence naming the first waypoint and joint at fault, both counted
+/// from 1 (intervals of nonzero length too), values in internal units.
 pub fn check_waypoints(robot: &Robot, waypoints: &[Waypoint]) -> Result<(), String> {
     let JointRates {
         velocity: vmax,
@@ -457,8 +458,10 @@ pub fn check_waypoints(robot: &Robot, waypoints: &[Waypoint]) -> Result<(), Stri
         let dt = p[1].t - p[0].t;
         if !(p[1].t.is_finite() && dt >= 0.0) {
             return Err(format!(
-                "t goes from {} to {} at waypoint {k}",
-                p[0].t, p[1].t
+                "t goes from {} to {} at waypoint {}",
+                p[0].t,
+                p[1].t,
+                k + 2
             ));
         }
         if dt == 0.0 {
@@ -470,10 +473,12 @@ pub fn check_waypoints(robot: &Robot, waypoints: &[Waypoint]) -> Result<(), Stri
         let v: Vec<f64> = (0..n).map(|i| (p[1].q[i] - p[0].q[i]) / dt).collect();
         if let Some(i) = (0..n).find(|&i| exceeds(v[i].abs(), vmax[i])) {
             return Err(format!(
-                "joint {}: velocity {} over {} at waypoint {k}",
+                "joint {}: velocity {} over {} from waypoint {} to {}",
                 i + 1,
                 v[i],
-                vmax[i]
+                vmax[i],
+                k + 1,
+                k + 2
             ));
         }
         intervals.push((dt, v));
@@ -493,10 +498,12 @@ pub fn check_waypoints(robot: &Robot, waypoints: &[Waypoint]) -> Result<(), Stri
         let shortest = dt0.min(*dt1);
         if let Some(i) = (0..n).find(|&i| exceeds((v1[i] - v0[i]).abs() / shortest, amax[i])) {
             return Err(format!(
-                "joint {}: acceleration {} over {} at interval {k}",
+                "joint {}: acceleration {} over {} between timed intervals {} and {}",
                 i + 1,
                 (v1[i] - v0[i]).abs() / shortest,
-                amax[i]
+                amax[i],
+                k + 1,
+                k + 2
             ));
         }
     }
@@ -513,8 +520,10 @@ pub fn check_waypoints(robot: &Robot, waypoints: &[Waypoint]) -> Result<(), Stri
                 let j = third_difference(p, i) / (dt * dt * dt);
                 if exceeds(j.abs(), limit) {
                     return Err(format!(
-                        "joint {}: jerk {j} over {limit} at waypoint {k}",
-                        i + 1
+                        "joint {}: jerk {j} over {limit} over waypoints {} to {}",
+                        i + 1,
+                        k + 1,
+                        k + 4
                     ));
                 }
             }

@@ -437,7 +437,7 @@ fn render_plan_is_validated_fully() {
         (
             "decreasing.json",
             r#"{"t":0,"q":[0,0,0,0,0]},{"t":1,"q":[0,0,0,0,0]},{"t":0.5,"q":[0,0,0,0,0]}"#,
-            &["`waypoints[2].t`", "non-decreasing"],
+            &["`waypoints[2].t` (waypoint 3)", "non-decreasing"],
         ),
         (
             "string-t.json",
@@ -452,7 +452,12 @@ fn render_plan_is_validated_fully() {
         (
             "limits.json",
             r#"{"t":0,"q":[0,0,0,0,0]},{"t":1,"q":[0,0,95,0,0]}"#,
-            &["`waypoints[1].q`", "value 3", "95", "[-60, 60]"],
+            &[
+                "`waypoints[1].q` (waypoint 2)",
+                "value 3",
+                "95",
+                "[-60, 60]",
+            ],
         ),
         (
             "length.json",

@@ -148,6 +148,31 @@ fn scene_with_goal(name: &str, goal: &str) -> String {
     temp(name, &text).display().to_string()
 }
 
+/// `check` and `plan` agree on a goal point at the edge of a safety zone
+/// (within 1e-9 of the reach: left to the search by both) and on one
+/// clearly inside it (both say so). `check` used `d < k`, the planner
+/// `d < k - eps`, so a point 1e-10 inside the edge got a note from one and
+/// a search from the other.
+#[test]
+fn check_and_plan_agree_at_the_zone_edge() {
+    for (name, y, inside) in [
+        ("edge.toml", "41.9999999999", false),
+        ("inside.toml", "41.9", true),
+    ] {
+        let path = scene_with_goal(name, &format!("position = [70.0, {y}]"));
+        let check = planar(&["check", &path]);
+        assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+        let noted = stdout(&check).contains("inside the safety zone of obstacle 1");
+        assert_eq!(noted, inside, "{y}: {}", stdout(&check));
+        let plan = planar(&["plan", &path, "--timeout-ms", "300"]);
+        let answer = json(&plan);
+        let refused = answer["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("safety zone of obstacle 1"));
+        assert_eq!(refused, inside, "{y}: {answer}");
+    }
+}
+
 #[test]
 fn unreachable_goal_is_no_path_quickly() {
     let path = scene_with_goal("far.toml", "position = [200.0, 0.0]");
