@@ -274,13 +274,17 @@ pub enum SceneError {
     StartOutsideLimits {
         /// Joint number, from 1.
         joint: usize,
-        /// The value, file units.
+        /// The value, in the caller's units: file units (degrees) for a
+        /// scene file, internal units (radians) for [`Scene::new`].
+        ///
+        /// [`Scene::new`]: crate::Scene::new
         value: f64,
-        /// Lower limit, file units.
+        /// Lower limit, the same units.
         min: f64,
-        /// Upper limit, file units.
+        /// Upper limit, the same units.
         max: f64,
-        /// ` deg` for a revolute joint, empty for a prismatic one.
+        /// ` deg` or ` rad` for a revolute joint (file or internal units),
+        /// empty for a prismatic one.
         unit: &'static str,
     },
     /// The robot's base lies in an obstacle's safety zone, so no

@@ -17,7 +17,7 @@ use planar_kinematics::{LoadError, MAX_LENGTH, Robot};
 use toml::{Table, Value};
 
 use crate::error::{ObstacleError, SceneError};
-use crate::scene::{Goal, Scene};
+use crate::scene::{Goal, Scene, Units};
 use planar_kinematics::Target;
 
 const SCENE_KEYS: &str = "robot, safety_distance, obstacles, start, goal";
@@ -278,7 +278,9 @@ pub(crate) fn scene_from_str(text: &str, dir: &Path) -> Result<Scene, SceneError
         _ => return Err(SceneError::GoalForms { found }),
     };
 
-    Ok(Scene::new(robot, obstacles, safety_distance, start, goal)?.with_robot_path(robot_path))
+    // Errors in the file's units (degrees), as the file gave the values.
+    let scene = Scene::build(robot, obstacles, safety_distance, start, goal, Units::File)?;
+    Ok(scene.with_robot_path(robot_path))
 }
 
 fn parse_obstacle(item: &Value) -> Result<Polygon, ObstacleError> {

@@ -78,6 +78,26 @@ impl Scene {
         start: Vec<f64>,
         goal: Goal,
     ) -> Result<Scene, SceneError> {
+        Scene::build(
+            robot,
+            obstacles,
+            safety_distance,
+            start,
+            goal,
+            Units::Internal,
+        )
+    }
+
+    /// [`Scene::new`], its errors in `units` (a scene file's loader asks
+    /// for file units: degrees for revolute angles).
+    pub(crate) fn build(
+        robot: Robot,
+        obstacles: Vec<Polygon>,
+        safety_distance: f64,
+        start: Vec<f64>,
+        goal: Goal,
+        units: Units,
+    ) -> Result<Scene, SceneError> {
         check_task(&robot, &start, &goal)?;
         let checker = CollisionChecker::new(robot, obstacles, safety_distance)?;
         if let Some((obstacle, distance)) = checker.base_violation() {
@@ -89,7 +109,7 @@ impl Scene {
                 safety_distance,
             });
         }
-        Scene::validated(None, checker, start, goal)
+        Scene::validated(None, checker, start, goal, units)
     }
 
     /// The same robot and obstacles with another start and goal (internal
@@ -102,7 +122,13 @@ impl Scene {
     /// non-finite values, a start outside the limits or in collision.
     pub fn with_task(&self, start: Vec<f64>, goal: Goal) -> Result<Scene, SceneError> {
         check_task(self.robot(), &start, &goal)?;
-        Scene::validated(self.robot_path.clone(), self.checker.clone(), start, goal)
+        Scene::validated(
+            self.robot_path.clone(),
+            self.checker.clone(),
+            start,
+            goal,
+            Units::Internal,
+        )
     }
 
     /// The start's limits and freedom, on a checker whose base is known to
@@ -112,17 +138,29 @@ impl Scene {
         checker: CollisionChecker,
         start: Vec<f64>,
         goal: Goal,
+        units: Units,
     ) -> Result<Scene, SceneError> {
         let safety_distance = checker.safety_distance();
         if let Err(v) = checker.robot().check_limits(&start, 0.0) {
             let joint = &checker.robot().joints()[v.index];
-            let [min, max] = joint.file_limits();
+            let (value, [min, max], unit) = match units {
+                Units::File => (
+                    joint.value_to_file_units(v.value),
+                    joint.file_limits(),
+                    if joint.is_revolute() { " deg" } else { "" },
+                ),
+                Units::Internal => (
+                    v.value,
+                    [joint.min(), joint.max()],
+                    if joint.is_revolute() { " rad" } else { "" },
+                ),
+            };
             return Err(SceneError::StartOutsideLimits {
                 joint: v.index + 1,
-                value: joint.value_to_file_units(v.value),
+                value,
                 min,
                 max,
-                unit: if joint.is_revolute() { " deg" } else { "" },
+                unit,
             });
         }
         match checker.check(&start) {
@@ -285,6 +323,15 @@ impl Scene {
                 inside.then_some((i, d))
             })
     }
+}
+
+/// The units a scene's errors are given in: those of the caller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Units {
+    /// Radians for revolute angles ([`Scene::new`], [`Scene::with_task`]).
+    Internal,
+    /// Degrees for revolute angles (scene files).
+    File,
 }
 
 fn finite(key: &'static str, values: &[f64]) -> Result<(), SceneError> {

@@ -98,12 +98,18 @@ pub enum JointError {
         /// The upper limit as given.
         max: f64,
     },
-    /// A revolute limit outside [-360, 360] degrees.
-    #[error("field `{field}` = {value} is outside [-360, 360] degrees")]
+    /// A revolute limit outside a whole turn each way: [-360, 360]
+    /// degrees for `limits_deg` (robot files, [`Joint::revolute_deg`]),
+    /// [-2 pi, 2 pi] radians for `limits` ([`Joint::revolute`]). The
+    /// message is in the unit of the field.
+    ///
+    /// [`Joint::revolute_deg`]: crate::Joint::revolute_deg
+    /// [`Joint::revolute`]: crate::Joint::revolute
+    #[error("{}", angle_out_of_range(field, *value))]
     AngleOutOfRange {
-        /// The field.
+        /// The field: `limits_deg` (degrees) or `limits` (radians).
         field: &'static str,
-        /// The value in degrees.
+        /// The value as given, in the field's unit.
         value: f64,
     },
     /// A length (a revolute `link`, a prismatic upper limit, a `width`) beyond
@@ -284,5 +290,16 @@ impl LoadError {
             LoadError::Invalid { source, .. } => Some(source),
             LoadError::Io { .. } | LoadError::TooLarge { .. } => None,
         }
+    }
+}
+
+/// The message of [`JointError::AngleOutOfRange`], in the field's unit.
+fn angle_out_of_range(field: &str, value: f64) -> String {
+    if field == "limits" {
+        format!(
+            "field `{field}` = {value} is outside [-2 pi, 2 pi] radians (limits in degrees go to `Joint::revolute_deg`)"
+        )
+    } else {
+        format!("field `{field}` = {value} is outside [-360, 360] degrees")
     }
 }

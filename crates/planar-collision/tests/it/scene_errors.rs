@@ -499,6 +499,23 @@ fn start_outside_limits() {
     );
 }
 
+/// A scene built in code (radians) reports the limits in radians, not in
+/// the degrees of a file it never had.
+#[test]
+fn start_outside_limits_in_code_is_in_radians() {
+    let robot = planar_kinematics::paper_robot();
+    let start = vec![0.0, 0.0, 1.3, 0.0, 0.0];
+    let e = Scene::new(robot, vec![], 0.0, start, Goal::Q(vec![0.0; 5])).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        matches!(e, SceneError::StartOutsideLimits { joint: 3, .. }),
+        "{text}"
+    );
+    assert!(text.contains("q3 = 1.3 is outside the limits"), "{text}");
+    assert!(text.ends_with(" rad of joint 3"), "{text}");
+    assert!(!text.contains("deg"), "{text}");
+}
+
 #[test]
 fn start_in_collision_names_link_obstacle_and_clearance() {
     // Raised by 25 degrees, link 2 runs through the block.

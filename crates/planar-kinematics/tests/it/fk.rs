@@ -208,13 +208,22 @@ fn constructors_take_radians_and_deg_helpers_degrees() {
             angle: std::f64::consts::FRAC_PI_2
         }
     );
-    assert!(matches!(
-        Joint::revolute(1.0, [-7.0, 0.0]),
-        Err(JointError::AngleOutOfRange {
-            field: "limits",
-            ..
-        })
-    ));
+    let e = Joint::revolute(1.0, [-7.0, 0.0]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            JointError::AngleOutOfRange {
+                field: "limits",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // In the caller's unit: radians, not "-7 is outside [-360, 360] degrees".
+    assert_eq!(
+        e.to_string(),
+        "field `limits` = -7 is outside [-2 pi, 2 pi] radians (limits in degrees go to `Joint::revolute_deg`)"
+    );
     assert!(Joint::prismatic(f64::NAN, [0.0, 1.0]).is_err());
     let fast = rad.with_max_velocity(2.0).unwrap();
     assert_eq!(fast.max_velocity(), Some(2.0));
