@@ -83,8 +83,9 @@ pub use error::{ObstacleError, SceneError, SceneLoadError};
 /// file has the limit of robot files,
 /// [`ROBOT_FILE_LIMIT`](planar_kinematics::ROBOT_FILE_LIMIT).
 pub const SCENE_FILE_LIMIT: u64 = 8 << 20;
+pub use load::check_scene;
 pub use motion::{Blocking, MotionCheck, MotionOptions};
-pub use scene::{Goal, Scene, check_scene};
+pub use scene::{Goal, Scene};
 pub use zone::{ArcVertex, Piece, SafetyZone, ZoneLoop};
 
 /// The README's example, compiled and run as a doc test.

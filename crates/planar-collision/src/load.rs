@@ -1,4 +1,7 @@
-//! Loading scenes from the TOML scene file of `docs/formats.md`.
+//! Loading scenes from the TOML scene file of `docs/formats.md`:
+//! [`Scene::load`], [`Scene::from_toml_str`] and [`check_scene`]. The
+//! module builds on `scene` (a scene from its parts); `scene` does not use
+//! it.
 //!
 //! As for robot files, the text is parsed into a TOML table and walked by
 //! hand, so that every problem names its key, obstacle and vertex. Integers
@@ -12,11 +15,12 @@ use std::path::Path;
 
 use planar_geometry::{DVec2, Polygon, PolygonError};
 use planar_kinematics::toml_util::clip;
-use planar_kinematics::toml_util::{as_number, type_name};
+use planar_kinematics::toml_util::{ReadError, as_number, read_to_string_capped, type_name};
 use planar_kinematics::{LoadError, MAX_LENGTH, Robot};
 use toml::{Table, Value};
 
-use crate::error::{ObstacleError, SceneError};
+use crate::checker::Clearance;
+use crate::error::{ObstacleError, SceneError, SceneLoadError};
 use crate::scene::{Goal, Scene, Units};
 use planar_kinematics::Target;
 
@@ -351,4 +355,83 @@ fn polygon_error(e: PolygonError, vertices: usize) -> ObstacleError {
             message: other.to_string(),
         },
     }
+}
+
+impl Scene {
+    /// Reads, parses and validates a scene file of at most
+    /// [`SCENE_FILE_LIMIT`](crate::SCENE_FILE_LIMIT) bytes; the robot path
+    /// in it is relative to the scene file's folder.
+    ///
+    /// # Errors
+    /// [`SceneLoadError`] naming the file, and inside it the key, obstacle,
+    /// vertex, joint or link at fault.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneLoadError> {
+        let path = path.as_ref();
+        let text = read_to_string_capped(path, crate::SCENE_FILE_LIMIT).map_err(|e| match e {
+            ReadError::TooLarge { limit } => SceneLoadError::TooLarge {
+                path: path.to_path_buf(),
+                limit,
+            },
+            ReadError::Io(source) => SceneLoadError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            other => SceneLoadError::Io {
+                path: path.to_path_buf(),
+                source: std::io::Error::other(other.to_string()),
+            },
+        })?;
+        let dir = path.parent().unwrap_or_else(|| Path::new(""));
+        Scene::from_toml_str(&text, dir).map_err(|source| SceneLoadError::Invalid {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// Parses and validates a scene from the text of a scene file, resolving
+    /// its robot path against `dir`.
+    ///
+    /// # Errors
+    /// [`SceneError`] naming the key, obstacle, vertex, joint or link at
+    /// fault.
+    pub fn from_toml_str(text: &str, dir: &Path) -> Result<Scene, SceneError> {
+        scene_from_str(text, dir)
+    }
+}
+
+/// Loads and validates a scene file and measures its start: the scene and
+/// the start's [`Clearance`] (the nearest link-obstacle pair).
+///
+/// # Errors
+/// [`SceneLoadError`] naming the file and the field at fault.
+///
+/// # Example
+/// ```
+/// // A scene file beside its robot file, in a directory of its own.
+/// let dir = std::env::temp_dir().join(format!("planar-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir)?;
+/// std::fs::write(dir.join("robot.toml"), planar_kinematics::PAPER_5DOF_TOML)?;
+/// std::fs::write(
+///     dir.join("scene.toml"),
+///     r#"
+///     robot = "robot.toml"
+///     safety_distance = 2.0
+///     [[obstacles]]
+///     polygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]
+///     [start]
+///     q = [0.0, 0.0, 0.0, 0.0, 0.0]
+///     [goal]
+///     position = [81.2, 88.6]
+///     "#,
+/// )?;
+/// let (scene, clearance) = planar_collision::check_scene(dir.join("scene.toml"))?;
+/// assert_eq!(scene.robot().name(), "paper-5dof");
+/// assert_eq!(clearance.margin(), 18.0);
+/// # std::fs::remove_dir_all(&dir)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn check_scene(path: impl AsRef<Path>) -> Result<(Scene, Clearance), SceneLoadError> {
+    let scene = Scene::load(path)?;
+    let clearance = scene.start_clearance();
+    Ok((scene, clearance))
 }

@@ -4,11 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use planar_geometry::{DVec2, Polygon};
-use planar_kinematics::toml_util::{ReadError, read_to_string_capped};
 use planar_kinematics::{Robot, Target};
 
 use crate::checker::{Clearance, CollisionChecker, Violation};
-use crate::error::{SceneError, SceneLoadError};
+use crate::error::SceneError;
 use crate::zone::SafetyZone;
 
 /// Where the motion should end (internal units: radians, lengths).
@@ -202,46 +201,6 @@ impl Scene {
         })
     }
 
-    /// Reads, parses and validates a scene file of at most
-    /// [`SCENE_FILE_LIMIT`](crate::SCENE_FILE_LIMIT) bytes; the robot path
-    /// in it is relative to the scene file's folder.
-    ///
-    /// # Errors
-    /// [`SceneLoadError`] naming the file, and inside it the key, obstacle,
-    /// vertex, joint or link at fault.
-    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneLoadError> {
-        let path = path.as_ref();
-        let text = read_to_string_capped(path, crate::SCENE_FILE_LIMIT).map_err(|e| match e {
-            ReadError::TooLarge { limit } => SceneLoadError::TooLarge {
-                path: path.to_path_buf(),
-                limit,
-            },
-            ReadError::Io(source) => SceneLoadError::Io {
-                path: path.to_path_buf(),
-                source,
-            },
-            other => SceneLoadError::Io {
-                path: path.to_path_buf(),
-                source: std::io::Error::other(other.to_string()),
-            },
-        })?;
-        let dir = path.parent().unwrap_or_else(|| Path::new(""));
-        Scene::from_toml_str(&text, dir).map_err(|source| SceneLoadError::Invalid {
-            path: path.to_path_buf(),
-            source,
-        })
-    }
-
-    /// Parses and validates a scene from the text of a scene file, resolving
-    /// its robot path against `dir`.
-    ///
-    /// # Errors
-    /// [`SceneError`] naming the key, obstacle, vertex, joint or link at
-    /// fault.
-    pub fn from_toml_str(text: &str, dir: &Path) -> Result<Scene, SceneError> {
-        crate::load::scene_from_str(text, dir)
-    }
-
     pub(crate) fn with_robot_path(mut self, path: PathBuf) -> Scene {
         self.robot_path = Some(path);
         self
@@ -343,43 +302,6 @@ fn finite(key: &'static str, values: &[f64]) -> Result<(), SceneError> {
             value: values[i],
         }),
     }
-}
-
-/// Loads and validates a scene file and measures its start: the scene and
-/// the start's [`Clearance`] (the nearest link-obstacle pair).
-///
-/// # Errors
-/// [`SceneLoadError`] naming the file and the field at fault.
-///
-/// # Example
-/// ```
-/// // A scene file beside its robot file, in a directory of its own.
-/// let dir = std::env::temp_dir().join(format!("planar-doc-{}", std::process::id()));
-/// std::fs::create_dir_all(&dir)?;
-/// std::fs::write(dir.join("robot.toml"), planar_kinematics::PAPER_5DOF_TOML)?;
-/// std::fs::write(
-///     dir.join("scene.toml"),
-///     r#"
-///     robot = "robot.toml"
-///     safety_distance = 2.0
-///     [[obstacles]]
-///     polygon = [[60.0, 20.0], [80.0, 20.0], [80.0, 40.0], [60.0, 40.0]]
-///     [start]
-///     q = [0.0, 0.0, 0.0, 0.0, 0.0]
-///     [goal]
-///     position = [81.2, 88.6]
-///     "#,
-/// )?;
-/// let (scene, clearance) = planar_collision::check_scene(dir.join("scene.toml"))?;
-/// assert_eq!(scene.robot().name(), "paper-5dof");
-/// assert_eq!(clearance.margin(), 18.0);
-/// # std::fs::remove_dir_all(&dir)?;
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn check_scene(path: impl AsRef<Path>) -> Result<(Scene, Clearance), SceneLoadError> {
-    let scene = Scene::load(path)?;
-    let clearance = scene.start_clearance();
-    Ok((scene, clearance))
 }
 
 /// The form of a start and goal for `robot`: one finite value per joint,
