@@ -38,6 +38,8 @@
 //! );
 //! ```
 
+pub mod modules;
+
 /// The workspace crates each library crate may depend on (normal, build
 /// and dev dependencies alike), bottom to top: a crate may only use crates
 /// listed before it.

@@ -16,6 +16,10 @@
 //!   `docs/architecture.md`). CI runs it; the `layering` test
 //!   (`xtask/tests/layering.rs`) runs the same check under `cargo test`.
 //!
+//! - `modules`: checks that no crate has an import circle between its
+//!   top-level modules (`xtask::modules`), and lists the source files of
+//!   more than 700 lines. CI runs it.
+//!
 //! - `figures`: regenerates `docs/figures/` from `configs/` with the
 //!   release `planar` binary: every robot over its polar workspace, every
 //!   scene at its start and with its planned motion, and the demo's
@@ -41,6 +45,7 @@ fn main() -> ExitCode {
         Some("snapshots") => snapshots(),
         Some("bench") => bench(&rest),
         Some("deps") => deps(),
+        Some("modules") => modules(),
         Some("figures") => figures(),
         Some("package") => package(&rest),
         _ => {
@@ -49,6 +54,7 @@ fn main() -> ExitCode {
                  tasks:\n  \
                  snapshots      regenerate and accept all insta snapshots from configs/\n  \
                  deps           check that no crate depends upward (docs/architecture.md)\n  \
+                 modules        check that no crate has an import circle between its modules\n  \
                  figures        regenerate docs/figures/ from configs/ (and the demo)\n  \
                  package [--allow-dirty]\n                \
                  package and verify the library crates, run their doc tests\n  \
@@ -285,6 +291,49 @@ fn deps() -> Result<(), String> {
         eprintln!(
             "xtask: {} workspace members checked, no crate depends upward",
             members.len()
+        );
+        Ok(())
+    } else {
+        Err(problems.join("; "))
+    }
+}
+
+fn modules() -> Result<(), String> {
+    let crates = root().join("crates");
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&crates)
+        .map_err(|e| format!("{}: {e}", crates.display()))?
+        .filter_map(Result::ok)
+        .map(|e| e.path().join("src"))
+        .filter(|p| p.is_dir())
+        .collect();
+    dirs.push(root().join("xtask").join("src"));
+    dirs.sort();
+    let mut problems = Vec::new();
+    for src in &dirs {
+        let name = src
+            .parent()
+            .and_then(Path::file_name)
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let (lib, modules) = xtask::modules::read_crate(src)?;
+        let graph = xtask::modules::edges(&lib, &modules);
+        for circle in xtask::modules::circles(&graph) {
+            problems.push(format!(
+                "{name}: an import circle among {}",
+                circle.join(", ")
+            ));
+        }
+        for file in xtask::modules::long_files(src, 700)? {
+            eprintln!(
+                "xtask: note: {} has {} lines before its tests",
+                file.0.display(),
+                file.1
+            );
+        }
+    }
+    if problems.is_empty() {
+        eprintln!(
+            "xtask: {} crates checked, no import circle between modules",
+            dirs.len()
         );
         Ok(())
     } else {

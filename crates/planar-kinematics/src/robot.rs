@@ -72,11 +72,9 @@ pub enum JointKind {
 /// are not [-pi, pi]) is a deserialisation error; `file_limits`, the rates,
 /// `width` and `continuous` may be left out.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(try_from = "crate::serde_repr::JointRepr")
-)]
+// Deserialised through the validating proxy of `serde_repr`, which
+// implements `Deserialize` (so this module does not name that one).
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Joint {
     kind: JointKind,
     min: f64,
@@ -572,11 +570,9 @@ impl Jacobian {
 /// `self_collision`, false, and `self_distance`, 0, may be left out), so
 /// an invalid robot is a deserialisation error.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(
-    feature = "serde",
-    derive(serde::Serialize, serde::Deserialize),
-    serde(try_from = "crate::serde_repr::RobotRepr")
-)]
+// Deserialised through the validating proxy of `serde_repr`, which
+// implements `Deserialize` (so this module does not name that one).
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Robot {
     name: String,
     length_unit: Option<String>,

@@ -161,3 +161,19 @@ impl TryFrom<RobotRepr> for Robot {
         })
     }
 }
+
+/// `Deserialize` through the proxies: what `#[serde(try_from = ...)]` on
+/// the types would generate, written here so that `robot` does not name
+/// this module (one direction of use between the two).
+macro_rules! deserialize_via {
+    ($ty:ty, $repr:ty) => {
+        impl<'de> Deserialize<'de> for $ty {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<$ty, D::Error> {
+                <$ty>::try_from(<$repr>::deserialize(d)?).map_err(serde::de::Error::custom)
+            }
+        }
+    };
+}
+
+deserialize_via!(Joint, JointRepr);
+deserialize_via!(Robot, RobotRepr);
