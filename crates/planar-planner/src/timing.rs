@@ -48,7 +48,7 @@
 //! (revolute) or one full stroke per second (prismatic); without
 //! `max_acceleration`, 2 rad/s^2 or two strokes per second squared.
 
-use planar_kinematics::Robot;
+use planar_kinematics::{QLengthError, Robot};
 
 /// Default velocity limit of a revolute joint, rad/s.
 pub const DEFAULT_REVOLUTE_VELOCITY: f64 = 1.0;
@@ -240,18 +240,20 @@ impl Profile {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PathError {
-    /// A vertex without one value per joint.
-    #[error("path vertex {vertex} has {found} values; the robot has {expected} joints")]
+    /// A vertex without one value per joint: the joint-vector length
+    /// error every crate shares ([`QLengthError`]), with the vertex.
+    #[error("path vertex {vertex} (an index, from 0): {length}")]
     WrongLength {
-        /// 0-based vertex.
+        /// The vertex's index in the path, from 0.
         vertex: usize,
-        /// The robot's joints.
-        expected: usize,
-        /// The vertex's values.
-        found: usize,
+        /// The robot's joints and the vertex's values.
+        #[source]
+        length: QLengthError,
     },
     /// A NaN or infinite joint value.
-    #[error("path vertex {vertex}, joint {joint}: {value} is not a finite number")]
+    #[error(
+        "path vertex {vertex} (an index, from 0), joint {joint} (from 1): {value} is not a finite number"
+    )]
     NotFinite {
         /// 0-based vertex.
         vertex: usize,
@@ -560,8 +562,10 @@ pub fn check_path(robot: &Robot, path: &[Vec<f64>]) -> Result<(), PathError> {
         if q.len() != robot.dof() {
             return Err(PathError::WrongLength {
                 vertex,
-                expected: robot.dof(),
-                found: q.len(),
+                length: QLengthError {
+                    expected: robot.dof(),
+                    found: q.len(),
+                },
             });
         }
         if let Some((i, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {

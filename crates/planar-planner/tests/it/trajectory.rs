@@ -156,3 +156,58 @@ fn sample_refuses_a_step_of_zero() {
     let (_, plan) = at_goal();
     let _ = plan.trajectory.sample(0.0);
 }
+
+/// A path vertex of the wrong length is the shared joint-vector length
+/// error, with the vertex (an index) and the lengths; a NaN names its
+/// vertex and joint.
+#[test]
+fn a_bad_path_vertex_is_named_with_the_shared_length_error() {
+    use planar_kinematics::QLengthError;
+    use planar_planner::PathError;
+    use planar_planner::trajectory::smooth_trajectory;
+    let scene = Scene::new(
+        planar_kinematics::paper_robot(),
+        vec![],
+        0.0,
+        vec![0.0; 5],
+        Goal::Q(vec![0.1; 5]),
+    )
+    .unwrap();
+    let run = |path: Vec<Vec<f64>>| {
+        smooth_trajectory(
+            scene.checker(),
+            scene.robot(),
+            &path,
+            &planar_planner::Timing::default(),
+            &planar_planner::TrajectoryOptions::default(),
+        )
+        .err()
+    };
+    let e = run(vec![vec![0.0; 5], vec![0.1; 4]]).unwrap();
+    assert_eq!(
+        e,
+        PathError::WrongLength {
+            vertex: 1,
+            length: QLengthError {
+                expected: 5,
+                found: 4
+            }
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "path vertex 1 (an index, from 0): expected 5 joint values, found 4"
+    );
+    let e = run(vec![vec![0.0; 5], vec![0.1, 0.1, f64::NAN, 0.1, 0.1]]).unwrap();
+    assert!(
+        matches!(
+            e,
+            PathError::NotFinite {
+                vertex: 1,
+                joint: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
