@@ -5,6 +5,8 @@
 //! shortcut path and the interior stops. `benches/scripts/toppra_compare.py`
 //! reads it and times the same paths with TOPP-RA:
 //! `cargo run --release -p planar-benches --bin trajectory-export -- 5`.
+//! A second argument keeps only the scenes whose file name contains it
+//! (`-- 5 horn-20-self`).
 
 use planar_benches::planner::{options, scene, scene_paths};
 use planar_planner::{Method, Planner, Timing, timing};
@@ -15,7 +17,11 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
+    let only = std::env::args().nth(2).unwrap_or_default();
     for path in scene_paths() {
+        if !path.to_string_lossy().contains(&only) {
+            continue;
+        }
         let scene = scene(&path);
         let name = path
             .file_stem()
