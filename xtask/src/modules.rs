@@ -16,10 +16,10 @@
 //! ```
 //! use xtask::modules::{circles, edges};
 //!
-//! let root = "pub use plan::{NoPath, Planner};\n";
+//! let root = "pub use plan::{PlanError, Planner};\n";
 //! let files = [
 //!     ("plan".to_string(), "use crate::goal::GoalSpec;\n".to_string()),
-//!     ("goal".to_string(), "use crate::NoPath; // through the root\n".to_string()),
+//!     ("goal".to_string(), "use crate::PlanError; // through the root\n".to_string()),
 //!     ("space".to_string(), "// use crate::plan::Planner;\n".to_string()),
 //! ];
 //! let graph = edges(root, &files);

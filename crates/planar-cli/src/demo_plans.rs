@@ -9,7 +9,7 @@ use std::time::Duration;
 use planar_collision::{Goal, Scene};
 use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::Robot;
-use planar_planner::{Method, NoPath, Plan, Planner, PlannerOptions};
+use planar_planner::{Method, Plan, PlanError, Planner, PlannerOptions};
 
 use crate::Failure;
 use planar_kinematics::Target;
@@ -62,7 +62,7 @@ fn scene(robot: &Robot, polygon: &[[f64; 2]], goal: Goal) -> Result<Scene, Failu
 }
 
 /// Plans `scene` by `method` (seed 1, a 5 s budget).
-fn plan(scene: &Scene, method: Method) -> Result<Plan, NoPath> {
+fn plan(scene: &Scene, method: Method) -> Result<Plan, PlanError> {
     let options = PlannerOptions {
         method,
         timeout: Duration::from_secs(5),
@@ -76,7 +76,7 @@ fn write(dir: &Path, name: &str, svg: &str) -> Result<(), Failure> {
     crate::output::write_file(&dir.join(name), svg)
 }
 
-fn describe(result: &Result<Plan, NoPath>) -> String {
+fn describe(result: &Result<Plan, PlanError>) -> String {
     match result {
         Ok(plan) => format!(
             "ok ({}), {} path vertices, {} waypoints, planned in {:.1} ms, motion {:.2} s",

@@ -14,7 +14,9 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use planar_collision::{Goal, Scene};
-use planar_planner::{DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, Planner, PlannerOptions};
+use planar_planner::{
+    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, PlanError, PlanErrorKind, Planner, PlannerOptions,
+};
 use serde::Serialize;
 
 use crate::check::load_scene;
@@ -155,11 +157,9 @@ pub(crate) fn run(args: &Args) -> Result<Outcome, Failure> {
         }
         // Not "no path": the caller's options or task are invalid (exit 2),
         // or the planner refused its own motion (a bug, exit 1).
-        Err(e @ (NoPath::InvalidOptions(_) | NoPath::InvalidTask(_))) => {
-            return Err(Failure::input(e));
-        }
-        Err(e @ NoPath::Internal(_)) => return Err(Failure::internal(e)),
-        Err(NoPath::GoalInCollision(planar_collision::Violation::SelfCollision(pair))) => {
+        Err(e) if e.kind() == PlanErrorKind::InvalidInput => return Err(Failure::input(e)),
+        Err(e) if e.kind() == PlanErrorKind::Internal => return Err(Failure::internal(e)),
+        Err(PlanError::GoalInCollision(planar_collision::Violation::SelfCollision(pair))) => {
             // A goal configuration in self-collision is invalid input, as a
             // start in self-collision is (issue 20).
             return Err(Failure::input(format!(
@@ -221,10 +221,12 @@ fn no_negative_zero(v: f64) -> f64 {
 /// The reason of a `no_path` answer: the library's message, with what the
 /// command line offers to try next where the search, not the scene, gave
 /// out (the library knows nothing of flags).
-pub(crate) fn with_hint(reason: &NoPath) -> String {
+pub(crate) fn with_hint(reason: &PlanError) -> String {
     match reason {
-        NoPath::Timeout { .. } => format!("{reason}; try a larger --timeout-ms or another --seed"),
-        NoPath::SearchExhausted { .. } => format!("{reason}; try another --seed"),
+        PlanError::Timeout { .. } => {
+            format!("{reason}; try a larger --timeout-ms or another --seed")
+        }
+        PlanError::SearchExhausted { .. } => format!("{reason}; try another --seed"),
         _ => reason.to_string(),
     }
 }

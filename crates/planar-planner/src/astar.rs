@@ -28,6 +28,7 @@ use std::collections::{BinaryHeap, HashMap};
 use planar_collision::CollisionChecker;
 
 use crate::budget::Budget;
+use crate::error::AStarFailure;
 use crate::space::Space;
 
 /// Options of the grid A*.
@@ -49,24 +50,6 @@ impl Default for AStarOptions {
             goal_radius: 2.0,
         }
     }
-}
-
-/// Why A* stopped without a path.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum AStarFailure {
-    /// Every reachable grid node was expanded.
-    #[error("every reachable grid node was expanded ({0} nodes)")]
-    Exhausted(usize),
-    /// The expansion cap was reached.
-    #[error("the expansion limit of {0} nodes was reached")]
-    Limit(usize),
-    /// The budget ran out.
-    #[error("the time budget ran out after {0} expansions")]
-    Timeout(usize),
-    /// The grid cannot index this many joints.
-    #[error("the grid supports at most 12 joints")]
-    TooManyJoints,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,7 +8,7 @@
 //! any machine and under any load. The deadline ([`Budget`]) is looked at
 //! by every long loop, and a loop that finds it passed gives up; the
 //! budget remembers that it was seen passed, and the planner then answers
-//! [`NoPath::Timeout`](crate::NoPath::Timeout) whatever the stages
+//! [`PlanError::Timeout`](crate::PlanError::Timeout) whatever the stages
 //! returned: a cancelled plan is never a different plan.
 
 use std::cell::Cell;

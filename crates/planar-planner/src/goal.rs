@@ -7,21 +7,16 @@ use std::collections::HashMap;
 
 use planar_collision::{Goal, Scene, Violation};
 use planar_geometry::{DVec2, Segment, wrap_angle};
-use planar_ik_projection::{Outcome, Solver, Target, Unreachable};
-use planar_kinematics::{JointKind, Robot};
+use planar_ik_projection::{Outcome, Solver, Target};
+use planar_kinematics::Robot;
 use rand::rngs::Xoshiro256PlusPlus;
 
 use crate::budget::{Budget, Work};
-use crate::paper::Compensator;
-use crate::plan::NoPath;
+use crate::compensator::Compensator;
+use crate::error::PlanError;
 use crate::space::Space;
-
-/// The position error a goal configuration may have: well inside the 1e-6
-/// of `docs/formats.md` (`planar plan`), leaving room for the degrees printed.
-pub(crate) const POSITION_TOLERANCE: f64 = 1e-7;
-/// The orientation error a goal configuration may have, radians (1e-7
-/// degrees).
-pub(crate) const ORIENTATION_TOLERANCE: f64 = 1e-7 * std::f64::consts::PI / 180.0;
+use crate::tolerance::{ORIENTATION_TOLERANCE, POSITION_TOLERANCE};
+use crate::unreachable::UnreachableGoal;
 
 /// A goal, checked: a task-space target or a joint vector.
 #[derive(Debug, Clone)]
@@ -80,10 +75,10 @@ impl GoalSpec {
 /// Checks the scene's goal and answers the hopeless ones at once.
 ///
 /// # Errors
-/// [`NoPath`] for a goal point inside a safety zone, the last link of a
+/// [`PlanError`] for a goal point inside a safety zone, the last link of a
 /// pose goal inside one, a goal the IK proves out of reach, a joint-vector
 /// goal outside the limits or in collision.
-pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath> {
+pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, PlanError> {
     let robot = scene.robot();
     let checker = scene.checker();
     let k = scene.safety_distance();
@@ -92,7 +87,7 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
             if let Err(v) = robot.check_limits(q, 0.0) {
                 let joint = &robot.joints()[v.index];
                 let [min, max] = joint.file_limits();
-                return Err(NoPath::GoalOutsideLimits {
+                return Err(PlanError::GoalOutsideLimits {
                     joint: v.index + 1,
                     value: joint.value_to_file_units(v.value),
                     min,
@@ -100,7 +95,7 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
                 });
             }
             if let Err(v) = checker.check(q) {
-                return Err(NoPath::GoalInCollision(v));
+                return Err(PlanError::GoalInCollision(v));
             }
             return Ok(GoalSpec::Q(q.clone()));
         }
@@ -114,7 +109,7 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
     // Claimed only when clearly inside: a goal on the zone's boundary is
     // left to the search (`planar check` says the same).
     if let Some((i, d)) = scene.zone_holding(point) {
-        return Err(NoPath::GoalInZone {
+        return Err(PlanError::GoalInZone {
             obstacle: i + 1,
             distance: d,
             safety_distance: k,
@@ -129,12 +124,12 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
         let link = Segment::new(from, position);
         for (i, obstacle) in scene.obstacles().iter().enumerate() {
             if obstacle.distance_to_segment(&link) < k - eps {
-                return Err(NoPath::GoalLinkInZone { obstacle: i + 1 });
+                return Err(PlanError::GoalLinkInZone { obstacle: i + 1 });
             }
         }
     }
     match solver.solve_seeded(&target, scene.start()) {
-        Outcome::Unreachable(why) => Err(NoPath::GoalUnreachable(UnreachableGoal::new(
+        Outcome::Unreachable(why) => Err(PlanError::GoalUnreachable(UnreachableGoal::new(
             robot, target, why,
         ))),
         Outcome::Solved(s) => Ok(GoalSpec::Target {
@@ -145,220 +140,6 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, NoPath
             target,
             first: None,
         }),
-    }
-}
-
-/// A task-space goal the inverse kinematics proves out of reach, told in
-/// the goal's own terms: which point is out of reach (the goal point, or
-/// for a pose goal the centre of the last joint, which the orientation
-/// fixes), how far it is and how far the joints before it reach, and what
-/// to change. The reason of [`NoPath::GoalUnreachable`].
-///
-/// Numbers are shown in file units (degrees), to 9 significant digits of
-/// the robot's size: a proof's bound widened by its rounding margin shows
-/// as the bound (130, not 130.00000017453291).
-#[derive(Debug, Clone, PartialEq)]
-pub struct UnreachableGoal {
-    goal: Target,
-    proof: Unreachable,
-    explanation: String,
-}
-
-impl UnreachableGoal {
-    /// The explanation of `proof` for `goal` (internal units) on `robot`.
-    pub fn new(robot: &Robot, goal: Target, proof: Unreachable) -> UnreachableGoal {
-        let explanation = explain(robot, &goal, &proof);
-        UnreachableGoal {
-            goal,
-            proof,
-            explanation,
-        }
-    }
-
-    /// The goal, internal units (radians).
-    pub fn goal(&self) -> &Target {
-        &self.goal
-    }
-
-    /// The inverse kinematics' proof.
-    pub fn proof(&self) -> &Unreachable {
-        &self.proof
-    }
-}
-
-impl std::fmt::Display for UnreachableGoal {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.explanation)
-    }
-}
-
-impl std::error::Error for UnreachableGoal {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        Some(&self.proof)
-    }
-}
-
-/// `v` with 9 significant digits of `scale` (a length or 180 degrees), in
-/// its shortest form, without `-0`.
-fn show(v: f64, scale: f64) -> String {
-    let magnitude = if scale > 0.0 && scale.is_finite() {
-        scale.log10().floor() as i32
-    } else {
-        0
-    };
-    let digits = (8 - magnitude).clamp(0, 40) as usize;
-    let text = format!("{v:.digits$}");
-    let text = if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        &text
-    };
-    if text == "-0" {
-        "0".to_string()
-    } else {
-        text.to_string()
-    }
-}
-
-/// The sentence of [`UnreachableGoal`].
-fn explain(robot: &Robot, goal: &Target, proof: &Unreachable) -> String {
-    let base = robot.base();
-    let reach = robot.max_reach();
-    let size = reach.max(base.translation.length()).max(f64::MIN_POSITIVE);
-    let len = |v: f64| show(v, size);
-    let point = |p: DVec2| format!("({}, {})", len(p.x), len(p.y));
-    let deg = |a: f64| show(a.to_degrees(), 180.0);
-    let position = goal.position();
-    let from_base = position.distance(base.translation);
-    let what = match *goal {
-        Target::Pose { position, phi } => format!(
-            "the pose ({}, {}, {} deg)",
-            len(position.x),
-            len(position.y),
-            deg(wrap_angle(phi))
-        ),
-        Target::Position(p) => format!("the goal point {}", point(p)),
-    };
-    // A pose goal with a revolute last joint fixes that joint's centre
-    // (the wrist): the IK's distance proofs may be about it, not about the
-    // goal point.
-    let wrist = match (*goal, robot.joints().last()) {
-        (Target::Pose { position, phi }, Some(last)) if last.is_revolute() => {
-            let w = position - last.h(0.0) * DVec2::new(phi.cos(), phi.sin());
-            Some((w, phi))
-        }
-        _ => None,
-    };
-    let about_wrist = |distance: f64| {
-        wrist.filter(|(w, _)| {
-            let eps = 1e-9 * size;
-            (w.distance(base.translation) - distance).abs() <= eps
-                && (from_base - distance).abs() > eps
-        })
-    };
-    // For a pose goal the distance proofs not about the wrist are about
-    // its point.
-    let it = if matches!(goal, Target::Pose { .. }) {
-        "its point"
-    } else {
-        "it"
-    };
-    let n = robot.dof();
-    let before = |k: usize| {
-        if k == 1 {
-            "the first joint".to_string()
-        } else {
-            format!("the first {k} joints")
-        }
-    };
-    let within = if from_base <= reach {
-        format!(
-            "the point {} itself is within the maximum reach {}",
-            point(position),
-            len(reach)
-        )
-    } else {
-        format!(
-            "the point {} itself is beyond the maximum reach {} too",
-            point(position),
-            len(reach)
-        )
-    };
-    match *proof {
-        Unreachable::TooFar {
-            distance,
-            reach: span,
-        } => match about_wrist(distance) {
-            Some((w, phi)) => format!(
-                "{what} cannot be met: with the end at phi = {} deg the last link puts joint {n}'s centre at {}, {} from the base, beyond the {} {} reach; {within}: try another orientation",
-                deg(wrap_angle(phi)),
-                point(w),
-                len(distance),
-                len(span),
-                before(n - 1)
-            ),
-            None => format!(
-                "{what} is out of the robot's reach: {it} is {} from the base, beyond the maximum reach {}: move the goal closer",
-                len(distance),
-                len(span)
-            ),
-        },
-        Unreachable::TooClose { distance, minimum } => match about_wrist(distance) {
-            Some((w, phi)) => format!(
-                "{what} cannot be met: with the end at phi = {} deg the last link puts joint {n}'s centre at {}, {} from the base, closer than the {} {} can fold to; try another orientation",
-                deg(wrap_angle(phi)),
-                point(w),
-                len(distance),
-                len(minimum),
-                before(n - 1)
-            ),
-            None => format!(
-                "{what} is out of the robot's reach: {it} is {} from the base, closer than the arm can fold (at least {}): move the goal farther from the base",
-                len(distance),
-                len(minimum)
-            ),
-        },
-        Unreachable::Orientation => {
-            // The end's orientation is the base's, the fixed turns of the
-            // prismatic joints and the sum of the revolute angles.
-            let fixed: f64 = base.angle
-                + robot
-                    .joints()
-                    .iter()
-                    .filter_map(|j| match j.kind() {
-                        JointKind::Prismatic { angle } => Some(angle),
-                        JointKind::Revolute { .. } => None,
-                    })
-                    .sum::<f64>();
-            let revolute = robot.joints().iter().filter(|j| j.is_revolute());
-            let (lo, hi) = revolute.fold((0.0, 0.0), |(a, b), j| (a + j.min(), b + j.max()));
-            if robot.joints().iter().any(|j| j.is_revolute()) {
-                let from = wrap_angle(fixed + lo);
-                format!(
-                    "{what} cannot be met: the joint limits turn the end only within [{}, {}] deg: give an orientation in that range",
-                    deg(from),
-                    deg(from + (hi - lo))
-                )
-            } else {
-                format!(
-                    "{what} cannot be met: without a revolute joint the end always points at {} deg: give that orientation, or a position goal",
-                    deg(wrap_angle(fixed))
-                )
-            }
-        }
-        Unreachable::Exhaustive => format!(
-            "{what} cannot be met: no joint vector within the limits reaches it (every configuration of the {} checked): move the goal{}",
-            if n == 1 {
-                "joint".to_string()
-            } else {
-                format!("{n} joints")
-            },
-            if matches!(goal, Target::Pose { .. }) {
-                " or change its orientation"
-            } else {
-                ""
-            }
-        ),
     }
 }
 
@@ -375,7 +156,7 @@ pub(crate) struct GoalConfigs {
 /// colliding solution repaired by the paper's improved IK.
 ///
 /// # Errors
-/// [`NoPath`] when none is found within the attempts.
+/// [`PlanError`] when none is found within the attempts.
 pub(crate) fn configurations(
     scene: &Scene,
     solver: &Solver,
@@ -384,7 +165,7 @@ pub(crate) fn configurations(
     count: usize,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
-) -> Result<GoalConfigs, NoPath> {
+) -> Result<GoalConfigs, PlanError> {
     let (target, first) = match goal {
         GoalSpec::Q(q) => {
             return Ok(GoalConfigs {
@@ -471,7 +252,7 @@ pub(crate) fn configurations(
         match solver.solve_seeded(&target, &seed) {
             Outcome::Solved(s) => consider(s.q, &mut configs),
             Outcome::Unreachable(why) => {
-                return Err(NoPath::GoalUnreachable(UnreachableGoal::new(
+                return Err(PlanError::GoalUnreachable(UnreachableGoal::new(
                     robot, target, why,
                 )));
             }
@@ -506,11 +287,11 @@ pub(crate) fn configurations(
         return Ok(GoalConfigs { configs });
     }
     Err(match closest {
-        Some((_, closest)) => NoPath::NoFreeGoalConfiguration {
+        Some((_, closest)) => PlanError::NoFreeGoalConfiguration {
             found: solved,
             closest,
         },
-        None => NoPath::GoalNotSolved,
+        None => PlanError::GoalNotSolved,
     })
 }
 
@@ -668,14 +449,14 @@ mod tests {
     use planar_geometry::{DVec2, Transform2};
     use planar_kinematics::{Joint, Robot, Target, paper_robot};
 
-    use crate::{NoPath, Planner, PlannerOptions};
+    use crate::{PlanError, Planner, PlannerOptions};
 
     /// The no-path reason of `goal` for `robot` at rest at its midpoints.
     fn reason(robot: Robot, goal: Target) -> String {
         let start = robot.mid_configuration();
         let scene = Scene::new(robot, vec![], 0.0, start, Goal::Target(goal)).unwrap();
         match Planner::new(scene, PlannerOptions::default()).plan() {
-            Err(e @ NoPath::GoalUnreachable(_)) => e.to_string(),
+            Err(e @ PlanError::GoalUnreachable(_)) => e.to_string(),
             other => panic!("expected GoalUnreachable, got {other:?}"),
         }
     }

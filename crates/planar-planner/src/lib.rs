@@ -6,7 +6,7 @@
 //! path's vertices in joint space, each straight motion between them
 //! certified free by the collision crate, and timed waypoints that respect
 //! every joint's velocity and acceleration limits, starting and ending at
-//! rest. Or a [`NoPath`] with a reason a user can act on.
+//! rest. Or a [`PlanError`] with a reason a user can act on.
 //!
 //! * [`paper`]: the paper's method (Section 4.2): the end point's path by
 //!   interpolation, the IK seeded by the previous configuration, the
@@ -59,7 +59,8 @@
 /// answers.
 pub mod prelude {
     pub use crate::{
-        Method, NoPath, Plan, Planner, PlannerOptions, Stage, Trajectory, TrajectoryState, Waypoint,
+        Method, Plan, PlanError, PlanErrorKind, Planner, PlannerOptions, Stage, Trajectory,
+        TrajectoryState, Waypoint,
     };
     pub use planar_collision::{CollisionChecker, Goal, Scene, SceneError};
     pub use planar_geometry::{DVec2, Polygon, Transform2};
@@ -68,6 +69,8 @@ pub mod prelude {
 
 pub mod astar;
 mod budget;
+mod compensator;
+mod error;
 mod goal;
 pub mod kpiece;
 mod nodes;
@@ -77,20 +80,24 @@ pub mod rrt;
 pub mod smooth;
 pub mod space;
 pub mod timing;
+mod tolerance;
 pub mod trajectory;
+mod unreachable;
 
-pub use astar::{AStarFailure, AStarOptions};
-pub use goal::UnreachableGoal;
+pub use astar::AStarOptions;
+pub use compensator::Compensator;
+pub use error::{AStarFailure, OptionsError, PaperFailure, PlanError, PlanErrorKind};
 pub use kpiece::KpieceOptions;
-pub use paper::{Compensator, PaperFailure, PaperOptions};
+pub use paper::PaperOptions;
 pub use plan::{
-    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, NoPath, OptionsError, PLANNING_MARGIN,
-    PROJECTION_MIN_JOINTS, Plan, Planner, PlannerOptions, Stage,
+    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, PLANNING_MARGIN, PROJECTION_MIN_JOINTS, Plan,
+    Planner, PlannerOptions, Stage,
 };
 pub use rrt::RrtOptions;
 pub use space::Space;
 pub use timing::{PathError, Timing, Waypoint};
 pub use trajectory::{PathPiece, Trajectory, TrajectoryOptions, TrajectoryState};
+pub use unreachable::UnreachableGoal;
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

@@ -5,15 +5,17 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use planar_collision::{CollisionChecker, Goal, MotionCheck, Scene, SceneError, Violation};
+use planar_collision::{CollisionChecker, Goal, MotionCheck, Scene};
 use planar_ik_projection::Solver;
 use planar_kinematics::seeded_rng;
 
-use crate::astar::{self, AStarFailure, AStarOptions};
+use crate::astar::{self, AStarOptions};
 use crate::budget::{Budget, Work};
-use crate::goal::{self, GoalConfigs, UnreachableGoal};
+use crate::compensator::Compensator;
+use crate::error::{OptionsError, PlanError};
+use crate::goal::{self, GoalConfigs};
 use crate::kpiece::{self, KpieceOptions};
-use crate::paper::{self, Compensator, PaperContext, PaperFailure, PaperOptions};
+use crate::paper::{PaperContext, PaperOptions};
 use crate::rrt::{self, RrtOptions};
 use crate::smooth;
 use crate::space::Space;
@@ -86,7 +88,7 @@ pub struct PlannerOptions {
     /// Seed of every random choice: the same seed gives the same plan.
     pub seed: u64,
     /// The wall-clock deadline, a pure cancellation: a plan not complete
-    /// within it is [`NoPath::Timeout`], never a different plan. What is
+    /// within it is [`PlanError::Timeout`], never a different plan. What is
     /// computed is bounded by counts of work, never by the clock:
     /// [`PaperOptions::max_solves`], [`PaperOptions::via_attempts`],
     /// [`RrtOptions::max_nodes`], [`KpieceOptions::max_expansions`],
@@ -120,46 +122,6 @@ pub struct PlannerOptions {
     /// How far each goal configuration's branch pulls the end point back
     /// along the last link, as a fraction of the maximum reach (0: none).
     pub retreat: f64,
-}
-
-/// A [`PlannerOptions`] field that cannot be planned with.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum OptionsError {
-    /// A length, fraction or angle that must be positive and finite.
-    #[error("{field} = {value} must be a positive finite number")]
-    NotPositive {
-        /// The field, as `rrt.range`.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A fraction or radius that must be finite and not negative.
-    #[error("{field} = {value} must be a finite number >= 0")]
-    Negative {
-        /// The field.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A fraction that must lie in [0, 1] (NaN is not one).
-    #[error("{field} = {value} must be a number in [0, 1]")]
-    NotAFraction {
-        /// The field, as `kpiece.goal_bias`.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A count below its least useful value.
-    #[error("{field} = {value} must be at least {least}")]
-    TooFew {
-        /// The field.
-        field: &'static str,
-        /// Its value.
-        value: usize,
-        /// The least value.
-        least: usize,
-    },
 }
 
 impl PlannerOptions {
@@ -319,126 +281,6 @@ impl PartialEq for Plan {
     }
 }
 
-/// Why there is no plan: each reads as a sentence a user can act on.
-#[non_exhaustive]
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum NoPath {
-    /// The goal point lies within an obstacle's safety zone: the end point
-    /// cannot get there.
-    #[error(
-        "the goal point is inside the safety zone of obstacle {obstacle} (distance {distance} from it, safety distance {safety_distance}): move the goal or reduce safety_distance"
-    )]
-    GoalInZone {
-        /// 1-based obstacle number.
-        obstacle: usize,
-        /// Distance from the goal point to the obstacle.
-        distance: f64,
-        /// k.
-        safety_distance: f64,
-    },
-    /// The last link, whose position a pose goal fixes, lies within a
-    /// safety zone.
-    #[error(
-        "at the goal pose the last link lies inside the safety zone of obstacle {obstacle}: change the goal orientation or position"
-    )]
-    GoalLinkInZone {
-        /// 1-based obstacle number.
-        obstacle: usize,
-    },
-    /// The inverse kinematics proved the goal out of reach: what is out of
-    /// reach, in the goal's terms, and the proof.
-    #[error("{0}")]
-    GoalUnreachable(#[source] UnreachableGoal),
-    /// A joint-vector goal outside the joint limits.
-    #[error(
-        "the goal q{joint} = {value} is outside its limits [{min}, {max}]: give a goal within the limits"
-    )]
-    GoalOutsideLimits {
-        /// 1-based joint number.
-        joint: usize,
-        /// The value, file units.
-        value: f64,
-        /// Lower limit, file units.
-        min: f64,
-        /// Upper limit, file units.
-        max: f64,
-    },
-    /// A joint-vector goal that is in collision.
-    #[error("the goal configuration is not collision-free: {0}; give a free goal")]
-    GoalInCollision(#[source] Violation),
-    /// Configurations meeting the goal were found, but none is free.
-    #[error(
-        "every one of the {found} configurations found that meet the goal collides with an obstacle, after the search for free ones used its attempts (the closest miss: {closest}): move the goal away from the obstacles"
-    )]
-    NoFreeGoalConfiguration {
-        /// Goal configurations found.
-        found: usize,
-        /// The violation of the one that came closest to free (the least
-        /// intrusion into the obstacles).
-        #[source]
-        closest: Violation,
-    },
-    /// The inverse kinematics found no configuration meeting the goal
-    /// (without proving it out of reach).
-    #[error(
-        "the inverse kinematics found no joint vector within the limits that meets the goal: check that the goal is reachable"
-    )]
-    GoalNotSolved,
-    /// The paper's method (alone) failed.
-    #[error("the paper's method found no path: {0}")]
-    PaperFailed(#[source] PaperFailure),
-    /// A* exhausted its budget or the grid.
-    #[error("A* on the joint-space grid found no path: {0}")]
-    AStarFailed(#[source] AStarFailure),
-    /// RRT-Connect grew its node limit without connecting.
-    #[error(
-        "RRT-Connect grew {nodes} nodes without connecting the start to the goal: the goal may be unreachable without collision"
-    )]
-    SearchExhausted {
-        /// The node limit.
-        nodes: usize,
-    },
-    /// The motion found takes longer at the joints' limits than a plan may
-    /// last ([`PathError::TooLong`]): at most
-    /// [`max_waypoints`](crate::timing::max_waypoints) waypoints (100,000
-    /// for up to 10 joints), one every [`Timing::dt`] (10 ms).
-    #[error("{0}: raise it, or plan a shorter motion")]
-    MotionTooLong(#[source] PathError),
-    /// A limit of a joint the motion moves is too small for waypoints
-    /// [`Timing::dt`] apart to show (see
-    /// [`check_resolution`](crate::timing::check_resolution)): their
-    /// finite differences would carry the rounding of the joint's values.
-    #[error("{0}: raise it, or keep the joint still")]
-    LimitTooFine(#[source] PathError),
-    /// A planned motion failed its final certification (a bug: reported
-    /// rather than emitted).
-    #[error("internal error: {0}; please report it with the scene")]
-    Internal(String),
-    /// The projection planner used its expansions without joining the
-    /// start to the goal.
-    #[error(
-        "the projection planner made {expansions} expansions without connecting the start to the goal: the goal may be unreachable without collision"
-    )]
-    ProjectionExhausted {
-        /// The expansion limit.
-        expansions: usize,
-    },
-    /// The budget ran out.
-    #[error("no path found within {ms} ms: the goal may be unreachable without collision")]
-    Timeout {
-        /// The budget, milliseconds.
-        ms: u128,
-    },
-    /// The options cannot be planned with (an error of the caller, found
-    /// before any search).
-    #[error("invalid planner options: {0}")]
-    InvalidOptions(#[from] OptionsError),
-    /// A start or goal given to [`Planner::plan_between`] that does not fit
-    /// the scene.
-    #[error("invalid start or goal: {0}")]
-    InvalidTask(#[from] SceneError),
-}
-
 /// Plans motions in one scene. Build once (it prepares the IK solvers and
 /// the checker with the planning margin), plan many times: the scene's own
 /// task with [`Planner::plan`], any other start and goal in the same scene
@@ -542,8 +384,10 @@ impl Planner {
     }
 
     fn quick(&self) -> &Solver {
-        self.quick
-            .get_or_init(|| self.solver.with_options_of(paper::quick_options()))
+        self.quick.get_or_init(|| {
+            self.solver
+                .with_options_of(crate::compensator::quick_options())
+        })
     }
 
     /// The scene.
@@ -569,10 +413,10 @@ impl Planner {
     /// Plans from the scene's start to its goal with the configured method.
     ///
     /// # Errors
-    /// [`NoPath`] with the reason: a goal that no free configuration meets
+    /// [`PlanError`] with the reason: a goal that no free configuration meets
     /// (answered quickly, before any search), a failed method, or the
     /// budget exhausted.
-    pub fn plan(&self) -> Result<Plan, NoPath> {
+    pub fn plan(&self) -> Result<Plan, PlanError> {
         self.plan_in(&self.scene)
     }
 
@@ -581,10 +425,10 @@ impl Planner {
     /// IK solvers, the checker and its broad phase.
     ///
     /// # Errors
-    /// [`NoPath::InvalidTask`] for a start or goal of the wrong length or
+    /// [`PlanError::InvalidTask`] for a start or goal of the wrong length or
     /// with non-finite values, a start outside the limits or in collision;
     /// otherwise as [`Planner::plan`].
-    pub fn plan_between(&self, start: &[f64], goal: Goal) -> Result<Plan, NoPath> {
+    pub fn plan_between(&self, start: &[f64], goal: Goal) -> Result<Plan, PlanError> {
         let task = self.scene.with_task(start.to_vec(), goal)?;
         self.plan_in(&task)
     }
@@ -595,9 +439,9 @@ impl Planner {
     /// The deadline only cancels: every stage stops by its count of work,
     /// and where any loop saw the deadline passed (its answer may then
     /// differ from the one it would have computed with more time), or a
-    /// plan is complete only after it, the answer is [`NoPath::Timeout`].
+    /// plan is complete only after it, the answer is [`PlanError::Timeout`].
     /// So a plan returned is the one any machine returns.
-    fn plan_in(&self, scene: &Scene) -> Result<Plan, NoPath> {
+    fn plan_in(&self, scene: &Scene) -> Result<Plan, PlanError> {
         self.options.validate()?;
         let started = Instant::now();
         let budget = Budget::new(self.options.timeout);
@@ -607,7 +451,7 @@ impl Planner {
             Err(_) => budget.cancelled(),
         };
         if late {
-            return Err(NoPath::Timeout {
+            return Err(PlanError::Timeout {
                 ms: self.options.timeout.as_millis(),
             });
         }
@@ -616,9 +460,9 @@ impl Planner {
 
     /// [`Planner::plan_in`]'s stages, each bounded by its work budget;
     /// an answer given after `budget` was seen expired is replaced by
-    /// [`NoPath::Timeout`] by the caller.
-    fn search(&self, scene: &Scene, budget: &Budget, started: Instant) -> Result<Plan, NoPath> {
-        let timeout = NoPath::Timeout {
+    /// [`PlanError::Timeout`] by the caller.
+    fn search(&self, scene: &Scene, budget: &Budget, started: Instant) -> Result<Plan, PlanError> {
+        let timeout = PlanError::Timeout {
             ms: self.options.timeout.as_millis(),
         };
         let exact = scene.checker();
@@ -677,7 +521,7 @@ impl Planner {
                         return Err(if budget.expired() {
                             timeout
                         } else {
-                            NoPath::PaperFailed(failure)
+                            PlanError::PaperFailed(failure)
                         });
                     }
                 }
@@ -696,7 +540,7 @@ impl Planner {
         ) {
             Ok(g) => g,
             Err(_) if budget.expired() => return Err(timeout),
-            Err(e @ (NoPath::NoFreeGoalConfiguration { .. } | NoPath::GoalNotSolved))
+            Err(e @ (PlanError::NoFreeGoalConfiguration { .. } | PlanError::GoalNotSolved))
                 if matches!(
                     self.options.method,
                     Method::Full | Method::Rrt | Method::Kpiece
@@ -733,7 +577,7 @@ impl Planner {
             ) {
                 Ok(path) => self.certified(path, Stage::AStar, started),
                 Err(_) if budget.expired() => Err(timeout),
-                Err(e) => Err(NoPath::AStarFailed(e)),
+                Err(e) => Err(PlanError::AStarFailed(e)),
             };
         }
 
@@ -824,10 +668,10 @@ impl Planner {
                 self.certified(path, stage, started)
             }
             None if budget.expired() => Err(timeout),
-            None if projection => Err(NoPath::ProjectionExhausted {
+            None if projection => Err(PlanError::ProjectionExhausted {
                 expansions: self.options.kpiece.max_expansions,
             }),
-            None => Err(NoPath::SearchExhausted {
+            None => Err(PlanError::SearchExhausted {
                 nodes: self.options.rrt.max_nodes,
             }),
         }
@@ -954,14 +798,14 @@ impl Planner {
         path: Vec<Vec<f64>>,
         stage: Stage,
         started: Instant,
-    ) -> Result<Plan, NoPath> {
+    ) -> Result<Plan, PlanError> {
         let path = self.space.simplify(path);
         let checker = self.scene.checker();
         for w in path.windows(2) {
             if let MotionCheck::Blocked { t, cause, .. } = checker.check_motion(&w[0], &w[1]) {
                 // Every accepted edge was checked when it was made; this is a
                 // bug, reported rather than emitted.
-                return Err(NoPath::Internal(format!(
+                return Err(PlanError::Internal(format!(
                     "a planned motion is blocked at t = {t} ({cause:?})"
                 )));
             }
@@ -969,7 +813,12 @@ impl Planner {
         self.finish(path, stage, started)
     }
 
-    fn finish(&self, path: Vec<Vec<f64>>, stage: Stage, started: Instant) -> Result<Plan, NoPath> {
+    fn finish(
+        &self,
+        path: Vec<Vec<f64>>,
+        stage: Stage,
+        started: Instant,
+    ) -> Result<Plan, PlanError> {
         let (trajectory, waypoints) = smooth_trajectory(
             self.scene.checker(),
             self.scene.robot(),
@@ -978,11 +827,11 @@ impl Planner {
             &self.options.trajectory,
         )
         .map_err(|e| match e {
-            e @ PathError::TooLong { .. } => NoPath::MotionTooLong(e),
-            e @ PathError::LimitTooFine { .. } => NoPath::LimitTooFine(e),
+            e @ PathError::TooLong { .. } => PlanError::MotionTooLong(e),
+            e @ PathError::LimitTooFine { .. } => PlanError::LimitTooFine(e),
             // The planner's own vertices have one finite value per joint;
             // a time law that breaks the limits is a bug, reported.
-            e => NoPath::Internal(format!("the planned path cannot be timed: {e}")),
+            e => PlanError::Internal(format!("the planned path cannot be timed: {e}")),
         })?;
         Ok(Plan {
             path,

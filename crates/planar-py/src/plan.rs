@@ -9,7 +9,7 @@ use std::time::Duration;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use planar_collision::Scene;
-use planar_planner::{Method, NoPath, Plan, Planner, PlannerOptions};
+use planar_planner::{Method, Plan, PlanError, PlanErrorKind, Planner, PlannerOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -243,10 +243,10 @@ impl PyPlan {
 
 /// The reason of a ``NoPathError``: the planner's sentence, with what to
 /// try where the search, not the scene, gave out.
-fn no_path_message(reason: &NoPath) -> String {
+fn no_path_message(reason: &PlanError) -> String {
     match reason {
-        NoPath::Timeout { .. } => format!("{reason}; try a larger timeout or another seed"),
-        NoPath::SearchExhausted { .. } => format!("{reason}; try another seed"),
+        PlanError::Timeout { .. } => format!("{reason}; try a larger timeout or another seed"),
+        PlanError::SearchExhausted { .. } => format!("{reason}; try another seed"),
         _ => reason.to_string(),
     }
 }
@@ -261,7 +261,8 @@ fn no_path_message(reason: &NoPath) -> String {
 ///
 /// Returns a ``Plan``. Raises ``NoPathError`` when the scene has no plan
 /// (the goal out of reach or in collision, or none found in the budget;
-/// the message says which), ``InvalidInputError`` for a bad argument.
+/// the message says which), ``InvalidInputError`` for a bad argument,
+/// ``RuntimeError`` for an internal error (a bug: please report it).
 #[pyfunction]
 #[pyo3(signature = (scene, seed=1, timeout=5.0, method="full"))]
 pub(crate) fn plan(
@@ -299,6 +300,10 @@ pub(crate) fn plan(
             scene: shared,
             title: scene.title.clone(),
         }),
+        Err(e) if e.kind() == PlanErrorKind::InvalidInput => Err(invalid(e)),
+        Err(e) if e.kind() == PlanErrorKind::Internal => Err(
+            pyo3::exceptions::PyRuntimeError::new_err(one_line(&e.to_string())),
+        ),
         Err(reason) => Err(NoPathError::new_err(one_line(&no_path_message(&reason)))),
     }
 }

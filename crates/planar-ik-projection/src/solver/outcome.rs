@@ -104,7 +104,7 @@ impl std::fmt::Display for Unreachable {
     }
 }
 
-// The cause of the planner's `NoPath::GoalUnreachable`.
+// The cause of the planner's `PlanError::GoalUnreachable`.
 impl std::error::Error for Unreachable {}
 
 /// The result of one solve.

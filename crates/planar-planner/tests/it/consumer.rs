@@ -74,7 +74,10 @@ fn a_user_gets_typed_errors_with_causes() {
     // A goal joint vector that sweeps the arm through the obstacle's zone.
     let inside = Goal::Q(vec![0.45, -0.2, 0.0, 0.05]);
     match planner.plan_between(scene.start(), inside) {
-        Err(e @ NoPath::GoalInCollision(_)) => assert!(e.source().is_some(), "{e}"),
+        Err(e @ PlanError::GoalInCollision(_)) => {
+            assert!(e.source().is_some(), "{e}");
+            assert_eq!(e.kind(), PlanErrorKind::NoPath);
+        }
         other => panic!("expected GoalInCollision, got {other:?}"),
     }
     // A start of the wrong length is refused before any search.
@@ -82,14 +85,17 @@ fn a_user_gets_typed_errors_with_causes() {
         .plan_between(&[0.0; 3], Goal::Q(vec![0.0; 4]))
         .unwrap_err();
     assert!(
-        matches!(err, NoPath::InvalidTask(SceneError::WrongLength { .. })),
+        matches!(err, PlanError::InvalidTask(SceneError::WrongLength { .. })),
         "{err}"
     );
+    // Invalid input is told apart from "no path".
+    assert_eq!(err.kind(), PlanErrorKind::InvalidInput);
     // Options a user gets wrong are named, not a burnt budget.
     let mut options = PlannerOptions::default();
     options.rrt.range = f64::NAN;
     let err = Planner::new(scene, options).plan().unwrap_err();
     assert!(err.to_string().contains("rrt.range"), "{err}");
+    assert_eq!(err.kind(), PlanErrorKind::InvalidInput);
     // Library messages name no command-line flag.
     assert!(!err.to_string().contains("--"), "{err}");
 }

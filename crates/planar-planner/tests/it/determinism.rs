@@ -1,7 +1,7 @@
 //! Deterministic planning: the stages stop by counts of work, the clock
 //! only cancels. The same scene, seed and options give a bit-identical
 //! plan idle and with every core busy, and a deadline either cancels the
-//! plan (`NoPath::Timeout`) or changes nothing.
+//! plan (`PlanError::Timeout`) or changes nothing.
 //!
 //! `PLANAR_DEEP=1` adds the heavy scenes of `configs/scenes/` (the horns
 //! beyond 10 joints, corridor-20) and a third seed.
@@ -13,7 +13,7 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use planar_collision::Scene;
-use planar_planner::{NoPath, Plan, Planner, PlannerOptions};
+use planar_planner::{Plan, PlanError, Planner, PlannerOptions};
 
 /// The scenes cheap enough for a debug build.
 const FAST: [&str; 6] = [
@@ -87,14 +87,14 @@ enum Answer {
         path: Vec<Vec<u64>>,
         waypoints: Vec<(u64, Vec<u64>, Vec<u64>)>,
     },
-    NoPath(String),
+    PlanError(String),
 }
 
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-fn answer(result: &Result<Plan, NoPath>) -> Answer {
+fn answer(result: &Result<Plan, PlanError>) -> Answer {
     match result {
         Ok(plan) => Answer::Plan {
             stage: plan.stage.name(),
@@ -105,7 +105,7 @@ fn answer(result: &Result<Plan, NoPath>) -> Answer {
                 .map(|w| (w.t.to_bits(), bits(&w.q), bits(&w.qd)))
                 .collect(),
         },
-        Err(e) => Answer::NoPath(e.to_string()),
+        Err(e) => Answer::PlanError(e.to_string()),
     }
 }
 
@@ -139,7 +139,7 @@ fn plans_are_the_same_idle_and_under_load() {
                 answer(&planner.plan())
             };
             assert!(
-                !matches!(&idle, Answer::NoPath(r) if r.contains("no path found within")),
+                !matches!(&idle, Answer::PlanError(r) if r.contains("no path found within")),
                 "{name} seed {seed}: the generous budget ran out: {idle:?}"
             );
             assert_eq!(idle, loaded, "{name} seed {seed}: idle vs. loaded");
@@ -149,7 +149,7 @@ fn plans_are_the_same_idle_and_under_load() {
 
 /// The deadline only cancels: planned with budgets from 1 ms up (so that
 /// any stage split by the clock would be split somewhere), idle and under
-/// load, each answer is `NoPath::Timeout` or exactly the plan of an
+/// load, each answer is `PlanError::Timeout` or exactly the plan of an
 /// unhurried run. The scenes are those whose paper stage fails part way
 /// (its prefix seeds RRT-Connect) and whose goal is sampled: the stages
 /// a clock used to split. Before the budgets were counts of work, the
@@ -184,7 +184,7 @@ fn a_deadline_cancels_and_changes_nothing() {
                 let _load = loaded.then(Load::start);
                 let result = Planner::new(scene.clone(), options(1, ms)).plan();
                 match result {
-                    Err(NoPath::Timeout { ms: m }) => {
+                    Err(PlanError::Timeout { ms: m }) => {
                         assert_eq!(m, u128::from(ms));
                         timeouts += 1;
                     }
@@ -209,7 +209,7 @@ fn a_deadline_cancels_and_changes_nothing() {
     }
 }
 
-/// A cancelled plan is `NoPath::Timeout` for every method, on scenes that
+/// A cancelled plan is `PlanError::Timeout` for every method, on scenes that
 /// take far longer than the budget (horn-30, and u-trap for A*, which
 /// refuses more than 12 joints at once), and it comes back soon after the
 /// deadline.
@@ -232,7 +232,7 @@ fn a_cancelled_plan_is_a_timeout() {
         let result = planner.plan();
         let elapsed = started.elapsed();
         assert!(
-            matches!(result, Err(NoPath::Timeout { ms: 1 })),
+            matches!(result, Err(PlanError::Timeout { ms: 1 })),
             "{}: {result:?}",
             method.name()
         );

@@ -10,7 +10,7 @@ use planar_collision::{CollisionChecker, Goal, Scene};
 use planar_kinematics::{Joint, Robot, seeded_rng};
 use planar_planner::timing::{self, MAX_JOINT_VALUES, MAX_WAYPOINTS, Timing};
 use planar_planner::trajectory::{TrajectoryOptions, smooth_trajectory};
-use planar_planner::{NoPath, PathError, Planner, PlannerOptions, Waypoint};
+use planar_planner::{PathError, PlanError, Planner, PlannerOptions, Waypoint};
 use proptest::prelude::*;
 use rand::RngExt;
 
@@ -284,10 +284,10 @@ proptest! {
                     prop_assert!(false, "seed {seed}: {e}\n{robot:?}\n{start:?} -> {goal:?}");
                 }
             }
-            Err(NoPath::MotionTooLong(PathError::TooLong { duration, .. })) => {
+            Err(PlanError::MotionTooLong(PathError::TooLong { duration, .. })) => {
                 prop_assert!(duration > longest(&robot, 2), "seed {seed}: {duration}");
             }
-            Err(NoPath::LimitTooFine(PathError::LimitTooFine { joint, field, .. })) => {
+            Err(PlanError::LimitTooFine(PathError::LimitTooFine { joint, field, .. })) => {
                 prop_assert!(too_fine(&robot, &[start, goal], joint, field), "seed {seed}");
             }
             Err(e) => prop_assert!(false, "seed {seed}: {e}"),
@@ -296,7 +296,7 @@ proptest! {
 }
 
 /// Plans `start` -> `goal` (internal units) on an empty scene.
-fn plan(robot: &Robot, start: &[f64], goal: &[f64]) -> Result<planar_planner::Plan, NoPath> {
+fn plan(robot: &Robot, start: &[f64], goal: &[f64]) -> Result<planar_planner::Plan, PlanError> {
     let scene = Scene::new(
         robot.clone(),
         vec![],
@@ -352,7 +352,7 @@ fn a_tiny_acceleration_limit_is_never_a_teleport() {
     let robot = Robot::new("one", Default::default(), vec![joint(None, Some(1e-8))]).unwrap();
     let goal = robot.q_from_file_units(&[10.0]).unwrap();
     let err = plan(&robot, &[0.0], &goal).unwrap_err();
-    let NoPath::MotionTooLong(PathError::TooLong {
+    let PlanError::MotionTooLong(PathError::TooLong {
         duration,
         joint: pacing,
         field,

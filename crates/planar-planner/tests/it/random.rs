@@ -9,7 +9,7 @@ use std::time::Duration;
 use planar_collision::{Goal, Scene};
 use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::{Robot, seeded_rng};
-use planar_planner::{NoPath, Planner, PlannerOptions};
+use planar_planner::{PlanError, Planner, PlannerOptions};
 use proptest::prelude::*;
 use rand::RngExt;
 
@@ -109,7 +109,7 @@ proptest! {
                 eprintln!("random {seed}: {e}");
                 prop_assert!(!e.to_string().is_empty());
                 prop_assert!(started.elapsed() < Duration::from_millis(2500), "{e}");
-                if let NoPath::PaperFailed(reason) = &e {
+                if let PlanError::PaperFailed(reason) = &e {
                     prop_assert!(false, "the full planner does not stop at the paper's method: {reason}");
                 }
             }

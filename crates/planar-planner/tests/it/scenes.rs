@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use planar_collision::{Goal, Scene};
 use planar_geometry::DVec2;
-use planar_planner::{Method, NoPath, Planner, PlannerOptions, Stage};
+use planar_planner::{Method, PlanError, Planner, PlannerOptions, Stage};
 
 use crate::recheck::recheck;
 use planar_kinematics::Target;
@@ -64,7 +64,7 @@ fn paper_method_fails_in_the_concave_trap_where_the_full_planner_succeeds() {
     let err = Planner::new(scene.clone(), options(Method::Paper, 1))
         .plan()
         .unwrap_err();
-    assert!(matches!(err, NoPath::PaperFailed(_)), "{err}");
+    assert!(matches!(err, PlanError::PaperFailed(_)), "{err}");
     eprintln!("u-trap, paper's method: {err}");
     let plan = Planner::new(scene.clone(), options(Method::Full, 1))
         .plan()
@@ -81,7 +81,7 @@ fn goal_in_zone_is_no_path_quickly() {
         .plan()
         .unwrap_err();
     assert!(
-        matches!(err, NoPath::GoalInZone { obstacle: 1, .. }),
+        matches!(err, PlanError::GoalInZone { obstacle: 1, .. }),
         "{err}"
     );
     assert!(started.elapsed().as_millis() < 100);
@@ -150,7 +150,7 @@ max_acceleration = 1e-3",
         .plan()
         .unwrap_err();
     let text = err.to_string();
-    let NoPath::MotionTooLong(planar_planner::PathError::TooLong {
+    let PlanError::MotionTooLong(planar_planner::PathError::TooLong {
         duration,
         longest,
         waypoints,
@@ -181,7 +181,7 @@ max_acceleration = 1e-9",
     let err = Planner::new(scene, options(Method::Full, 1))
         .plan()
         .unwrap_err();
-    assert!(matches!(err, NoPath::MotionTooLong { .. }), "{err}");
+    assert!(matches!(err, PlanError::MotionTooLong { .. }), "{err}");
     // A motion within the bound keeps the 10 ms step: 1000 s at most.
     let scene = slow_scene(
         "max_velocity = 0.1
@@ -224,7 +224,7 @@ fn limits_too_small_for_the_steps_are_a_clear_no_path() {
         .plan()
         .unwrap_err();
     let text = err.to_string();
-    assert!(matches!(err, NoPath::LimitTooFine(_)), "{text}");
+    assert!(matches!(err, PlanError::LimitTooFine(_)), "{text}");
     assert!(
         text.contains("joint 1's max_acceleration, 1e-9 deg/s^2")
             && text.contains("give at least 6.361e-7 deg/s^2"),
@@ -417,7 +417,7 @@ fn invalid_options_are_refused_at_once() {
         let shown = format!("{options:?}");
         let result = Planner::new(scene.clone(), options).plan();
         assert!(
-            matches!(result, Err(NoPath::InvalidOptions(_))),
+            matches!(result, Err(PlanError::InvalidOptions(_))),
             "{shown}: {result:?}"
         );
         assert!(started.elapsed() < std::time::Duration::from_secs(1));
@@ -469,11 +469,11 @@ fn a_task_that_does_not_fit_the_scene_is_invalid() {
         vec![3.0, 0.0, 0.0, 0.0, 0.0],
     ] {
         let err = planner.plan_between(&start, goal.clone()).unwrap_err();
-        assert!(matches!(err, NoPath::InvalidTask(_)), "{err}");
+        assert!(matches!(err, PlanError::InvalidTask(_)), "{err}");
         assert!(std::error::Error::source(&err).is_some());
     }
     let err = planner
         .plan_between(&[0.0; 5], Goal::Q(vec![0.0; 6]))
         .unwrap_err();
-    assert!(matches!(err, NoPath::InvalidTask(_)), "{err}");
+    assert!(matches!(err, PlanError::InvalidTask(_)), "{err}");
 }

@@ -7,7 +7,7 @@ use std::f64::consts::{PI, TAU};
 use planar_collision::{Goal, Scene, Violation};
 use planar_geometry::{DVec2, Polygon, Transform2, wrap_angle};
 use planar_kinematics::{Joint, Robot, Target, seeded_rng};
-use planar_planner::{Method, NoPath, Plan, Planner, PlannerOptions};
+use planar_planner::{Method, Plan, PlanError, Planner, PlannerOptions};
 use proptest::prelude::*;
 use rand::RngExt;
 
@@ -171,7 +171,7 @@ fn a_goal_in_self_collision_names_the_links() {
     )
     .unwrap();
     match Planner::new(scene, PlannerOptions::default()).plan() {
-        Err(NoPath::GoalInCollision(Violation::SelfCollision(pair))) => {
+        Err(PlanError::GoalInCollision(Violation::SelfCollision(pair))) => {
             assert_eq!((pair.first, pair.second), (0, 2));
         }
         other => panic!("expected a goal in self-collision, got {other:?}"),
