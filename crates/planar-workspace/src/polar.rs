@@ -620,15 +620,21 @@ impl Workspace {
 
     /// Whether the open gap between two reachable radii on a ray (no
     /// candidate inside) is reachable: a configuration between the two
-    /// witnesses, a sample, then one membership test at its middle, seeded
-    /// from either end, then unseeded.
+    /// witnesses, one membership test at its middle seeded from either
+    /// end, a sample, then unseeded tests with a larger budget.
+    ///
+    /// Every test is deterministic and only ever certifies a reachable
+    /// gap, so the answer is their disjunction, whatever the order. The
+    /// order is by cost: the seeded tests (a few microseconds each) come
+    /// before the samples, whose 20,000 forward kinematics and sort are
+    /// built on first need (some 7 ms on paper-5dof) and, on the configs
+    /// robots' 360 rays, are then never needed.
     fn gap_reachable(&self, alpha: f64, a: &Candidate, b: &Candidate) -> bool {
         let mid = 0.5 * (a.r + b.r);
-        if self.path_in_gap(alpha, a, b) || self.sample_in_gap(alpha, a.r, b.r) {
-            return true;
-        }
-        if self.member(alpha, mid, Some(&a.q)).is_some()
+        if self.path_in_gap(alpha, a, b)
+            || self.member(alpha, mid, Some(&a.q)).is_some()
             || self.member(alpha, mid, Some(&b.q)).is_some()
+            || self.sample_in_gap(alpha, a.r, b.r)
         {
             return true;
         }
@@ -922,5 +928,28 @@ mod tests {
         }
         assert!(reachable > 900, "{reachable}");
         assert!(by_path + 5 >= reachable, "{by_path} of {reachable}");
+    }
+
+    /// Issue 21 item 4: the gaps of paper-5dof's 360 rays are decided by
+    /// the path certificates and the seeded tests, so the 20,000 sample
+    /// certificates (7 ms of an 12 ms `planar workspace --rays 360`) are
+    /// never drawn. They were drawn before the seeded tests, for the 229
+    /// gaps the path certificates miss.
+    #[test]
+    fn paper_robot_rays_need_no_sample_certificates() {
+        let robot = planar_kinematics::paper_robot();
+        let ws = Workspace::new(&robot, None, WorkspaceOptions::default());
+        assert!(ws.is_exact());
+        let map = ws.rays(360);
+        // Not vacuous: every candidate but an interval's first joined it
+        // across a gap (or within the tolerance).
+        let intervals: usize = map.intervals.iter().map(Vec::len).sum();
+        let candidates: usize = map
+            .alpha
+            .iter()
+            .map(|&a| ws.candidates(a).map_or(0, |c| c.len()))
+            .sum();
+        assert!(candidates > intervals + 600, "{candidates}, {intervals}");
+        assert!(ws.samples.get().is_none(), "the samples were drawn");
     }
 }
