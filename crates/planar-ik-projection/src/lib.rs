@@ -55,8 +55,8 @@ mod tail;
 
 pub use dls::{DlsOptions, dls_solve, try_dls_solve};
 pub use solver::{
-    IkMethod, IkOptions, IkStage, NotSolved, Outcome, RESOLUTION, SeedError, Solution, Solver,
-    Target, Tolerance, Unreachable,
+    IkMethod, IkOptions, IkStage, NotSolved, Outcome, RESOLUTION, SeedError, SeedPolicy, Solution,
+    Solver, Target, Tolerance, Unreachable,
 };
 
 /// The README's example, compiled and run as a doc test.

@@ -338,8 +338,15 @@ pub(crate) fn run(args: &Args) -> Result<CommandOutcome, Failure> {
         header.push_str(&format!(",q{i}"));
     }
     header.push('\n');
+    // Seeded rows (`--seed-q`, `--continuous`) get the nearest solution
+    // found (`SeedPolicy::Nearest`, docs/formats.md); unseeded rows are
+    // solved as by `Solver::new`.
+    let options = planar_ik_projection::IkOptions {
+        seed_policy: planar_ik_projection::SeedPolicy::Nearest,
+        ..planar_ik_projection::IkOptions::default()
+    };
     let job = Job {
-        solver: Solver::new(&robot),
+        solver: Solver::with_options(&robot, options),
         robot,
         seed,
         columns,

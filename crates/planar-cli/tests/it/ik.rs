@@ -314,3 +314,85 @@ fn threads_change_neither_the_output_nor_the_errors() {
         assert!(out.stdout.is_empty(), "nothing written before the error");
     }
 }
+
+/// Issue 21 item 3: `--seed-q` returns the solution nearest the seed. On
+/// planar-3r a pose target has at most two solutions (the elbows of the
+/// first two joints, the third taking up phi), found here in closed form;
+/// every `ok` row is the nearer one (Euclidean in radians). The solver's
+/// default seeded mode picked the elbow nearest in joints 1-2 alone and
+/// missed it on about one target in six.
+#[test]
+fn seed_q_answers_are_the_nearest_elbow() {
+    let robot = Robot::load(root().join("configs/robots/planar-3r.toml")).unwrap();
+    let input = targets(&robot, true, 200);
+    let file = temp("nearest.csv", &input);
+    let mut two = 0;
+    for seed_deg in [
+        [60.0, -100.0, 80.0],
+        [-150.0, 140.0, -110.0],
+        [10.0, 120.0, -115.0],
+    ] {
+        let seed: Vec<f64> = seed_deg.iter().map(|d: &f64| d.to_radians()).collect();
+        let seed_text = format!("{},{},{}", seed_deg[0], seed_deg[1], seed_deg[2]);
+        let out = planar(&[
+            "ik",
+            "configs/robots/planar-3r.toml",
+            "--targets",
+            file.to_str().unwrap(),
+            "--seed-q",
+            &seed_text,
+        ]);
+        assert_eq!(out.status.code(), Some(0));
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            check_output(&robot, &input, &text, true)
+                .iter()
+                .all(|s| s == "ok")
+        );
+        let dist = |a: &[f64]| -> f64 {
+            a.iter()
+                .zip(&seed)
+                .map(|(x, y)| (x - y).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let (l1, l2, l3) = (40.0, 30.0, 15.0);
+        for (row, target) in text.lines().skip(1).zip(input.lines().skip(1)) {
+            let t: Vec<f64> = target.split(',').map(|v| v.parse().unwrap()).collect();
+            let phi = t[2].to_radians();
+            let (wx, wy) = (t[0] - l3 * phi.cos(), t[1] - l3 * phi.sin());
+            let c2 = ((wx * wx + wy * wy - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+            let branches: Vec<Vec<f64>> = [1.0, -1.0]
+                .iter()
+                .map(|s: &f64| {
+                    let t2 = s * c2.acos();
+                    let t1 = wy.atan2(wx) - (l2 * t2.sin()).atan2(l1 + l2 * t2.cos());
+                    vec![wrap_angle(t1), t2, wrap_angle(phi - t1 - t2)]
+                })
+                .filter(|q| {
+                    q.iter()
+                        .zip(robot.joints())
+                        .all(|(v, j)| j.within_limits(*v, 1e-9))
+                })
+                .collect();
+            if branches.len() < 2 {
+                continue;
+            }
+            two += 1;
+            let got: Vec<f64> = row
+                .split(',')
+                .skip(1)
+                .map(|v| v.parse::<f64>().unwrap().to_radians())
+                .collect();
+            let best = branches
+                .iter()
+                .map(|b| dist(b))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                dist(&got) <= best + 1e-8,
+                "seed {seed_text}, {target}: {row}, nearest {best}"
+            );
+        }
+    }
+    assert!(two > 240, "{two}");
+}

@@ -25,6 +25,12 @@ pub(super) struct Choices<'a> {
     pub(super) uniform: &'a [bool],
     /// Keep the free joints at `prefer` instead of steering them.
     pub(super) hold: bool,
+    /// With `hold`: choose the tail's branch by the distance of the whole
+    /// joint vector from `prefer` ([`SeedPolicy::Nearest`]), not by the
+    /// tail's own two joints.
+    ///
+    /// [`SeedPolicy::Nearest`]: super::SeedPolicy::Nearest
+    pub(super) nearest: bool,
     /// Pose mode: also choose the heading after joint o - 1 (the second
     /// peel) ...
     pub(super) peel: bool,
@@ -71,7 +77,16 @@ impl Solver {
         let n = joints.len();
         match (*target, &self.pose) {
             (Target::Position(p), _) => self
-                .chain(self.forward(&self.position), n, p, None, choices, prefer, q)
+                .chain(
+                    self.forward(&self.position),
+                    n,
+                    p,
+                    None,
+                    choices,
+                    prefer,
+                    q,
+                    None,
+                )
                 .is_some(),
             (Target::Pose { position, phi }, _) if choices.reversed && self.reversed.is_some() => {
                 self.attempt_reversed(position, phi, choices, prefer, q)
@@ -87,6 +102,7 @@ impl Solver {
                     choices,
                     prefer,
                     q,
+                    None,
                 )
                 .is_some()
             }
@@ -129,6 +145,18 @@ impl Solver {
                     let Some(reach) = &setup.reach_peeled else {
                         return false;
                     };
+                    // Held at the seed: each tail branch judged with the
+                    // values joints o - 1 and o then take.
+                    let rest = |c: f64| {
+                        let v = fit_angle_eps(
+                            eta - c,
+                            j.min(),
+                            j.max(),
+                            prefer[o - 1],
+                            choices.tol.angle,
+                        )?;
+                        Some((v - prefer[o - 1]).powi(2))
+                    };
                     let Some(c) = self.chain(
                         self.forward(reach),
                         o - 1,
@@ -137,6 +165,7 @@ impl Solver {
                         choices,
                         prefer,
                         q,
+                        Some(&rest),
                     ) else {
                         return false;
                     };
@@ -149,6 +178,18 @@ impl Solver {
                     eta
                 } else {
                     let heading: Heading = Some((lo, hi));
+                    // Held at the seed: each tail branch judged with the
+                    // value joint o then takes.
+                    let rest = |c: f64| {
+                        let v = fit_angle_eps(
+                            c_o - c,
+                            jo.min(),
+                            jo.max(),
+                            prefer[o],
+                            choices.tol.angle,
+                        )?;
+                        Some((v - prefer[o]).powi(2))
+                    };
                     let Some(c) = self.chain(
                         self.forward(&setup.reach),
                         o,
@@ -157,6 +198,7 @@ impl Solver {
                         choices,
                         prefer,
                         q,
+                        Some(&rest),
                     ) else {
                         return false;
                     };
@@ -182,6 +224,15 @@ impl Solver {
     /// Solves the position chain [0, k) for its end (the centre of joint k,
     /// or the end point) to reach `target`, with the heading after joint
     /// k - 1 in `heading`. Returns that heading.
+    ///
+    /// Which branch of the closed-form tail: held at the seed and judged
+    /// whole (`choices.hold` and `choices.nearest`), the one whose joint
+    /// vector is nearest
+    /// `prefer` (squared Euclidean distance, internal units): the tail's
+    /// two joints plus `rest(heading)`, the squared move of the joints the
+    /// caller sets from the heading (joint o in pose mode; `None` from
+    /// `rest` rules the branch out, as joint o's limits do). Otherwise the
+    /// branch nearest `prefer` in the tail's own two joints (L1).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn chain(
         &self,
@@ -192,6 +243,7 @@ impl Solver {
         choices: &Choices<'_>,
         prefer: &[f64],
         q: &mut [f64],
+        rest: Option<&dyn Fn(f64) -> Option<f64>>,
     ) -> Option<f64> {
         let Chain {
             joints,
@@ -261,11 +313,24 @@ impl Solver {
             [prefer[k - 2], prefer[k - 1]],
             choices.tol,
         );
-        let best = sols.iter().min_by(|a, b| {
-            let da = (a.qa - prefer[k - 2]).abs() + (a.qb - prefer[k - 1]).abs();
-            let db = (b.qa - prefer[k - 2]).abs() + (b.qb - prefer[k - 1]).abs();
-            da.total_cmp(&db)
-        })?;
+        let best = if choices.hold && choices.nearest {
+            // The nearest whole configuration (the free joints are the
+            // seed's, the same for every branch).
+            sols.iter()
+                .filter_map(|s| {
+                    let more = rest.map_or(Some(0.0), |f| f(s.heading))?;
+                    let d = (s.qa - prefer[k - 2]).powi(2) + (s.qb - prefer[k - 1]).powi(2);
+                    Some((d + more, s))
+                })
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, s)| s)?
+        } else {
+            sols.iter().min_by(|a, b| {
+                let da = (a.qa - prefer[k - 2]).abs() + (a.qb - prefer[k - 1]).abs();
+                let db = (b.qa - prefer[k - 2]).abs() + (b.qb - prefer[k - 1]).abs();
+                da.total_cmp(&db)
+            })?
+        };
         q[k - 2] = best.qa;
         q[k - 1] = best.qb;
         Some(best.heading)

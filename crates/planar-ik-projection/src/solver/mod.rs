@@ -186,6 +186,41 @@ pub enum IkMethod {
     Paper,
 }
 
+/// What seeded mode ([`Solver::solve_seeded`], and
+/// [`Solver::solve_reusing`] with a seed) returns. Either way the seed is
+/// first clamped into the limits (call it s), and distances are Euclidean
+/// over the whole joint vector in internal units (radians, length units).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeedPolicy {
+    /// The first answer of the stages, the first attempt holding the free
+    /// joints (those the closed form does not set) at s and closing the
+    /// chain with the branch of the closed-form tail (the last two joints
+    /// of the position chain) nearest s in those two joints (L1), the
+    /// joint that takes up the orientation then set from it; when that
+    /// attempt does not close, the later stages' first answer, which need
+    /// not be near s. The cheapest (a seeded solve costs about what an
+    /// unseeded one does); what the planner and the workspace's membership
+    /// tests use.
+    #[default]
+    Held,
+    /// The nearer of two candidates, each verified by FK: (1) the first
+    /// attempt holding the free joints at s, with every branch of the
+    /// closed-form tail (both elbows, the representative of each angle
+    /// within its limits nearest s) judged by the distance of the whole
+    /// joint vector from s, the joints the tail's heading sets (the one
+    /// taking up the orientation) included; (2) the continuation from s:
+    /// up to [`IkOptions::repair_iterations`] Levenberg–Marquardt steps
+    /// from s within the limits (the repair's active set). When neither is
+    /// met, the stages of `Held` answer. Where the chain has no free joint
+    /// (n <= 3 in pose mode, n <= 2 in position mode, all revolute, or
+    /// the others fixed by their limits) the branches are all the
+    /// solutions, so the answer is the nearest solution within the limits;
+    /// with free joints it is the nearest of those found (the solutions
+    /// through s's free joints, and where the continuation from s
+    /// converges). Costs the continuation's steps on top of `Held`.
+    Nearest,
+}
+
 /// Tuning of the solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkOptions {
@@ -226,6 +261,11 @@ pub struct IkOptions {
     /// unreachability, or witnesses to continue from). `false` leaves
     /// such a target to the search and the fallback alone.
     pub boundary_proofs: bool,
+    /// What seeded mode returns: the first answer of the stages
+    /// ([`SeedPolicy::Held`], the default) or the nearest of the held
+    /// attempt's branches and the continuation from the seed
+    /// ([`SeedPolicy::Nearest`], what `planar ik --seed-q` uses).
+    pub seed_policy: SeedPolicy,
 }
 
 impl Default for IkOptions {
@@ -244,6 +284,7 @@ impl Default for IkOptions {
             proof_cells: 20_000,
             span_cells: 20_000,
             boundary_proofs: true,
+            seed_policy: SeedPolicy::Held,
         }
     }
 }
@@ -531,9 +572,16 @@ impl Solver {
         }
     }
 
-    /// Seeded mode: solves `target` preferring the solution nearest `seed`
-    /// (internal units; continuity along a path). The first attempt keeps
-    /// the free joints at the seed and closes the chain with the tail.
+    /// Seeded mode: solves `target` preferring a solution near `seed`
+    /// (internal units; continuity along a path). What is returned exactly
+    /// is [`IkOptions::seed_policy`]'s: by default ([`SeedPolicy::Held`])
+    /// the first attempt keeps the free joints at the seed and closes the
+    /// chain with the tail's branch nearest it in the tail's two joints,
+    /// and failing that the later stages answer; with
+    /// [`SeedPolicy::Nearest`], the nearer of the held attempt's best
+    /// branch judged over the whole joint vector and the continuation from
+    /// the seed: the nearest solution within the limits where the chain
+    /// has no free joint (a 3R arm's pose, a 2R arm's position).
     ///
     /// The seed must hold one finite value per joint; values outside the
     /// limits are clamped. A seed that does not (the wrong length, a NaN or
@@ -609,6 +657,15 @@ impl Solver {
         q.clear();
         q.extend_from_slice(prefer);
         let mut attempts = 0u32;
+        // 0. Seeded, nearest: the held attempt judged whole and the
+        // continuation from the seed, the nearer of the two.
+        if seed.is_some()
+            && self.options.seed_policy == SeedPolicy::Nearest
+            && self.options.method != IkMethod::Paper
+            && let Some(s) = self.nearest_seeded(target, prefer, &mut attempts)
+        {
+            return Outcome::Solved(s);
+        }
         // 1. The projection method (`projection.rs`).
         let closed =
             match self.first_attempts(target, seed.is_some(), prefer, &mut q, &mut attempts) {

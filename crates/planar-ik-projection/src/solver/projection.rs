@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 
 use super::IkMethod;
 use super::attempt::Choices;
-use super::{IkStage, Outcome, Solver, Target};
+use super::{IkStage, Outcome, Solution, Solver, Target};
 use crate::angles::Tol;
 
 /// Where in the interval joint o allows the peeled attempts of the
@@ -54,6 +54,7 @@ impl Solver {
             flip: no_flip,
             uniform: no_flip,
             hold: seeded,
+            nearest: false,
             peel: false,
             mu: 0.5,
             aim_first,
@@ -146,6 +147,62 @@ impl Solver {
         ControlFlow::Continue(closed || loose_closed)
     }
 
+    /// [`SeedPolicy::Nearest`](super::SeedPolicy::Nearest): the held
+    /// attempt with every tail branch judged by the whole joint vector's
+    /// distance from `prefer` (the clamped seed), and the continuation
+    /// from `prefer` (the repair's Levenberg–Marquardt steps), each
+    /// verified; the nearer of those met (the held attempt on a tie).
+    pub(super) fn nearest_seeded(
+        &self,
+        target: &Target,
+        prefer: &[f64],
+        attempts: &mut u32,
+    ) -> Option<Solution> {
+        let no_flip = &self.no_flags[..];
+        let held = Choices {
+            lambda: &self.default_lambda[..],
+            flip: no_flip,
+            uniform: no_flip,
+            hold: true,
+            nearest: true,
+            peel: false,
+            mu: 0.5,
+            aim_first: false,
+            reversed: false,
+            tol: Tol::TIGHT,
+        };
+        let distance = |q: &[f64]| -> f64 {
+            q.iter()
+                .zip(prefer)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+        };
+        *attempts += 1;
+        let mut q = prefer.to_vec();
+        let first = if self.attempt(target, &held, prefer, &mut q) {
+            self.finish(target, &mut q, IkStage::Projection, *attempts)
+        } else {
+            None
+        };
+        // The seed itself meets the target, or the chain has no free
+        // joint (the branches were every solution): nothing is nearer.
+        if let Some(s) = &first
+            && (distance(&s.q) == 0.0 || self.free_count(target) == 0)
+        {
+            return first;
+        }
+        let mut from = prefer.to_vec();
+        let continued = self.repair(target, &mut from, *attempts);
+        match (first, continued) {
+            (Some(a), Some(b)) => Some(if distance(&b.q) < distance(&a.q) {
+                b
+            } else {
+                a
+            }),
+            (a, b) => a.or(b),
+        }
+    }
+
     /// The two strategies (reversed chain, aim first) that close the most
     /// first attempts on 64 seeded FK targets of this robot.
     pub(super) fn rank_strategies(&self, pose: bool) -> [(bool, bool); 2] {
@@ -175,6 +232,7 @@ impl Solver {
                     flip: no,
                     uniform: no,
                     hold: false,
+                    nearest: false,
                     peel: false,
                     mu: 0.5,
                     aim_first,

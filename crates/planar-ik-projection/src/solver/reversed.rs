@@ -167,6 +167,7 @@ impl Solver {
             choices,
             prefer_rev,
             q_rev,
+            None,
         ) else {
             return false;
         };

@@ -52,6 +52,7 @@ impl Solver {
                 flip: &flip,
                 uniform: &uniform,
                 hold: false,
+                nearest: false,
                 peel: rng.random::<f64>() < 0.7,
                 mu: rng.random::<f64>(),
                 aim_first: rng.random::<bool>(),

@@ -4,7 +4,8 @@
 
 use planar_geometry::DVec2;
 use planar_ik_projection::{
-    DlsOptions, Outcome, SeedError, Solver, Target, dls_solve, try_dls_solve,
+    DlsOptions, IkOptions, IkStage, Outcome, SeedError, SeedPolicy, Solver, Target, dls_solve,
+    try_dls_solve,
 };
 use planar_kinematics::paper_robot;
 
@@ -139,97 +140,307 @@ fn seed_errors_say_what_is_wrong() {
     );
 }
 
-/// The two elbow branches of a 3R arm's pose target within the limits,
-/// in closed form (independent of the solver): the wrist at
-/// x - h3 u(phi), the 2R law of cosines, joint 3 taking up phi.
-fn branches_3r(robot: &planar_kinematics::Robot, x: DVec2, phi: f64) -> Vec<Vec<f64>> {
+/// Every joint value congruent to `t` (mod 2 pi) within `[lo, hi]`
+/// (1e-9 of slack).
+fn representatives(t: f64, lo: f64, hi: f64) -> Vec<f64> {
+    let tau = std::f64::consts::TAU;
+    let w = planar_geometry::wrap_angle(t);
+    (-3..=3)
+        .map(|k| w + k as f64 * tau)
+        .filter(|v| *v >= lo - 1e-9 && *v <= hi + 1e-9)
+        .map(|v| v.clamp(lo, hi))
+        .collect()
+}
+
+/// Every solution within the limits of an all-revolute arm of two joints
+/// (position target) or three (pose target, the last joint taking up
+/// phi), in closed form and independent of the solver: both elbows of the
+/// law of cosines, every representative of every angle, FK-checked to
+/// 1e-9 of the reach.
+fn all_solutions(robot: &planar_kinematics::Robot, target: &Target) -> Vec<Vec<f64>> {
     use planar_kinematics::JointKind;
     let links: Vec<f64> = robot
         .joints()
         .iter()
         .map(|j| match j.kind() {
             JointKind::Revolute { link } => link,
-            JointKind::Prismatic { .. } => unreachable!("a 3R arm"),
+            JointKind::Prismatic { .. } => unreachable!("an all-revolute arm"),
         })
         .collect();
     let base = robot.base();
-    let w = x - links[2] * DVec2::from_angle(phi) - base.translation;
+    let (x, phi) = match *target {
+        Target::Pose { position, phi } => {
+            assert_eq!(links.len(), 3);
+            (position, Some(phi))
+        }
+        Target::Position(position) => {
+            assert_eq!(links.len(), 2);
+            (position, None)
+        }
+    };
+    let w = match phi {
+        Some(phi) => x - links[2] * DVec2::from_angle(phi),
+        None => x,
+    } - base.translation;
     let (a, b) = (links[0], links[1]);
     let c2 = ((w.length_squared() - a * a - b * b) / (2.0 * a * b)).clamp(-1.0, 1.0);
-    let mut out = Vec::new();
+    let joints = robot.joints();
+    let mut out: Vec<Vec<f64>> = Vec::new();
     for sign in [1.0, -1.0] {
         let t2 = sign * c2.acos();
         let t1 = w.y.atan2(w.x) - (b * t2.sin()).atan2(a + b * t2.cos()) - base.angle;
-        let t3 = phi - base.angle - t1 - t2;
-        let q: Option<Vec<f64>> = [t1, t2, t3]
-            .iter()
-            .zip(robot.joints())
-            .map(|(&t, j)| {
-                [t, t - std::f64::consts::TAU, t + std::f64::consts::TAU]
-                    .into_iter()
-                    .map(planar_geometry::wrap_angle)
-                    .chain([t, t - std::f64::consts::TAU, t + std::f64::consts::TAU])
-                    .find(|v| *v >= j.min() - 1e-9 && *v <= j.max() + 1e-9)
-            })
-            .collect();
-        if let Some(q) = q
-            && robot.fk(&q).translation.distance(x) < 1e-6
-        {
-            out.push(q);
+        let mut angles = vec![t1, t2];
+        if let Some(phi) = phi {
+            angles.push(phi - base.angle - t1 - t2);
+        }
+        // The product of every joint's representatives.
+        let mut qs: Vec<Vec<f64>> = vec![Vec::new()];
+        for (t, j) in angles.iter().zip(joints) {
+            qs = qs
+                .into_iter()
+                .flat_map(|q| {
+                    representatives(*t, j.min(), j.max())
+                        .into_iter()
+                        .map(move |v| {
+                            let mut q = q.clone();
+                            q.push(v);
+                            q
+                        })
+                })
+                .collect();
+        }
+        for q in qs {
+            let end = robot.fk(&q);
+            let met = end.translation.distance(x) <= 1e-9 * robot.max_reach()
+                && phi.is_none_or(|phi| planar_geometry::wrap_angle(end.angle - phi).abs() <= 1e-9);
+            if met && !out.iter().any(|o| dist(o, &q) < 1e-9) {
+                out.push(q);
+            }
         }
     }
     out
 }
 
-/// Issue 21, item 3, not met yet: the seeded tail picks the branch
-/// nearest the seed in its own two joints (L1), ignoring the joint that
-/// then takes up the orientation, so on planar-3r 528 of 635 targets with
-/// two branches get the nearest (Euclidean, all joints). Run with
-/// `--ignored`.
-#[test]
-#[ignore = "issue 21 item 3: the seeded tail ignores the last joint (528 of 635 nearest)"]
-fn seeded_3r_pose_answers_are_the_nearest_branch() {
-    use planar_kinematics::Robot;
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../configs/robots/planar-3r.toml"
-    );
-    let robot = Robot::load(path).unwrap();
-    let solver = Solver::new(&robot);
-    let dist = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (x - y).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    };
+/// Euclidean distance of two joint vectors (internal units).
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// A solver whose seeded mode returns the nearest solution found.
+fn nearest_solver(robot: &planar_kinematics::Robot) -> Solver {
+    Solver::with_options(
+        robot,
+        IkOptions {
+            seed_policy: SeedPolicy::Nearest,
+            ..IkOptions::default()
+        },
+    )
+}
+
+/// FK-made targets of `robot` (pose or position), each with an
+/// independent seed within the limits: how many had at least two
+/// solutions, and how many of those the seeded answer was the nearest of
+/// (within 1e-9 rad). Every answer is checked by FK to 1e-9 of the reach.
+fn nearest_count(
+    robot: &planar_kinematics::Robot,
+    pose: bool,
+    seed: u64,
+    count: usize,
+) -> (usize, usize) {
+    let solver = nearest_solver(robot);
     let (mut checked, mut nearest) = (0, 0);
-    for (q, seed) in robot
-        .sample_seeded(11, 1000)
+    for (q, start) in robot
+        .sample_seeded(seed, count)
         .into_iter()
-        .zip(robot.sample_seeded(12, 1000))
+        .zip(robot.sample_seeded(seed + 1, count))
     {
         let end = robot.fk(&q);
-        let target = Target::Pose {
-            position: end.translation,
-            phi: end.angle,
+        let target = if pose {
+            Target::Pose {
+                position: end.translation,
+                phi: end.angle,
+            }
+        } else {
+            Target::Position(end.translation)
         };
-        let Outcome::Solved(s) = solver.solve_seeded(&target, &seed) else {
+        let Outcome::Solved(s) = solver.solve_seeded(&target, &start) else {
             panic!("{target:?} not met");
         };
-        let branches = branches_3r(&robot, end.translation, end.angle);
-        if branches.len() < 2 {
+        let got = robot.fk(&s.q);
+        assert!(got.translation.distance(end.translation) <= 1e-9 * robot.max_reach());
+        if pose {
+            assert!(planar_geometry::wrap_angle(got.angle - end.angle).abs() <= 1e-9);
+        }
+        let all = all_solutions(robot, &target);
+        assert!(
+            all.iter().any(|b| dist(b, &q) < 1e-6),
+            "the reference misses the target's own q: {q:?} {all:?}"
+        );
+        if all.len() < 2 {
             continue;
         }
         checked += 1;
-        let best = branches
+        let best = all
             .iter()
-            .map(|b| dist(b, &seed))
+            .map(|b| dist(b, &start))
             .fold(f64::INFINITY, f64::min);
-        if dist(&s.q, &seed) <= best + 1e-6 {
+        if dist(&s.q, &start) <= best + 1e-9 {
             nearest += 1;
         }
     }
+    (checked, nearest)
+}
+
+fn config_robot(name: &str) -> planar_kinematics::Robot {
+    let path = format!(
+        "{}/../../configs/robots/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    planar_kinematics::Robot::load(path).unwrap()
+}
+
+/// Issue 21, item 3: on planar-3r (pose: two elbows) the seeded answer
+/// ([`SeedPolicy::Nearest`]) is the nearest of all solutions within the
+/// limits, on 1,000 targets. The seeded tail used to pick the branch
+/// nearest the seed in its own two joints (L1), ignoring the joint that
+/// then takes up the orientation: 528 of 635 targets with two branches got
+/// the nearest (as [`SeedPolicy::Held`] still does).
+#[test]
+fn seeded_3r_pose_answers_are_the_nearest_branch() {
+    let (checked, nearest) = nearest_count(&config_robot("planar-3r"), true, 11, 1000);
     assert!(checked > 500, "{checked}");
     assert_eq!(nearest, checked, "{nearest} of {checked} nearest");
+}
+
+/// The same with limits of +-360 degrees, where every angle has two or
+/// three representatives (up to 3^3 x 2 solutions), and for the 2R arm's
+/// position targets (two elbows where its second joint allows, on about
+/// a fifth of them; the tail was judged by L1 there too).
+#[test]
+fn seeded_answers_are_the_nearest_on_wrapped_and_2r_arms() {
+    let (checked, nearest) = nearest_count(&config_robot("planar-3r-wrap"), true, 21, 500);
+    assert!(checked > 400, "{checked}");
+    assert_eq!(nearest, checked, "planar-3r-wrap: {nearest} of {checked}");
+    let (checked, nearest) = nearest_count(&config_robot("planar-2r"), false, 31, 500);
+    assert!(checked > 80, "{checked}");
+    assert_eq!(nearest, checked, "planar-2r: {nearest} of {checked}");
+}
+
+/// A four-joint arm, pose targets, seeded with the first joint at its
+/// target's value: the held attempt keeps joint 1 at the seed, and the
+/// two elbows of joints 2-3 (joint 4 taking up phi) are the solutions with
+/// that joint 1, in closed form. The answer is at least as near the seed
+/// as the nearer of them (the issue's arm answered 4.07 from the seed
+/// where the mirrored elbow was 0.81 away); with joint 1 fixed by its
+/// limits they are all the solutions, and the answer is the nearest.
+#[test]
+fn seeded_4r_pose_answers_are_at_least_the_nearer_elbow() {
+    use planar_kinematics::{Joint, Robot};
+    let limits = [[-170.0, 170.0], [-150.0, 150.0], [-120.0, 120.0]];
+    for fixed in [false, true] {
+        let first = if fixed {
+            Joint::revolute(30.0, [0.4, 0.4]).unwrap()
+        } else {
+            Joint::revolute_deg(30.0, [-170.0, 170.0]).unwrap()
+        };
+        let mut joints = vec![first];
+        for (link, l) in [25.0, 20.0, 10.0].into_iter().zip(limits) {
+            joints.push(Joint::revolute_deg(link, l).unwrap());
+        }
+        let robot = Robot::new("4r", planar_geometry::Transform2::IDENTITY, joints).unwrap();
+        let solver = nearest_solver(&robot);
+        let (mut checked, mut nearest) = (0, 0);
+        for (q, mut start) in robot
+            .sample_seeded(41, 500)
+            .into_iter()
+            .zip(robot.sample_seeded(42, 500))
+        {
+            start[0] = q[0];
+            let end = robot.fk(&q);
+            let target = Target::Pose {
+                position: end.translation,
+                phi: end.angle,
+            };
+            let Outcome::Solved(s) = solver.solve_seeded(&target, &start) else {
+                panic!("{target:?} not met");
+            };
+            let got = robot.fk(&s.q);
+            assert!(got.translation.distance(end.translation) <= 1e-9 * robot.max_reach());
+            assert!(planar_geometry::wrap_angle(got.angle - end.angle).abs() <= 1e-9);
+            // The sub-arm after joint 1, based in the frame joint 1 leaves.
+            let frame = Robot::new(
+                "3r",
+                planar_geometry::Transform2::unit(q[0], 30.0),
+                robot.joints()[1..].to_vec(),
+            )
+            .unwrap();
+            let sub = all_solutions(&frame, &target);
+            if sub.len() < 2 {
+                continue;
+            }
+            checked += 1;
+            let best = sub
+                .iter()
+                .map(|b| {
+                    let mut full = vec![q[0]];
+                    full.extend_from_slice(b);
+                    dist(&full, &start)
+                })
+                .fold(f64::INFINITY, f64::min);
+            if dist(&s.q, &start) <= best + 1e-9 {
+                nearest += 1;
+            }
+        }
+        assert!(checked > 150, "{checked}");
+        assert_eq!(nearest, checked, "fixed {fixed}: {nearest} of {checked}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(
+        planar_kinematics::proptest_cases(24)
+    ))]
+
+    /// Random robots (2 to 8 joints, prismatic ones among them), both
+    /// modes: with [`SeedPolicy::Nearest`] a seed that meets its target is
+    /// returned as it is, and wherever the default policy's held attempt
+    /// answered, the nearest policy's answer is at least as near the seed
+    /// (it judges the same branches whole, and adds the continuation).
+    #[test]
+    fn nearest_policy_is_never_farther_than_the_held_attempt(seed in proptest::prelude::any::<u64>()) {
+        let mut rng = planar_kinematics::seeded_rng(seed);
+        let robot = planar_kinematics::random_robot(&mut rng, 2..=8).unwrap();
+        let held = Solver::new(&robot);
+        let nearest = nearest_solver(&robot);
+        let qs = robot.sample_seeded(seed, 20);
+        for (i, q) in qs.iter().enumerate() {
+            let start = &qs[(i + 1) % qs.len()];
+            let end = robot.fk(q);
+            for target in [
+                Target::Pose { position: end.translation, phi: end.angle },
+                Target::Position(end.translation),
+            ] {
+                if let Outcome::Solved(s) = nearest.solve_seeded(&target, q) {
+                    proptest::prop_assert!(dist(&s.q, q) < 1e-6, "moved by {}", dist(&s.q, q));
+                }
+                let Outcome::Solved(n) = nearest.solve_seeded(&target, start) else {
+                    continue;
+                };
+                proptest::prop_assert!(nearest.options().tolerance.admits(nearest.errors(&target, &n.q)));
+                if let Outcome::Solved(h) = held.solve_seeded(&target, start)
+                    && h.stage == IkStage::Projection
+                    && h.attempts == 1
+                {
+                    proptest::prop_assert!(
+                        dist(&n.q, start) <= dist(&h.q, start) + 1e-9,
+                        "nearest {} > held {}", dist(&n.q, start), dist(&h.q, start)
+                    );
+                }
+            }
+        }
+    }
 }
