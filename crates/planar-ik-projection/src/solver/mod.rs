@@ -217,7 +217,8 @@ pub enum SeedPolicy {
     /// solutions, so the answer is the nearest solution within the limits;
     /// with free joints it is the nearest of those found (the solutions
     /// through s's free joints, and where the continuation from s
-    /// converges). Costs the continuation's steps on top of `Held`.
+    /// converges). Costs the continuation's steps on top of `Held`. The
+    /// paper's method alone ([`IkMethod::Paper`]) answers as with `Held`.
     Nearest,
 }
 
