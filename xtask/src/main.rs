@@ -299,41 +299,20 @@ fn deps() -> Result<(), String> {
 }
 
 fn modules() -> Result<(), String> {
-    let crates = root().join("crates");
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&crates)
-        .map_err(|e| format!("{}: {e}", crates.display()))?
-        .filter_map(Result::ok)
-        .map(|e| e.path().join("src"))
-        .filter(|p| p.is_dir())
-        .collect();
-    dirs.push(root().join("xtask").join("src"));
-    dirs.sort();
-    let mut problems = Vec::new();
-    for src in &dirs {
-        let name = src
-            .parent()
-            .and_then(Path::file_name)
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-        let (lib, modules) = xtask::modules::read_crate(src)?;
-        let graph = xtask::modules::edges(&lib, &modules);
-        for circle in xtask::modules::circles(&graph) {
-            problems.push(format!(
-                "{name}: an import circle among {}",
-                circle.join(", ")
-            ));
-        }
-        for file in xtask::modules::long_files(src, 700)? {
+    let sources = xtask::modules::workspace_sources(&root())?;
+    for (_, src) in &sources {
+        for (file, lines) in xtask::modules::long_files(src, 700)? {
             eprintln!(
-                "xtask: note: {} has {} lines before its tests",
-                file.0.display(),
-                file.1
+                "xtask: note: {} has {lines} lines before its tests",
+                file.display()
             );
         }
     }
+    let problems = xtask::modules::workspace_circles(&root())?;
     if problems.is_empty() {
         eprintln!(
             "xtask: {} crates checked, no import circle between modules",
-            dirs.len()
+            sources.len()
         );
         Ok(())
     } else {

@@ -79,6 +79,52 @@ pub fn read_crate(src: &Path) -> Result<(String, Vec<(String, String)>), String>
     Ok((root, merged))
 }
 
+/// The source folders of the workspace at `root` (`crates/*/src` and
+/// `xtask/src`), sorted, each with its crate's folder name.
+///
+/// # Errors
+/// `crates/` cannot be read.
+pub fn workspace_sources(root: &Path) -> Result<Vec<(String, std::path::PathBuf)>, String> {
+    let crates = root.join("crates");
+    let mut dirs: Vec<std::path::PathBuf> = std::fs::read_dir(&crates)
+        .map_err(|e| format!("{}: {e}", crates.display()))?
+        .filter_map(Result::ok)
+        .map(|e| e.path().join("src"))
+        .filter(|p| p.is_dir())
+        .collect();
+    dirs.push(root.join("xtask").join("src"));
+    dirs.sort();
+    Ok(dirs
+        .into_iter()
+        .map(|src| {
+            let name = src
+                .parent()
+                .and_then(Path::file_name)
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+            (name, src)
+        })
+        .collect())
+}
+
+/// Every import circle of the workspace at `root`, one line each
+/// (`crate: an import circle among a, b`); empty when there is none.
+///
+/// # Errors
+/// A source folder or file that cannot be read.
+pub fn workspace_circles(root: &Path) -> Result<Vec<String>, String> {
+    let mut problems = Vec::new();
+    for (name, src) in workspace_sources(root)? {
+        let (lib, modules) = read_crate(&src)?;
+        for circle in circles(&edges(&lib, &modules)) {
+            problems.push(format!(
+                "{name}: an import circle among {}",
+                circle.join(", ")
+            ));
+        }
+    }
+    Ok(problems)
+}
+
 /// The `.rs` files under `dir`, recursively, sorted.
 fn rust_files(dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
     let mut out = Vec::new();

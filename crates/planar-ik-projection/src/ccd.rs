@@ -101,7 +101,7 @@ fn sweep_chain(
 /// (scaled by the reach), or `None` when the budget is spent.
 pub fn ccd_solve(robot: &Robot, target: &Target, options: &CcdOptions) -> Option<Vec<f64>> {
     let n = robot.dof();
-    let tol = crate::solver::tight_position_tolerance(robot);
+    let tol = crate::tolerance::tight_position_tolerance(robot);
     let mut rng = seeded_rng(options.seed);
     let mut q = robot.mid_configuration();
     let last = robot.joints().iter().rposition(|j| j.is_revolute());

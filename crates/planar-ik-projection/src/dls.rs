@@ -15,7 +15,7 @@ use planar_geometry::wrap_angle;
 use planar_kinematics::{Robot, seeded_rng};
 
 use crate::Target;
-use crate::solver::{SeedError, check_seed};
+use crate::outcome::{SeedError, check_seed};
 
 /// The characteristic length of `robot`: its maximum reach, or 1 for an
 /// arm without length. Strokes are measured in it (so that a prismatic
@@ -273,7 +273,7 @@ pub fn dls_solve(
     options: &DlsOptions,
 ) -> Option<Vec<f64>> {
     let start = start.filter(|s| check_seed(robot, s).is_ok());
-    let pos_tol = crate::solver::tight_position_tolerance(robot);
+    let pos_tol = crate::tolerance::tight_position_tolerance(robot);
     let (q, met) = dls_best(robot, target, start, options, pos_tol, 1e-9);
     met.then_some(q)
 }

@@ -48,16 +48,17 @@ pub mod boundary;
 pub mod ccd;
 pub mod dls;
 pub mod oriented;
+mod outcome;
 mod proof;
 mod reach;
 pub mod solver;
 mod tail;
+mod tolerance;
 
 pub use dls::{DlsOptions, dls_solve, try_dls_solve};
-pub use solver::{
-    IkMethod, IkOptions, IkStage, NotSolved, Outcome, RESOLUTION, SeedError, SeedPolicy, Solution,
-    Solver, Target, Tolerance, Unreachable,
-};
+pub use outcome::{IkStage, NotSolved, Outcome, SeedError, Solution, Target, Unreachable};
+pub use solver::{IkMethod, IkOptions, SeedPolicy, Solver};
+pub use tolerance::{RESOLUTION, Tolerance};
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

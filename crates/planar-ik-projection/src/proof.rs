@@ -23,7 +23,7 @@ use std::collections::BinaryHeap;
 use planar_geometry::{DVec2, Transform2, wrap_angle};
 use planar_kinematics::{Joint, JointKind};
 
-use crate::solver::Tolerance;
+use crate::tolerance::Tolerance;
 
 /// What the search over the box found.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,21 +4,9 @@
 //! by more than 1e-9 of the reach; only what then meets the tolerance
 //! becomes a [`Solution`].
 
-use planar_kinematics::Robot;
-
 use super::{IkStage, Solution, Solver, Target};
 use crate::dls;
-
-/// The position tolerance answers are polished to: 1e-9 of the reach, but
-/// never looser than 1e-7 absolute (well inside the output tolerance for
-/// robots of any size), nor tighter than a tenth of
-/// [`Tolerance::resolution`](super::Tolerance::resolution) (what f64 can
-/// resolve on a huge arm).
-pub(crate) fn tight_position_tolerance(robot: &Robot) -> f64 {
-    (1e-9 * robot.max_reach())
-        .clamp(f64::MIN_POSITIVE, 1e-7)
-        .max(0.1 * super::Tolerance::resolution(robot))
-}
+use crate::tolerance::tight_position_tolerance;
 
 impl Solver {
     /// The tolerances answers are polished to: 1e-9 of the reach (1e-7 at

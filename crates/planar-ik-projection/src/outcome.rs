@@ -26,7 +26,7 @@ pub enum IkStage {
     /// The damped-least-squares fallback.
     Fallback,
     /// The exhaustive search of the joint box, where the chain has no free
-    /// choice (see [`IkOptions::proof_cells`](super::IkOptions::proof_cells)).
+    /// choice (see [`IkOptions::proof_cells`](crate::IkOptions::proof_cells)).
     Exhaustive,
 }
 
@@ -181,7 +181,7 @@ impl std::error::Error for NotSolved {
 /// finite value per joint, in internal units (values outside the limits
 /// are clamped, not refused).
 ///
-/// [`Solver::try_solve_seeded`]: super::Solver::try_solve_seeded
+/// [`Solver::try_solve_seeded`]: crate::Solver::try_solve_seeded
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SeedError {
     /// The seed does not have one value per joint.
