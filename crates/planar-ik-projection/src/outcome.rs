@@ -4,7 +4,7 @@
 //! [`Unreachable`], or `Failed` — or a [`SeedError`] for a seed that cannot
 //! be used.
 
-use planar_kinematics::Robot;
+use planar_kinematics::{QLengthError, Robot};
 
 pub use planar_kinematics::Target;
 
@@ -184,13 +184,9 @@ impl std::error::Error for NotSolved {
 /// [`Solver::try_solve_seeded`]: crate::Solver::try_solve_seeded
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SeedError {
-    /// The seed does not have one value per joint.
-    Length {
-        /// The robot's number of joints.
-        expected: usize,
-        /// The number of values given.
-        found: usize,
-    },
+    /// The seed does not have one value per joint: the joint-vector
+    /// length error every crate shares.
+    Length(QLengthError),
     /// A seed value is NaN or infinite.
     NonFinite {
         /// Index of the first such value, from 0.
@@ -201,12 +197,7 @@ pub enum SeedError {
 impl std::fmt::Display for SeedError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SeedError::Length { expected, found } => {
-                write!(
-                    f,
-                    "seed has {found} values, the robot has {expected} joints"
-                )
-            }
+            SeedError::Length(e) => write!(f, "seed: {e}"),
             SeedError::NonFinite { index } => {
                 write!(f, "seed value {index} (from 0) is not finite")
             }
@@ -214,16 +205,18 @@ impl std::fmt::Display for SeedError {
     }
 }
 
-impl std::error::Error for SeedError {}
+impl std::error::Error for SeedError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            SeedError::Length(e) => Some(e),
+            SeedError::NonFinite { .. } => None,
+        }
+    }
+}
 
 /// Checks that `seed` holds one finite value per joint of `robot`.
 pub(crate) fn check_seed(robot: &Robot, seed: &[f64]) -> Result<(), SeedError> {
-    if seed.len() != robot.dof() {
-        return Err(SeedError::Length {
-            expected: robot.dof(),
-            found: seed.len(),
-        });
-    }
+    robot.check_q(seed).map_err(SeedError::Length)?;
     match seed.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(SeedError::NonFinite { index }),
         None => Ok(()),

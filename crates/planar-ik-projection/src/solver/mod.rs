@@ -526,14 +526,14 @@ impl Solver {
     /// ```
     /// use planar_geometry::DVec2;
     /// use planar_ik_projection::{SeedError, Solver, Target};
-    /// use planar_kinematics::paper_robot;
+    /// use planar_kinematics::{QLengthError, paper_robot};
     ///
     /// let robot = paper_robot();
     /// let solver = Solver::new(&robot);
     /// let target = Target::Position(DVec2::new(81.2017, 88.6496));
     /// assert_eq!(
     ///     solver.try_solve_seeded(&target, &[0.0; 2]),
-    ///     Err(SeedError::Length { expected: 5, found: 2 })
+    ///     Err(SeedError::Length(QLengthError { expected: 5, found: 2 }))
     /// );
     /// let seed = robot.mid_configuration();
     /// assert!(solver.try_solve_seeded(&target, &seed).unwrap().solution().is_some());

@@ -7,7 +7,7 @@ use planar_ik_projection::{
     DlsOptions, IkOptions, IkStage, Outcome, SeedError, SeedPolicy, Solver, Target, dls_solve,
     try_dls_solve,
 };
-use planar_kinematics::paper_robot;
+use planar_kinematics::{QLengthError, paper_robot};
 
 /// The paper's target, Eq. (5), as a pose and as a position.
 fn targets() -> [Target; 2] {
@@ -33,7 +33,7 @@ fn a_seed_of_the_wrong_length_is_refused_or_not_used() {
             let seed = vec![0.1; found];
             assert_eq!(
                 solver.try_solve_seeded(&target, &seed),
-                Err(SeedError::Length { expected: 5, found })
+                Err(SeedError::Length(QLengthError { expected: 5, found }))
             );
             assert_eq!(solver.solve_seeded(&target, &seed), unseeded);
         }
@@ -43,10 +43,10 @@ fn a_seed_of_the_wrong_length_is_refused_or_not_used() {
     let nowhere = Target::Position(DVec2::new(f64::NAN, 0.0));
     assert_eq!(
         solver.try_solve_seeded(&nowhere, &[0.0; 3]),
-        Err(SeedError::Length {
+        Err(SeedError::Length(QLengthError {
             expected: 5,
             found: 3
-        })
+        }))
     );
 }
 
@@ -104,10 +104,10 @@ fn the_dls_baseline_treats_a_bad_start_the_same_way() {
     nan[3] = f64::NAN;
     assert_eq!(
         try_dls_solve(&robot, &target, Some(&short), &options),
-        Err(SeedError::Length {
+        Err(SeedError::Length(QLengthError {
             expected: 5,
             found: 2
-        })
+        }))
     );
     assert_eq!(
         try_dls_solve(&robot, &target, Some(&nan), &options),
@@ -127,12 +127,12 @@ fn the_dls_baseline_treats_a_bad_start_the_same_way() {
 #[test]
 fn seed_errors_say_what_is_wrong() {
     assert_eq!(
-        SeedError::Length {
+        SeedError::Length(QLengthError {
             expected: 5,
             found: 2
-        }
+        })
         .to_string(),
-        "seed has 2 values, the robot has 5 joints"
+        "seed: expected 5 joint values, found 2"
     );
     assert_eq!(
         SeedError::NonFinite { index: 3 }.to_string(),
