@@ -186,4 +186,5 @@ def plan(
     method: Literal["full", "paper", "rrt", "astar"] = "full",
 ) -> Plan:
     """Plans a timed motion from the scene's start to its goal;
-    ``NoPathError`` when there is none."""
+    ``NoPathError`` when there is none, ``InvalidInputError`` for a bad
+    argument, ``RuntimeError`` for an internal error (a bug)."""
