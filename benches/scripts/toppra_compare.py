@@ -114,6 +114,12 @@ def toppra_duration(section, vmax, amax, per_piece):
         grid.extend(np.linspace(a, b, per_piece, endpoint=False))
     grid.append(section["breakpoints"][-1])
     grid = np.unique(np.asarray(grid))
+    return topp(path, grid, vmax, amax)
+
+
+def topp(path, grid, vmax, amax):
+    """TOPP-RA's duration along `path` on `grid`, at the joint velocity and
+    acceleration limits, rest at both ends (NaN where it finds none)."""
     vlim = np.stack([-np.asarray(vmax), np.asarray(vmax)], axis=1)
     alim = np.stack([-np.asarray(amax), np.asarray(amax)], axis=1)
     constraints = [
@@ -124,9 +130,7 @@ def toppra_duration(section, vmax, amax, per_piece):
     ]
     instance = algo.TOPPRA(constraints, path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
     trajectory = instance.compute_trajectory(0, 0)
-    if trajectory is None:
-        return float("nan")
-    return trajectory.duration
+    return float("nan") if trajectory is None else trajectory.duration
 
 
 def corner_duration(states, vmax, amax):
@@ -157,18 +161,8 @@ def spline_duration(states, vmax, amax, grid_points=400):
     if len(q) < 2:
         return 0.0
     path = ta.SplineInterpolator(chord / chord[-1], q)
-    vlim = np.stack([-np.asarray(vmax), np.asarray(vmax)], axis=1)
-    alim = np.stack([-np.asarray(amax), np.asarray(amax)], axis=1)
-    constraints = [
-        constraint.JointVelocityConstraint(vlim),
-        constraint.JointAccelerationConstraint(
-            alim, discretization_scheme=constraint.DiscretizationType.Interpolation
-        ),
-    ]
     grid = np.unique(np.concatenate([np.linspace(0, 1, grid_points), chord / chord[-1]]))
-    instance = algo.TOPPRA(constraints, path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
-    trajectory = instance.compute_trajectory(0, 0)
-    return float("nan") if trajectory is None else trajectory.duration
+    return topp(path, grid, vmax, amax)
 
 
 def kpiece(seeds):
