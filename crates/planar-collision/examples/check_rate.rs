@@ -54,15 +54,20 @@ fn walk(checker: &CollisionChecker, start: &[f64], count: usize, rng: &mut Rng) 
     out
 }
 
-/// Nanoseconds per item of `f`, which returns how many items it did, over
-/// repeats until at least 0.3 s.
+/// Nanoseconds per item of `f`, which returns how many items it did: the
+/// best of 7 rounds of at least 50 ms each (the least disturbed by other
+/// work on the machine).
 fn rate(mut f: impl FnMut() -> u64) -> f64 {
-    let start = Instant::now();
-    let mut items = 0u64;
-    while start.elapsed().as_secs_f64() < 0.3 {
-        items += f();
-    }
-    start.elapsed().as_secs_f64() * 1e9 / items as f64
+    (0..7)
+        .map(|_| {
+            let start = Instant::now();
+            let mut items = 0u64;
+            while start.elapsed().as_secs_f64() < 0.05 {
+                items += f();
+            }
+            start.elapsed().as_secs_f64() * 1e9 / items as f64
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn main() {
@@ -73,8 +78,8 @@ fn main() {
         names
     };
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/scenes");
-    println!("| scene | is_free, free configs (ns) | is_free, walk proposals (ns) | sampled motion (ns per sample; samples per motion) | check_motion, walk steps (ns) |");
-    println!("|---|---|---|---|---|");
+    println!("| scene | is_free, free configs (ns) | of which walls (ns) | is_free, walk proposals (ns) | sampled motion (ns per sample; samples per motion) | check_motion, walk steps (ns) |");
+    println!("|---|---|---|---|---|---|");
     for name in names {
         let scene = Scene::load(dir.join(format!("{name}.toml"))).expect("scene");
         let checker = scene.checker();
@@ -83,9 +88,29 @@ fn main() {
         let configs = walk(checker, scene.start(), 2000, &mut rng);
         // Proposals of the walk: free and not.
         let proposals: Vec<Vec<f64>> = configs.iter().map(|q| rng.near(q, 0.15)).collect();
+        planar_collision::take_box_tests();
+        planar_collision::take_pair_evaluations();
+        for q in &configs {
+            black_box(checker.is_free(black_box(q)));
+        }
+        let boxes = planar_collision::take_box_tests() as f64 / configs.len() as f64;
+        let pairs = planar_collision::take_pair_evaluations() as f64 / configs.len() as f64;
+        eprintln!("{name}: per free is_free: {boxes:.1} box tests, {pairs:.1} pair distances");
         let free = rate(|| {
             for q in &configs {
                 black_box(checker.is_free(black_box(q)));
+            }
+            configs.len() as u64
+        });
+        let walls = CollisionChecker::new(
+            robot.clone().without_self_collision(),
+            checker.obstacles().to_vec(),
+            checker.safety_distance(),
+        )
+        .expect("checker");
+        let walls_only = rate(|| {
+            for q in &configs {
+                black_box(walls.is_free(black_box(q)));
             }
             configs.len() as u64
         });
@@ -125,7 +150,7 @@ fn main() {
             (configs.len() - 1) as u64
         });
         println!(
-            "| {name} | {free:.0} | {mixed:.0} | {sampled:.0} ({:.1}) | {certified:.0} |",
+            "| {name} | {free:.0} | {walls_only:.0} | {mixed:.0} | {sampled:.0} ({:.1}) | {certified:.0} |",
             judged as f64 / motions.len() as f64
         );
     }
