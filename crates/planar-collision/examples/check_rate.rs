@@ -78,7 +78,9 @@ fn main() {
         names
     };
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../configs/scenes");
-    println!("| scene | is_free, free configs (ns) | of which walls (ns) | is_free, walk proposals (ns) | sampled motion (ns per sample; samples per motion) | check_motion, walk steps (ns) |");
+    println!(
+        "| scene | is_free, free configs (ns) | of which walls (ns) | is_free, walk proposals (ns) | sampled motion (ns per sample; samples per motion) | check_motion, walk steps (ns) |"
+    );
     println!("|---|---|---|---|---|---|");
     for name in names {
         let scene = Scene::load(dir.join(format!("{name}.toml"))).expect("scene");
@@ -135,7 +137,9 @@ fn main() {
             .collect();
         let judged: u64 = motions
             .iter()
-            .map(|(a, b, count)| checker.first_blocked_sample(a, b, *count).unwrap_or(*count) as u64)
+            .map(|(a, b, count)| {
+                checker.first_blocked_sample(a, b, *count).unwrap_or(*count) as u64
+            })
             .sum();
         let sampled = rate(|| {
             for (a, b, count) in &motions {

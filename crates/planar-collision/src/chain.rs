@@ -20,7 +20,11 @@
 //! against itself by testing its two children against each other, and two
 //! nodes are pruned whenever the gap between their boxes exceeds the
 //! largest required distance of any pair they hold; only pairs of leaves
-//! that survive are measured. On a chain whose runs are apart in the plane
+//! that survive are measured. Two neighbouring runs A, B always touch at
+//! the joint between them, so their seam is tested without the adjacent
+//! pair: (A without its last link) against B, and A's last link against (B
+//! without its first link), with boxes of the runs minus an end link kept
+//! beside each node's box. On a chain whose runs are apart in the plane
 //! (any arm not folded onto itself), only the pairs near the seams between
 //! neighbouring runs survive, so a check measures O(n) pairs rather than the
 //! n²/2 of brute force. [`BroadPhase::BruteForce`](crate::BroadPhase)
@@ -159,6 +163,8 @@ pub(crate) struct ChainTree {
     widths: Vec<f64>,
     self_distance: f64,
     nodes: Vec<Node>,
+    /// The leaf node of each rank.
+    leaves: Vec<u32>,
 }
 
 /// Prefix sums behind the pair motion bound V_ij of the module
@@ -296,9 +302,16 @@ impl ChainTree {
             widths,
             self_distance: robot.self_distance(),
             nodes: Vec::new(),
+            leaves: Vec::new(),
         };
         if !tree.links.is_empty() {
             tree.build(0, tree.links.len() as u32);
+        }
+        tree.leaves = vec![0; tree.links.len()];
+        for (at, node) in tree.nodes.iter().enumerate() {
+            if node.is_leaf() {
+                tree.leaves[node.lo as usize] = at as u32;
+            }
         }
         tree
     }
@@ -341,18 +354,23 @@ impl ChainTree {
         0.5 * (self.widths[i] + self.widths[j]) + self.self_distance
     }
 
-    /// Fills `boxes` (one per node) with the bounding boxes of the runs'
-    /// segments, `segments` being every link's, base to tip.
+    /// Fills `boxes` with three bounding boxes per node (`3 * node`: the
+    /// run's segments; `+ 1`: without its first link; `+ 2`: without its
+    /// last link; empty for a single link), `segments` being every link's,
+    /// base to tip.
     pub(crate) fn fill_boxes(&self, segments: &[Segment], boxes: &mut Vec<Rect>) {
         boxes.clear();
-        boxes.resize(self.nodes.len(), Rect::EMPTY);
+        boxes.resize(3 * self.nodes.len(), Rect::EMPTY);
         // Children come after their parents: fill from the back.
         for (at, node) in self.nodes.iter().enumerate().rev() {
-            boxes[at] = if node.is_leaf() {
-                Rect::of(&segments[self.links[node.lo as usize]])
+            if node.is_leaf() {
+                boxes[3 * at] = Rect::of(&segments[self.links[node.lo as usize]]);
             } else {
-                boxes[node.left as usize].union(boxes[node.right as usize])
-            };
+                let (l, r) = (3 * node.left as usize, 3 * node.right as usize);
+                boxes[3 * at] = boxes[l].union(boxes[r]);
+                boxes[3 * at + 1] = boxes[l + 1].union(boxes[r]);
+                boxes[3 * at + 2] = boxes[l].union(boxes[r + 2]);
+            }
         }
     }
 
@@ -382,7 +400,8 @@ impl ChainTree {
         self.within(0, segments, boxes, visitor)
     }
 
-    /// The pairs inside one run.
+    /// The pairs inside one run: those inside each half, and those across
+    /// their seam.
     fn within(
         &self,
         at: u32,
@@ -394,12 +413,82 @@ impl ChainTree {
         if node.is_leaf() {
             return false;
         }
+        // The leaf of the left half's last link.
+        let last = self.leaves[self.nodes[node.left as usize].hi as usize - 1];
         self.within(node.left, segments, boxes, visitor)
-            || self.across(node.left, node.right, segments, boxes, visitor)
+            || self.left_seam(node.left, node.right, segments, boxes, visitor)
+            || self.right_seam(last, node.right, segments, boxes, visitor)
             || self.within(node.right, segments, boxes, visitor)
     }
 
-    /// The pairs with one link in run `a` and one in run `b` (after `a`).
+    /// Compares boxes `ba` (of links from `first` on) and `bb` (up to
+    /// `last`) of runs `a` and `b` with the visitor: whether to descend.
+    #[inline]
+    fn descend(
+        &self,
+        (a, ba): (u32, &Rect),
+        (b, bb): (u32, &Rect),
+        first: usize,
+        last: usize,
+        visitor: &mut impl PairVisitor,
+    ) -> bool {
+        count_box();
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let required = 0.5 * (na.wmax + nb.wmax) + self.self_distance;
+        visitor.descend(ba.gap2(bb), slack(required), first, last)
+    }
+
+    /// The pairs of run `a` without its last link against run `b`, which
+    /// follows `a` directly (so that their boxes always touch, at the
+    /// joint between them, while the pairs that count need not).
+    fn left_seam(
+        &self,
+        a: u32,
+        b: u32,
+        segments: &[Segment],
+        boxes: &[Rect],
+        visitor: &mut impl PairVisitor,
+    ) -> bool {
+        let (na, nb) = (self.nodes[a as usize], self.nodes[b as usize]);
+        if na.is_leaf() {
+            return false;
+        }
+        let first = self.links[na.lo as usize];
+        let last = self.links[nb.hi as usize - 1];
+        let (ba, bb) = (&boxes[3 * a as usize + 2], &boxes[3 * b as usize]);
+        if !self.descend((a, ba), (b, bb), first, last, visitor) {
+            return false;
+        }
+        self.across(na.left, b, segments, boxes, visitor)
+            || self.left_seam(na.right, b, segments, boxes, visitor)
+    }
+
+    /// The pairs of leaf `m` against run `b` without its first link, `b`
+    /// following `m` directly.
+    fn right_seam(
+        &self,
+        m: u32,
+        b: u32,
+        segments: &[Segment],
+        boxes: &[Rect],
+        visitor: &mut impl PairVisitor,
+    ) -> bool {
+        let (nm, nb) = (self.nodes[m as usize], self.nodes[b as usize]);
+        if nb.is_leaf() {
+            return false;
+        }
+        let first = self.links[nm.lo as usize];
+        let last = self.links[nb.hi as usize - 1];
+        let (bm, bb) = (&boxes[3 * m as usize], &boxes[3 * b as usize + 1]);
+        if !self.descend((m, bm), (b, bb), first, last, visitor) {
+            return false;
+        }
+        self.right_seam(m, nb.left, segments, boxes, visitor)
+            || self.across(m, nb.right, segments, boxes, visitor)
+    }
+
+    /// The pairs with one link in run `a` and one in run `b`, `b` after `a`
+    /// with at least one link between them.
     fn across(
         &self,
         a: u32,
@@ -409,15 +498,11 @@ impl ChainTree {
         visitor: &mut impl PairVisitor,
     ) -> bool {
         let (na, nb) = (self.nodes[a as usize], self.nodes[b as usize]);
-        if na.is_leaf() && nb.is_leaf() && nb.lo - na.lo < 2 {
-            return false; // adjacent links
-        }
-        count_box();
-        let gap2 = boxes[a as usize].gap2(&boxes[b as usize]);
-        let required = 0.5 * (na.wmax + nb.wmax) + self.self_distance;
+        debug_assert!(nb.lo > na.hi, "runs {a} and {b} are adjacent");
         let first = self.links[na.lo as usize];
         let last = self.links[nb.hi as usize - 1];
-        if !visitor.descend(gap2, slack(required), first, last) {
+        let (ba, bb) = (&boxes[3 * a as usize], &boxes[3 * b as usize]);
+        if !self.descend((a, ba), (b, bb), first, last, visitor) {
             return false;
         }
         match (na.is_leaf(), nb.is_leaf()) {
