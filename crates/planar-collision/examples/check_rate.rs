@@ -6,7 +6,9 @@
 //!
 //! `cargo run --release -p planar-collision --example check_rate [SCENE...]`
 //! (scene names under configs/scenes, default horn-20-self and
-//! horn-30-self).
+//! horn-30-self). `CHECK_RATE_ONLY=free|walls|mixed|sampled|motion` runs
+//! only that measurement. Times are CPU time of the thread where Linux
+//! gives it, so that other work on the machine inflates them little.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -54,21 +56,32 @@ fn walk(checker: &CollisionChecker, start: &[f64], count: usize, rng: &mut Rng) 
     out
 }
 
-/// Nanoseconds per item of `f`, which returns how many items it did: the
-/// best of 7 rounds of at least 50 ms each (the least disturbed by other
-/// work on the machine).
+/// This thread's time on the CPU (ns), from Linux's
+/// `/proc/thread-self/schedstat`: unlike the wall clock, not inflated by
+/// other work on the machine. `None` elsewhere.
+fn cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// Nanoseconds per item of `f`, which returns how many items it did: CPU
+/// time where [`cpu_ns`] is available (else wall time), the best of 9
+/// rounds of at least 30 ms each.
 fn rate(mut f: impl FnMut() -> u64) -> f64 {
-    (0..7)
+    let clock = || cpu_ns().unwrap_or_else(|| EPOCH.elapsed().as_nanos() as u64);
+    (0..9)
         .map(|_| {
-            let start = Instant::now();
+            let start = clock();
             let mut items = 0u64;
-            while start.elapsed().as_secs_f64() < 0.05 {
+            while clock() - start < 30_000_000 {
                 items += f();
             }
-            start.elapsed().as_secs_f64() * 1e9 / items as f64
+            (clock() - start) as f64 / items as f64
         })
         .fold(f64::INFINITY, f64::min)
 }
+
+static EPOCH: std::sync::LazyLock<Instant> = std::sync::LazyLock::new(Instant::now);
 
 fn main() {
     let names: Vec<String> = std::env::args().skip(1).collect();
@@ -98,7 +111,12 @@ fn main() {
         let boxes = planar_collision::take_box_tests() as f64 / configs.len() as f64;
         let pairs = planar_collision::take_pair_evaluations() as f64 / configs.len() as f64;
         eprintln!("{name}: per free is_free: {boxes:.1} box tests, {pairs:.1} pair distances");
+        let only = std::env::var("CHECK_RATE_ONLY").unwrap_or_default();
+        let run = |phase: &str| only.is_empty() || only == phase;
         let free = rate(|| {
+            if !run("free") {
+                return 1;
+            }
             for q in &configs {
                 black_box(checker.is_free(black_box(q)));
             }
@@ -111,12 +129,18 @@ fn main() {
         )
         .expect("checker");
         let walls_only = rate(|| {
+            if !run("walls") {
+                return 1;
+            }
             for q in &configs {
                 black_box(walls.is_free(black_box(q)));
             }
             configs.len() as u64
         });
         let mixed = rate(|| {
+            if !run("mixed") {
+                return 1;
+            }
             for q in &proposals {
                 black_box(checker.is_free(black_box(q)));
             }
@@ -142,12 +166,38 @@ fn main() {
             })
             .sum();
         let sampled = rate(|| {
+            if !run("sampled") {
+                return 1;
+            }
             for (a, b, count) in &motions {
                 black_box(checker.first_blocked_sample(a, b, *count));
             }
             judged
         });
+        planar_collision::take_box_tests();
+        planar_collision::take_pair_evaluations();
+        let mut steps = 0usize;
+        let mut free_motions = 0usize;
+        for w in configs.windows(2) {
+            match checker.check_motion(&w[0], &w[1]) {
+                planar_collision::MotionCheck::Free { steps: s } => {
+                    steps += s;
+                    free_motions += 1;
+                }
+                planar_collision::MotionCheck::Blocked { steps: s, .. } => steps += s,
+            }
+        }
+        let m = (configs.len() - 1) as f64;
+        eprintln!(
+            "{name}: per check_motion: {:.1} steps, {:.1} box tests, {:.1} pair distances, {free_motions} of {m} free",
+            steps as f64 / m,
+            planar_collision::take_box_tests() as f64 / m,
+            planar_collision::take_pair_evaluations() as f64 / m
+        );
         let certified = rate(|| {
+            if !run("motion") {
+                return 1;
+            }
             for w in configs.windows(2) {
                 black_box(checker.check_motion(&w[0], &w[1]));
             }
