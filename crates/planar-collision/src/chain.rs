@@ -359,17 +359,22 @@ impl ChainTree {
     /// last link; empty for a single link), `segments` being every link's,
     /// base to tip.
     pub(crate) fn fill_boxes(&self, segments: &[Segment], boxes: &mut Vec<Rect>) {
-        boxes.clear();
+        // Every box read is written below: the buffer is only resized.
         boxes.resize(3 * self.nodes.len(), Rect::EMPTY);
-        // Children come after their parents: fill from the back.
+        // Children come after their parents: fill from the back. The root's
+        // boxes without an end link are never asked for.
         for (at, node) in self.nodes.iter().enumerate().rev() {
             if node.is_leaf() {
                 boxes[3 * at] = Rect::of(&segments[self.links[node.lo as usize]]);
+                boxes[3 * at + 1] = Rect::EMPTY;
+                boxes[3 * at + 2] = Rect::EMPTY;
             } else {
                 let (l, r) = (3 * node.left as usize, 3 * node.right as usize);
                 boxes[3 * at] = boxes[l].union(boxes[r]);
-                boxes[3 * at + 1] = boxes[l + 1].union(boxes[r]);
-                boxes[3 * at + 2] = boxes[l].union(boxes[r + 2]);
+                if at != 0 {
+                    boxes[3 * at + 1] = boxes[l + 1].union(boxes[r]);
+                    boxes[3 * at + 2] = boxes[l].union(boxes[r + 2]);
+                }
             }
         }
     }
