@@ -42,9 +42,7 @@ use planar_kinematics::{Joint, MAX_LENGTH, Robot};
 use crate::chain::{
     AllCollisions, AnyCollision, ChainTree, FirstCollision, LinkPair, NearestPair, Rect,
 };
-use crate::distance::{
-    aabb_gap2, penetrates, polygon_distance, segment_distance, segment_distance_within,
-};
+use crate::distance::{aabb_gap2, penetrates, polygon_distance, segment_distance};
 use crate::error::{ObstacleError, SceneError};
 
 thread_local! {
@@ -515,19 +513,9 @@ impl CollisionChecker {
         })
     }
 
-    /// The rounding allowance of [`segment_distance_within`]: a
-    /// thousandth of the touching tolerance (1e-12 of the coordinates'
-    /// scale, some thousand ulps).
-    #[inline]
-    fn far_margin(&self) -> f64 {
-        1e-3 * self.touch_eps
-    }
-
-    /// Calls `f` with every edge within `radius` of the link, and its
-    /// distance to the link, and possibly with other edges whose box
-    /// overlaps the link's box widened by `radius` (those not proven
-    /// farther by a separating line). With [`BroadPhase::BruteForce`],
-    /// every edge.
+    /// Calls `f` with every edge whose box overlaps the link's box widened
+    /// by `radius`, and its distance to the link. With
+    /// [`BroadPhase::BruteForce`], every edge.
     #[inline]
     fn for_each_near(&self, s: &Segment, radius: f64, mut f: impl FnMut(&Edge, f64)) {
         match self.broad_phase {
@@ -551,12 +539,7 @@ impl CollisionChecker {
                     }
                     if let Some(leaf) = node.leaf_data() {
                         let e = &self.edges[leaf as usize];
-                        // Edges proven beyond the radius are of no interest.
-                        if let Some(d) =
-                            segment_distance_within(s.a, s.b, e.a, e.b, radius, self.far_margin())
-                        {
-                            f(e, d);
-                        }
+                        f(e, segment_distance(s.a, s.b, e.a, e.b));
                     }
                     TraversalAction::Continue
                 });
@@ -596,12 +579,8 @@ impl CollisionChecker {
                     }
                     if let Some(leaf) = node.leaf_data() {
                         let e = &self.edges[leaf as usize];
-                        // `offer` keeps only edges within the limit.
-                        if let Some(d) =
-                            segment_distance_within(s.a, s.b, e.a, e.b, limit, self.far_margin())
-                        {
-                            offer(&mut best, &mut limit, e.obstacle, d);
-                        }
+                        let d = segment_distance(s.a, s.b, e.a, e.b);
+                        offer(&mut best, &mut limit, e.obstacle, d);
                     }
                     TraversalAction::Continue
                 });

@@ -53,44 +53,6 @@ pub(crate) fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
     d2.sqrt()
 }
 
-/// [`segment_distance`] of `a`-`b` and `c`-`d` when it may be at most
-/// `radius`; `None` when the segments are proven farther apart than that: one
-/// lies wholly on one side of the other's line, farther from it than
-/// `radius + margin`. `margin` (length units, at least a few ulps of the
-/// coordinates' scale) covers the rounding of that test, so that `None` is
-/// only given where `segment_distance` would exceed `radius`. Cheaper than
-/// the distance for the far pairs of a broad phase.
-#[inline]
-pub(crate) fn segment_distance_within(
-    a: DVec2,
-    b: DVec2,
-    c: DVec2,
-    d: DVec2,
-    radius: f64,
-    margin: f64,
-) -> Option<f64> {
-    let reach = radius + margin;
-    let reach2 = reach * reach;
-    // c-d against the line of a-b, then a-b against the line of c-d.
-    let r = b - a;
-    let (o1, o2) = (r.perp_dot(c - a), r.perp_dot(d - a));
-    if o1 * o2 > 0.0 {
-        let m = o1.abs().min(o2.abs());
-        if m * m > reach2 * r.length_squared() {
-            return None;
-        }
-    }
-    let s = d - c;
-    let (o3, o4) = (s.perp_dot(a - c), s.perp_dot(b - c));
-    if o3 * o4 > 0.0 {
-        let m = o3.abs().min(o4.abs());
-        if m * m > reach2 * s.length_squared() {
-            return None;
-        }
-    }
-    Some(segment_distance(a, b, c, d))
-}
-
 /// Distance from the segment to the polygon (the closed region): `0` when the
 /// segment touches or crosses the boundary or lies inside, otherwise the
 /// smallest segment-to-edge distance.
@@ -157,51 +119,9 @@ pub(crate) fn aabb_gap2(a: &Aabb, b: &Aabb) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use proptest::prelude::*;
 
     fn v(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
-    }
-
-    fn point() -> impl Strategy<Value = DVec2> {
-        (-10.0f64..10.0, -10.0f64..10.0).prop_map(|(x, y)| v(x, y))
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(planar_kinematics::proptest_cases(512)))]
-
-        /// The early out never drops a pair within the radius, whatever the
-        /// radius (around the distance itself, where rounding decides), and
-        /// otherwise gives the distance itself.
-        #[test]
-        fn distance_within_never_drops_a_near_pair(
-            a in point(), b in point(), c in point(), d in point(),
-            factor in prop_oneof![0.999f64..1.001, 0.0f64..3.0],
-            ulps in -4i64..=4,
-        ) {
-            let exact = segment_distance(a, b, c, d);
-            // Radii at the distance itself, a few ulps either side, or
-            // anywhere up to 3 times it.
-            let radius = f64::from_bits((exact * factor).to_bits().saturating_add_signed(ulps)).max(0.0);
-            match segment_distance_within(a, b, c, d, radius, 1e-12 * 10.0) {
-                None => prop_assert!(exact > radius, "{exact} dropped at radius {radius}"),
-                Some(within) => prop_assert_eq!(within.to_bits(), exact.to_bits()),
-            }
-        }
-    }
-
-    #[test]
-    fn distance_within_drops_far_pairs_and_keeps_touching_ones() {
-        // Parallel, 1 apart: kept at radius 1, dropped below it.
-        let (a, b, c, d) = (v(0.0, 0.0), v(4.0, 0.0), v(1.0, 1.0), v(3.0, 1.0));
-        assert_eq!(segment_distance_within(a, b, c, d, 1.0, 1e-12), Some(1.0));
-        assert_eq!(segment_distance_within(a, b, c, d, 0.5, 1e-12), None);
-        // Collinear and apart: no separating line through either, kept.
-        let (c, d) = (v(6.0, 0.0), v(9.0, 0.0));
-        assert_eq!(segment_distance_within(a, b, c, d, 0.5, 1e-12), Some(2.0));
-        // Crossing: kept at distance 0.
-        let (c, d) = (v(2.0, -1.0), v(2.0, 1.0));
-        assert_eq!(segment_distance_within(a, b, c, d, 0.0, 1e-12), Some(0.0));
     }
 
     fn square() -> Polygon {
