@@ -98,6 +98,71 @@ proptest! {
 
 }
 
+/// A long chain (10 to 40 links, so that the hierarchy is 4 to 6 levels
+/// deep and most pairs meet at seams between runs of several links):
+/// links 0.5 to 1.5, one in five of length zero, widths 0 to 0.3 (half of
+/// them 0), self_distance 0 or up to 0.1; the joint values near a common
+/// bend (a curl, as in the horns) with some spread, so that both free and
+/// self-colliding configurations come up.
+fn long_chain_and_q() -> impl Strategy<Value = (Robot, Vec<f64>, Vec<f64>)> {
+    (10usize..41)
+        .prop_flat_map(|n| {
+            (
+                proptest::collection::vec((0.5f64..1.5, 0u8..5, 0.0f64..0.3, any::<bool>()), n),
+                prop_oneof![Just(0.0), 0.0f64..0.1],
+                -40.0f64..40.0,
+                0.0f64..60.0,
+                proptest::collection::vec(-1.0f64..1.0, 2 * n),
+            )
+        })
+        .prop_map(|(joints, gap, bend, spread, noise)| {
+            let n = joints.len();
+            let links: Vec<f64> = joints
+                .iter()
+                .map(|&(l, zero, _, _)| if zero == 0 { 0.0 } else { l })
+                .collect();
+            let widths: Vec<f64> = joints
+                .iter()
+                .map(|&(_, _, w, wide)| if wide { w } else { 0.0 })
+                .collect();
+            let robot = wide_chain(&links, &widths, gap);
+            let q = |k: usize| -> Vec<f64> {
+                (0..n)
+                    .map(|i| {
+                        (bend + spread * noise[k * n + i])
+                            .clamp(-180.0, 180.0)
+                            .to_radians()
+                    })
+                    .collect()
+            };
+            (robot, q(0), q(1))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+    /// On long chains, where the seams between runs of many links carry
+    /// most pairs, the hierarchy and brute force agree to the bit: the
+    /// first violation, the verdict, the nearest pair, every pair in
+    /// self-collision, and the first blocked sample of a motion.
+    #[test]
+    fn long_chains_agree_with_brute_force_exactly((robot, qa, qb) in long_chain_and_q()) {
+        let checker = CollisionChecker::new(robot, Vec::new(), 0.0).unwrap();
+        let brute = checker.clone().with_broad_phase(BroadPhase::BruteForce);
+        for q in [&qa, &qb] {
+            prop_assert_eq!(checker.check(q), brute.check(q));
+            prop_assert_eq!(checker.is_free(q), brute.is_free(q));
+            prop_assert_eq!(checker.nearest_pair(q), brute.nearest_pair(q));
+            prop_assert_eq!(checker.self_interference(q), brute.self_interference(q));
+        }
+        prop_assert_eq!(
+            checker.first_blocked_sample(&qa, &qb, 20),
+            brute.first_blocked_sample(&qa, &qb, 20)
+        );
+    }
+}
+
 proptest! {
     // Each case samples its motion densely: fewer cases by default.
     #![proptest_config(ProptestConfig::with_cases(cases(128)))]
