@@ -37,7 +37,7 @@
 use planar_geometry::parry::bounding_volume::{Aabb, BoundingVolume};
 use planar_geometry::parry::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 use planar_geometry::{DVec2, Polygon, Segment};
-use planar_kinematics::{Joint, MAX_LENGTH, Robot};
+use planar_kinematics::{Joint, MAX_LENGTH, QLengthError, Robot};
 
 use crate::chain::{
     AllCollisions, AnyCollision, ChainTree, FirstCollision, LinkPair, NearestPair, Rect,
@@ -655,7 +655,8 @@ impl CollisionChecker {
     /// The [`Violation`] when `q` is not free.
     ///
     /// # Panics
-    /// If `q.len() != self.robot().dof()`.
+    /// If `q.len() != self.robot().dof()` ([`CollisionChecker::try_check`]
+    /// returns an error instead).
     pub fn check(&self, q: &[f64]) -> Result<(), Violation> {
         let Some(chain) = &self.chain else {
             return self.check_obstacles(Links::new(&self.robot, q));
@@ -718,7 +719,8 @@ impl CollisionChecker {
     /// self-collision, no two non-adjacent links are too close.
     ///
     /// # Panics
-    /// If `q.len() != self.robot().dof()`.
+    /// If `q.len() != self.robot().dof()`
+    /// ([`CollisionChecker::try_is_free`] returns an error instead).
     pub fn is_free(&self, q: &[f64]) -> bool {
         self.links_free(Links::new(&self.robot, q))
     }
@@ -795,11 +797,43 @@ impl CollisionChecker {
         visitor.best
     }
 
+    /// [`CollisionChecker::check`] for a joint vector from outside: its
+    /// length checked first. `Ok(None)` where `q` is free, `Ok(Some(v))`
+    /// with its first [`Violation`] where it is not.
+    ///
+    /// # Errors
+    /// [`QLengthError`] when `q` does not have one value per joint.
+    pub fn try_check(&self, q: &[f64]) -> Result<Option<Violation>, QLengthError> {
+        self.robot.check_q(q)?;
+        Ok(self.check(q).err())
+    }
+
+    /// [`CollisionChecker::is_free`] for a joint vector from outside: its
+    /// length checked first.
+    ///
+    /// # Errors
+    /// [`QLengthError`] when `q` does not have one value per joint.
+    pub fn try_is_free(&self, q: &[f64]) -> Result<bool, QLengthError> {
+        self.robot.check_q(q)?;
+        Ok(self.is_free(q))
+    }
+
+    /// [`CollisionChecker::clearance`] for a joint vector from outside: its
+    /// length checked first.
+    ///
+    /// # Errors
+    /// [`QLengthError`] when `q` does not have one value per joint.
+    pub fn try_clearance(&self, q: &[f64]) -> Result<Clearance, QLengthError> {
+        self.robot.check_q(q)?;
+        Ok(self.clearance(q))
+    }
+
     /// The link-obstacle pair of the smallest margin, the nearest link
     /// pair (self-collision on) and the first violation of `q`.
     ///
     /// # Panics
-    /// If `q.len() != self.robot().dof()`.
+    /// If `q.len() != self.robot().dof()`
+    /// ([`CollisionChecker::try_clearance`] returns an error instead).
     pub fn clearance(&self, q: &[f64]) -> Clearance {
         let first_violation = self.check(q).err();
         let mut nearest: Option<Proximity> = None;

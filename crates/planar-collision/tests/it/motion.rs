@@ -276,3 +276,38 @@ fn checked_motion_and_fk_refuse_wrong_lengths() {
     assert!(robot.try_fk(&[0.0; 3]).is_err());
     assert!(robot.try_fk(&[0.0; 2]).is_ok());
 }
+
+/// The configuration checks' `try_` twins: a wrong length is the shared
+/// length error, never a panic; otherwise the same answers as the checks.
+#[test]
+fn checked_configuration_checks_refuse_wrong_lengths() {
+    let robot = revolute_robot(&[1.0, 1.0]);
+    let block = planar_geometry::Polygon::new(vec![
+        planar_geometry::DVec2::new(1.5, -0.5),
+        planar_geometry::DVec2::new(2.5, -0.5),
+        planar_geometry::DVec2::new(2.5, 0.5),
+        planar_geometry::DVec2::new(1.5, 0.5),
+    ])
+    .unwrap();
+    let checker = CollisionChecker::new(robot, vec![block], 0.0).unwrap();
+    for bad in [&[0.0][..], &[0.0; 3][..], &[][..]] {
+        let e = checker.try_check(bad).unwrap_err();
+        assert_eq!((e.expected, e.found), (2, bad.len()));
+        assert_eq!(checker.try_is_free(bad).unwrap_err(), e);
+        assert_eq!(checker.try_clearance(bad).unwrap_err(), e);
+    }
+    // Straight out the arm reaches into the block; folded up it is free.
+    let (into, clear) = ([0.0, 0.0], [1.5, 0.0]);
+    assert!(!checker.is_free(&into) && checker.is_free(&clear));
+    assert_eq!(
+        checker.try_check(&into).unwrap(),
+        checker.check(&into).err()
+    );
+    assert_eq!(checker.try_check(&clear).unwrap(), None);
+    assert_eq!(checker.try_is_free(&into), Ok(false));
+    assert_eq!(checker.try_is_free(&clear), Ok(true));
+    assert_eq!(
+        checker.try_clearance(&clear).unwrap(),
+        checker.clearance(&clear)
+    );
+}
