@@ -37,13 +37,12 @@
 use planar_geometry::parry::bounding_volume::{Aabb, BoundingVolume};
 use planar_geometry::parry::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 use planar_geometry::{DVec2, Polygon, Segment};
-use planar_kinematics::{Joint, MAX_LENGTH, QLengthError, Robot};
+use planar_kinematics::{Joint, MAX_LENGTH, Robot};
 
-use crate::chain::{
-    AllCollisions, AnyCollision, ChainTree, FirstCollision, LinkPair, NearestPair, Rect,
-};
+use crate::chain::{AnyCollision, ChainTree, FirstCollision, LinkPair, Rect};
 use crate::distance::{aabb_gap2, penetrates, polygon_distance, segment_distance};
 use crate::error::{ObstacleError, SceneError};
+use crate::report::{Proximity, Violation};
 
 thread_local! {
     /// Buffers of the configuration checks with self-collision: every
@@ -54,7 +53,7 @@ thread_local! {
 
 /// Runs `f` with this thread's buffers (fresh ones if they are in use, as
 /// from a check called inside a check's callback).
-fn with_scratch<R>(f: impl FnOnce(&mut Vec<Segment>, &mut Vec<Rect>) -> R) -> R {
+pub(crate) fn with_scratch<R>(f: impl FnOnce(&mut Vec<Segment>, &mut Vec<Rect>) -> R) -> R {
     SCRATCH.with(|cell| match cell.try_borrow_mut() {
         Ok(mut buffers) => {
             let (segments, boxes) = &mut *buffers;
@@ -83,123 +82,6 @@ pub enum BroadPhase {
     Bvh,
     /// Every edge of every obstacle, for every link: the reference.
     BruteForce,
-}
-
-/// A link and an obstacle at a distance: the nearest pair, or a pair in
-/// violation of the safety distance.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Proximity {
-    /// 0-based link index, base to tip (link `link` joins joint centre
-    /// `link` to joint centre `link + 1`; messages number it from 1).
-    pub link: usize,
-    /// 0-based obstacle index, in the order given.
-    pub obstacle: usize,
-    /// Distance from the link to the obstacle (length units); 0 when the
-    /// link touches, crosses or lies inside it.
-    pub distance: f64,
-}
-
-/// Why a configuration is not free.
-#[non_exhaustive]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Violation {
-    /// A link comes closer than the safety distance plus half its width to
-    /// an obstacle (with both 0: enters its interior).
-    Obstacle(Proximity),
-    /// Two non-adjacent links are not apart by more than their required
-    /// distance (self-collision on).
-    SelfCollision(LinkPair),
-    /// The joint vector has a NaN or infinite value, so link `link` (0-based)
-    /// has no position.
-    NonFinite {
-        /// 0-based index of the first link without a finite position.
-        link: usize,
-    },
-}
-
-impl std::fmt::Display for Violation {
-    /// Numbers links and obstacles from 1, as messages do.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Violation::Obstacle(p) => write!(
-                f,
-                "link {} is within the safety zone of obstacle {} (distance {})",
-                p.link + 1,
-                p.obstacle + 1,
-                crate::error::num(p.distance)
-            ),
-            Violation::SelfCollision(p) => write!(
-                f,
-                "links {} and {} are in self-collision (distance {}, they must be more than {} apart)",
-                p.first + 1,
-                p.second + 1,
-                crate::error::num(p.distance),
-                crate::error::num(p.required)
-            ),
-            Violation::NonFinite { link } => {
-                write!(f, "link {} has no finite position", link + 1)
-            }
-        }
-    }
-}
-
-impl std::error::Error for Violation {}
-
-/// How close a configuration comes to the obstacles and, with
-/// self-collision, links to each other; see [`CollisionChecker::clearance`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct Clearance {
-    /// The link and obstacle of the smallest margin, distance - k - w_l / 2
-    /// (without widths: the nearest; ties go to the link nearer the base,
-    /// then the lower obstacle index); `None` without obstacles or for a
-    /// non-finite configuration.
-    pub nearest: Option<Proximity>,
-    /// The safety distance k it is measured against.
-    pub safety_distance: f64,
-    /// Half the width of the `nearest` link (0 without it): that link must
-    /// keep k plus this from obstacles.
-    pub nearest_half_width: f64,
-    /// With self-collision: the pair of non-adjacent links of the smallest
-    /// margin, distance - required ([`LinkPair`]; ties to the lower
-    /// `second`, then `first`); `None` with self-collision off, fewer than
-    /// three links, or a non-finite configuration.
-    pub nearest_pair: Option<LinkPair>,
-    /// The first violation from the base, if the configuration is not free
-    /// (an obstacle's before a self-collision).
-    pub first_violation: Option<Violation>,
-}
-
-impl Clearance {
-    /// The smallest link-to-obstacle distance: infinite without obstacles,
-    /// NaN for a non-finite configuration.
-    #[must_use]
-    pub fn distance(&self) -> f64 {
-        match (self.nearest, self.first_violation) {
-            (Some(p), _) => p.distance,
-            (None, Some(Violation::NonFinite { .. })) => f64::NAN,
-            (None, _) => f64::INFINITY,
-        }
-    }
-
-    /// The clearance proper, `distance() - k - w / 2` (w the nearest link's
-    /// width): negative inside a safety zone.
-    #[must_use]
-    pub fn margin(&self) -> f64 {
-        self.distance() - self.safety_distance - self.nearest_half_width
-    }
-
-    /// The nearest pair's margin, distance - required (in self-collision
-    /// when <= 0); infinite without a pair.
-    #[must_use]
-    pub fn self_margin(&self) -> f64 {
-        self.nearest_pair.map_or(f64::INFINITY, |p| p.margin())
-    }
-
-    /// Whether the configuration is free.
-    #[must_use]
-    pub fn is_free(&self) -> bool {
-        self.first_violation.is_none()
-    }
 }
 
 /// Offers `(obstacle, d)` as the nearest so far: kept when within `limit`
@@ -593,7 +475,7 @@ impl CollisionChecker {
     /// edges near it (and by containment when `clean` is false). Also
     /// reports whether the link touches any boundary (distance within the
     /// touching tolerance), which makes the next link's start unknown.
-    fn link_violations(
+    pub(crate) fn link_violations(
         &self,
         s: &Segment,
         k: f64,
@@ -757,162 +639,6 @@ impl CollisionChecker {
             clean &= !touched;
         }
         true
-    }
-
-    /// With self-collision on, every pair of non-adjacent links in
-    /// self-collision at `q`, in the order found; empty with self-collision
-    /// off, or for a non-finite configuration.
-    ///
-    /// # Panics
-    /// If `q.len() != self.robot().dof()`.
-    pub fn self_interference(&self, q: &[f64]) -> Vec<LinkPair> {
-        let Some(chain) = &self.chain else {
-            return Vec::new();
-        };
-        let segments = self.links(q);
-        if !segments.iter().all(Segment::is_finite) {
-            return Vec::new();
-        }
-        let mut visitor = AllCollisions { pairs: Vec::new() };
-        self.walk_pairs(chain, &segments, &mut Vec::new(), &mut visitor);
-        visitor.pairs.sort_by_key(|p| (p.second, p.first));
-        visitor.pairs
-    }
-
-    /// With self-collision on, the pair of non-adjacent links of the
-    /// smallest margin (distance - required) at `q`, ties to the lower
-    /// `second`, then `first` link; `None` with self-collision off, fewer
-    /// than three links, or a non-finite configuration.
-    ///
-    /// # Panics
-    /// If `q.len() != self.robot().dof()`.
-    pub fn nearest_pair(&self, q: &[f64]) -> Option<LinkPair> {
-        let chain = self.chain.as_ref()?;
-        let segments = self.links(q);
-        if !segments.iter().all(Segment::is_finite) {
-            return None;
-        }
-        let mut visitor = NearestPair { best: None };
-        self.walk_pairs(chain, &segments, &mut Vec::new(), &mut visitor);
-        visitor.best
-    }
-
-    /// [`CollisionChecker::check`] for a joint vector from outside: its
-    /// length checked first. `Ok(None)` where `q` is free, `Ok(Some(v))`
-    /// with its first [`Violation`] where it is not.
-    ///
-    /// # Errors
-    /// [`QLengthError`] when `q` does not have one value per joint.
-    pub fn try_check(&self, q: &[f64]) -> Result<Option<Violation>, QLengthError> {
-        self.robot.check_q(q)?;
-        Ok(self.check(q).err())
-    }
-
-    /// [`CollisionChecker::is_free`] for a joint vector from outside: its
-    /// length checked first.
-    ///
-    /// # Errors
-    /// [`QLengthError`] when `q` does not have one value per joint.
-    pub fn try_is_free(&self, q: &[f64]) -> Result<bool, QLengthError> {
-        self.robot.check_q(q)?;
-        Ok(self.is_free(q))
-    }
-
-    /// [`CollisionChecker::clearance`] for a joint vector from outside: its
-    /// length checked first.
-    ///
-    /// # Errors
-    /// [`QLengthError`] when `q` does not have one value per joint.
-    pub fn try_clearance(&self, q: &[f64]) -> Result<Clearance, QLengthError> {
-        self.robot.check_q(q)?;
-        Ok(self.clearance(q))
-    }
-
-    /// The link-obstacle pair of the smallest margin, the nearest link
-    /// pair (self-collision on) and the first violation of `q`.
-    ///
-    /// # Panics
-    /// If `q.len() != self.robot().dof()`
-    /// ([`CollisionChecker::try_clearance`] returns an error instead).
-    pub fn clearance(&self, q: &[f64]) -> Clearance {
-        let first_violation = self.check(q).err();
-        let mut nearest: Option<Proximity> = None;
-        let mut half_width = 0.0;
-        let mut clean = self.base_clear;
-        for (link, s) in Links::new(&self.robot, q).enumerate() {
-            if !s.is_finite() {
-                nearest = None;
-                half_width = 0.0;
-                break;
-            }
-            if let Some((obstacle, distance)) = self.nearest(&s, f64::INFINITY, clean) {
-                // Ordered by distance less half the width (k is common to
-                // all links; without widths this is the distance itself).
-                let half = |l: usize| 0.5 * self.robot.joints()[l].width();
-                if nearest.is_none_or(|n| distance - half(link) < n.distance - half(n.link)) {
-                    nearest = Some(Proximity {
-                        link,
-                        obstacle,
-                        distance,
-                    });
-                    half_width = 0.5 * self.robot.joints()[link].width();
-                }
-                clean &= distance > self.touch_eps;
-            }
-        }
-        Clearance {
-            nearest,
-            safety_distance: self.safety_distance,
-            nearest_half_width: half_width,
-            nearest_pair: self.nearest_pair(q),
-            first_violation,
-        }
-    }
-
-    /// Every link-obstacle pair in violation at `q` (each link against its
-    /// k + w / 2), ordered by link (base first) then obstacle, with their
-    /// distances; links in self-collision are listed by
-    /// [`CollisionChecker::self_interference`]. Links after a non-finite one
-    /// are not listed.
-    ///
-    /// # Panics
-    /// If `q.len() != self.robot().dof()`.
-    pub fn interference(&self, q: &[f64]) -> Vec<Proximity> {
-        let mut out = Vec::new();
-        for (link, s) in Links::new(&self.robot, q).enumerate() {
-            if !s.is_finite() {
-                break;
-            }
-            let mut hits: Vec<usize> = Vec::new();
-            // Containment is always tested here: earlier links may violate.
-            self.link_violations(&s, self.link_k[link], false, |o| hits.push(o));
-            hits.sort_unstable();
-            hits.dedup();
-            out.extend(hits.into_iter().map(|obstacle| Proximity {
-                link,
-                obstacle,
-                distance: polygon_distance(&s, &self.obstacles[obstacle]),
-            }));
-        }
-        out
-    }
-
-    /// The distance from every link to every obstacle at `q`, by brute force
-    /// (`[link][obstacle]`), with the geometry crate's own
-    /// [`Polygon::distance_to_segment`]: an independent reference for tests
-    /// and diagnostics.
-    ///
-    /// # Panics
-    /// If `q.len() != self.robot().dof()`.
-    pub fn distance_table(&self, q: &[f64]) -> Vec<Vec<f64>> {
-        Links::new(&self.robot, q)
-            .map(|s| {
-                self.obstacles
-                    .iter()
-                    .map(|p| p.distance_to_segment(&s))
-                    .collect()
-            })
-            .collect()
     }
 
     pub(crate) fn links_iter<'a>(&'a self, q: &'a [f64]) -> Links<'a> {

@@ -67,14 +67,16 @@ mod checker;
 mod distance;
 mod error;
 mod load;
+mod measure;
 pub mod motion;
+mod report;
 mod scene;
 #[cfg(feature = "serde")]
 mod serde_repr;
 pub mod zone;
 
 pub use chain::{LinkPair, take_box_tests, take_pair_evaluations};
-pub use checker::{BroadPhase, Clearance, CollisionChecker, Proximity, Violation};
+pub use checker::{BroadPhase, CollisionChecker};
 pub use error::{ObstacleError, SceneError, SceneLoadError};
 
 /// The largest scene file read, in bytes (8 MiB: room for an obstacle of
@@ -85,6 +87,7 @@ pub use error::{ObstacleError, SceneError, SceneLoadError};
 pub const SCENE_FILE_LIMIT: u64 = 8 << 20;
 pub use load::check_scene;
 pub use motion::{Blocking, MotionCheck, MotionOptions};
+pub use report::{Clearance, Proximity, Violation};
 pub use scene::{Goal, Scene};
 pub use zone::{ArcVertex, Piece, SafetyZone, ZoneLoop};
 

@@ -19,8 +19,8 @@ use planar_kinematics::toml_util::{ReadError, as_number, read_to_string_capped, 
 use planar_kinematics::{LoadError, MAX_LENGTH, Robot};
 use toml::{Table, Value};
 
-use crate::checker::Clearance;
 use crate::error::{ObstacleError, SceneError, SceneLoadError};
+use crate::report::Clearance;
 use crate::scene::{Goal, Scene, Units};
 use planar_kinematics::Target;
 

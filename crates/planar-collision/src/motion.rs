@@ -76,7 +76,8 @@
 use planar_kinematics::{JointKind, QLengthError};
 
 use crate::chain::{LinkPair, PairAdvance, PairSpeeds};
-use crate::checker::{CollisionChecker, Proximity};
+use crate::checker::CollisionChecker;
+use crate::report::Proximity;
 
 /// Options of [`CollisionChecker::check_motion_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]

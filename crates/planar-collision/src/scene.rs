@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use planar_geometry::{DVec2, Polygon};
 use planar_kinematics::{Robot, Target};
 
-use crate::checker::{Clearance, CollisionChecker, Violation};
+use crate::checker::CollisionChecker;
 use crate::error::SceneError;
+use crate::report::{Clearance, Violation};
 use crate::zone::SafetyZone;
 
 /// Where the motion should end (internal units: radians, lengths).
