@@ -36,6 +36,7 @@
 #![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
 
 mod error;
+mod joint;
 mod load;
 mod robot;
 #[cfg(feature = "serde")]
@@ -57,9 +58,8 @@ pub const MAX_LENGTH: f64 = 1e100;
 /// joints): a larger file, or one that never ends (`/dev/zero`), is refused
 /// after reading this much.
 pub const ROBOT_FILE_LIMIT: u64 = 1 << 20;
-pub use robot::{
-    Jacobian, Joint, JointKind, LimitViolation, QLengthError, Robot, random_robot, seeded_rng,
-};
+pub use joint::{Joint, JointKind};
+pub use robot::{Jacobian, LimitViolation, QLengthError, Robot, random_robot, seeded_rng};
 
 /// The case count of a property test over random robots (see
 /// [`random_robot`]): `default`, cheap enough for `cargo test`, or the

@@ -11,7 +11,8 @@ use planar_geometry::{DVec2, Transform2};
 use toml::{Table, Value};
 
 use crate::error::{JointError, LoadError, RobotError};
-use crate::robot::{Joint, Robot};
+use crate::joint::Joint;
+use crate::robot::Robot;
 use crate::toml_util::{ReadError, as_number, number_text, type_name};
 
 const ROBOT_KEYS: &str = "name, length_unit, base, joints, self_collision, self_distance";

@@ -7,7 +7,8 @@ use planar_geometry::Transform2;
 use serde::Deserialize;
 
 use crate::error::{JointError, RobotError};
-use crate::robot::{Joint, JointKind, Robot};
+use crate::joint::{Joint, JointKind};
+use crate::robot::Robot;
 
 /// A [`Joint`] as data: its kind, limits in internal units (radians or
 /// lengths), the limits in file units, and rate limits in internal units.
