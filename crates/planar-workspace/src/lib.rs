@@ -39,18 +39,21 @@
 // tests may, and see the dev-dependencies).
 #![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
 
+mod map;
+mod options;
 mod paper;
 mod polar;
 
+pub use map::{Interval, PolarMap, area};
+pub use options::{
+    MAX_COARSE, MAX_SAMPLES, WorkspaceMethod, WorkspaceOptions, WorkspaceOptionsError,
+};
 pub use paper::{paper_max, paper_min};
 /// The boundary curves live in the IK crate, which decides targets with
 /// them; re-exported here, where the polar workspace is built on them.
 pub use planar_ik_projection::boundary::{self, BoundaryCurves, Candidate};
 pub use planar_ik_projection::oriented;
-pub use polar::{
-    Interval, MAX_COARSE, MAX_SAMPLES, PolarMap, Workspace, WorkspaceMethod, WorkspaceOptions,
-    WorkspaceOptionsError, area, monte_carlo_radii,
-};
+pub use polar::{Workspace, monte_carlo_radii};
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]

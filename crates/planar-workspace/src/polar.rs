@@ -10,171 +10,10 @@ use planar_ik_projection::oriented::OrientedCurves;
 use planar_ik_projection::{DlsOptions, IkOptions, Outcome, Solver, Target, Tolerance};
 use planar_kinematics::{Joint, JointKind, Robot};
 
-/// One reachable interval [r_min, r_max] on a ray, with a witness joint
-/// vector (internal units) for each endpoint: FK of `witness[0]` is the
-/// point at radius `r[0]` (within the IK's tolerance), and so on.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Interval {
-    /// [r_min, r_max], length units, r_min <= r_max.
-    pub r: [f64; 2],
-    /// Joint vectors reaching the endpoints.
-    pub witness: [Vec<f64>; 2],
-}
-
-/// Tuning of the ray search.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WorkspaceOptions {
-    /// Accuracy of the interval endpoints, length units; `None`: 1e-6, or
-    /// 1e-8 of the robot's reach where that is smaller (a tolerance in
-    /// length units would be a sizeable part of a tiny robot). With the
-    /// exact method it only decides when two intervals touch.
-    pub tolerance: Option<f64>,
-    /// Coarse radii per ray, equally spaced in [0, R_max].
-    pub coarse: usize,
-    /// Seeded Monte Carlo samples of the arm: with the sampled method their
-    /// crossings of a ray add candidate radii (their radii are kept, not
-    /// their joint vectors); with the exact method they certify gaps,
-    /// their joint vectors kept up to 32 MB (fewer samples for chains of
-    /// more than some 200 joints).
-    pub samples: usize,
-    /// Angular half-width of the band of samples taken for a ray, radians.
-    pub band: f64,
-    /// Which method computes the rays.
-    pub method: WorkspaceMethod,
-}
-
-/// The method behind [`Workspace::ray`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum WorkspaceMethod {
-    /// Boundary-curve candidates (exact, see [`BoundaryCurves`]) wherever
-    /// they apply: the position workspace of a chain whose critical
-    /// families the enumeration covers; the sampled search elsewhere.
-    #[default]
-    Exact,
-    /// A coarse search in [0, R_max] and bisection, completed with Monte
-    /// Carlo crossings, always.
-    Sampled,
-    /// The paper's method alone: the coarse search in [l_min, l_max] from
-    /// its maximum and minimum procedures ([`crate::paper_max`],
-    /// [`crate::paper_min`]), then bisection; no Monte Carlo crossings.
-    Paper,
-}
-
-/// The most coarse radii per ray [`WorkspaceOptions::coarse`] may ask for.
-pub const MAX_COARSE: usize = 1 << 20;
-/// The most Monte Carlo samples [`WorkspaceOptions::samples`] may ask for.
-pub const MAX_SAMPLES: usize = 1 << 24;
-
-/// The memory the IK's span proofs may take (cells of two joint vectors),
-/// in 8-byte words (16 MB): 20,000 cells, the IK's default, up to 50
-/// joints, fewer beyond.
-const SPAN_WORDS: usize = 1 << 21;
-
-/// The memory the exact method's sample certificates may keep, in 8-byte
-/// words (32 MB): each keeps its joint vector, so a chain of more than
-/// some 200 joints keeps fewer than the default 20,000.
-const SAMPLE_WORDS: usize = 1 << 22;
-
-/// An [`WorkspaceOptions`] field out of its domain.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum WorkspaceOptionsError {
-    /// A tolerance or band that must be a positive (band: non-negative)
-    /// finite number.
-    #[error("{field} = {value} must be a finite number > 0 (band: >= 0)")]
-    NotPositive {
-        /// `tolerance` or `band`.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// A count outside [least, most].
-    #[error("{field} = {value} must be between {least} and {most}")]
-    Count {
-        /// `coarse` or `samples`.
-        field: &'static str,
-        /// Its value.
-        value: usize,
-        /// The least value.
-        least: usize,
-        /// The most.
-        most: usize,
-    },
-    /// A fixed end orientation that is not a finite number.
-    #[error("the orientation {0} rad is not a finite number")]
-    Orientation(f64),
-}
-
-impl WorkspaceOptions {
-    /// Checks every field: a finite positive tolerance, a finite band of
-    /// at least 0, 2..=[`MAX_COARSE`] coarse radii and at most
-    /// [`MAX_SAMPLES`] samples.
-    ///
-    /// # Errors
-    /// The first field out of its domain.
-    pub fn validate(&self) -> Result<(), WorkspaceOptionsError> {
-        if let Some(t) = self.tolerance
-            && !(t.is_finite() && t > 0.0)
-        {
-            return Err(WorkspaceOptionsError::NotPositive {
-                field: "tolerance",
-                value: t,
-            });
-        }
-        if !(self.band.is_finite() && self.band >= 0.0) {
-            return Err(WorkspaceOptionsError::NotPositive {
-                field: "band",
-                value: self.band,
-            });
-        }
-        for (field, value, least, most) in [
-            ("coarse", self.coarse, 2, MAX_COARSE),
-            ("samples", self.samples, 0, MAX_SAMPLES),
-        ] {
-            if !(least..=most).contains(&value) {
-                return Err(WorkspaceOptionsError::Count {
-                    field,
-                    value,
-                    least,
-                    most,
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// The options with every count clamped into its domain and a bad
-    /// tolerance or band replaced by the default: what
-    /// [`Workspace::new`] computes with, so that no value can make it
-    /// allocate without bound.
-    fn bounded(self) -> WorkspaceOptions {
-        let default = WorkspaceOptions::default();
-        WorkspaceOptions {
-            tolerance: self.tolerance.filter(|t| t.is_finite() && *t > 0.0),
-            coarse: self.coarse.clamp(2, MAX_COARSE),
-            samples: self.samples.min(MAX_SAMPLES),
-            band: if self.band.is_finite() && self.band >= 0.0 {
-                self.band
-            } else {
-                default.band
-            },
-            method: self.method,
-        }
-    }
-}
-
-impl Default for WorkspaceOptions {
-    fn default() -> WorkspaceOptions {
-        WorkspaceOptions {
-            tolerance: None,
-            coarse: 64,
-            samples: 20_000,
-            band: 0.5f64.to_radians(),
-            method: WorkspaceMethod::Exact,
-        }
-    }
-}
+use crate::map::{Interval, PolarMap};
+use crate::options::{
+    SAMPLE_WORDS, SPAN_WORDS, WorkspaceMethod, WorkspaceOptions, WorkspaceOptionsError,
+};
 
 /// The polar workspace of one robot, for any orientation or a fixed one.
 #[derive(Debug, Clone)]
@@ -357,7 +196,7 @@ impl Workspace {
     /// The workspace of `robot`; `orientation` (radians) fixes the end
     /// orientation (the constant-orientation workspace). WorkspaceOptions out of
     /// their domain are brought into it (counts clamped to
-    /// 2..=[`MAX_COARSE`] and [`MAX_SAMPLES`], a bad tolerance or band
+    /// 2..=[`MAX_COARSE`](crate::MAX_COARSE) and [`MAX_SAMPLES`](crate::MAX_SAMPLES), a bad tolerance or band
     /// replaced by the default), and a non-finite orientation is taken as
     /// 0: [`Workspace::try_new`] reports them instead.
     pub fn new(robot: &Robot, orientation: Option<f64>, options: WorkspaceOptions) -> Workspace {
@@ -549,7 +388,7 @@ impl Workspace {
     }
 
     /// Whether the rays are computed by the exact method (boundary-curve
-    /// candidates, see [`BoundaryCurves`]) rather than the sampled search.
+    /// candidates, see [`BoundaryCurves`](crate::BoundaryCurves)) rather than the sampled search.
     pub fn is_exact(&self) -> bool {
         self.curves.is_some() || self.oriented.is_some()
     }
@@ -860,40 +699,6 @@ impl Workspace {
         }
         intervals
     }
-}
-
-/// The workspace on equally spaced rays over the full turn
-/// ([`Workspace::rays`]).
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct PolarMap {
-    /// The rays' polar angles, radians, world frame, from the base:
-    /// 2 pi k / n for k = 0..n.
-    pub alpha: Vec<f64>,
-    /// The reachable intervals of each ray, in the order of `alpha`.
-    pub intervals: Vec<Vec<Interval>>,
-}
-
-impl PolarMap {
-    /// The area of the workspace, length units squared, by [`area`]
-    /// (each ray stands for its wedge of 2 pi / n).
-    pub fn area(&self) -> f64 {
-        area(&self.intervals)
-    }
-}
-
-/// The area of the workspace from its intervals on `rays` equally spaced
-/// rays covering the full turn (in ray order): sum over rays of
-/// (2 pi / rays) (r_max^2 - r_min^2) / 2.
-pub fn area(rays: &[Vec<Interval>]) -> f64 {
-    if rays.is_empty() {
-        return 0.0;
-    }
-    let wedge = std::f64::consts::TAU / rays.len() as f64;
-    rays.iter()
-        .flatten()
-        .map(|i| 0.5 * wedge * (i.r[1] * i.r[1] - i.r[0] * i.r[0]))
-        .sum()
 }
 
 #[cfg(test)]
