@@ -758,6 +758,43 @@ fn rotate(v: DVec2, a: f64) -> DVec2 {
 }
 
 /// `t` inside `[lo, hi]` widened by `eps` (then clamped), if it is.
+/// Whether the arc of `family` (the end at `centre + rot(frame + theta) w`,
+/// theta over the sweeping joint's range widened by the joints that turn
+/// with it, as [`BoundaryCurves::crossings`] sweeps it) passes within `m`
+/// of `point`: the exact distance from a point to an arc, the circle's
+/// where the point's direction from the centre lies in the arc's angular
+/// range, else the nearer end's. The whole circle, as this test once was,
+/// is near some point of every box target of a long chain (snake-12 has
+/// thousands of arcs per orientation), which left targets 1e-4 from any
+/// boundary unproven (issue 21).
+fn arc_near(
+    robot: &Robot,
+    family: &Family,
+    centre: DVec2,
+    frame: f64,
+    w: DVec2,
+    point: DVec2,
+    m: f64,
+) -> bool {
+    let rho = w.length();
+    let v = point - centre;
+    let dist = v.length();
+    if (dist - rho).abs() > m {
+        return false;
+    }
+    let joint = robot.joints()[family.s];
+    let lo = joint.min();
+    let hi = joint.max() + width(robot, family.sweep_slack);
+    // A full turn, or a point so near the centre that its direction means
+    // nothing: the circle's test stands.
+    if hi - lo >= std::f64::consts::TAU || dist <= m {
+        return true;
+    }
+    let at = |theta: f64| centre + rho * dir(frame + theta + angle_of(w));
+    let theta = angle_of(v) - frame - angle_of(w);
+    fit(theta, lo, hi, 0.0).is_some() || at(lo).distance(point) <= m || at(hi).distance(point) <= m
+}
+
 fn fit_linear(t: f64, lo: f64, hi: f64, eps: f64) -> Option<f64> {
     (t >= lo - eps && t <= hi + eps).then(|| t.clamp(lo, hi))
 }
@@ -1110,9 +1147,10 @@ impl BoundaryCurves {
     }
 
     /// Whether some curve may pass within `margin` of `point`: a
-    /// conservative test (an arc's whole circle, a segment's whole range,
-    /// no sign test), so `false` proves that the disc of radius `margin`
-    /// about `point` holds no boundary point of the workspace.
+    /// conservative test (an arc's whole range of its sweeping joint, a
+    /// segment's whole range, no sign test), so `false` proves that the
+    /// disc of radius `margin` about `point` holds no boundary point of the
+    /// workspace.
     pub fn near(&self, robot: &Robot, point: DVec2, margin: f64) -> bool {
         let m = margin + POSITION_EPS * self.scale;
         let (centre, radius) = self.extent;
@@ -1121,7 +1159,7 @@ impl BoundaryCurves {
         }
         self.families.iter().any(|family| match family.sweep {
             Sweep::Point { at } => at.distance(point) <= m,
-            Sweep::Arc { centre, w, .. } => (centre.distance(point) - w.length()).abs() <= m,
+            Sweep::Arc { centre, frame, w } => arc_near(robot, family, centre, frame, w, point, m),
             Sweep::Segment { start, dir: d } => {
                 let joint = robot.joints()[family.s];
                 let h = (point - start).dot(d).clamp(joint.min(), joint.max());

@@ -9,11 +9,15 @@
 //! that meets no curve holds no boundary point, so membership is the same
 //! all along it: when y is provably out of reach (beyond the maximum
 //! reach, or inside the proven minimum of [`Solver::disprove`]), so is x.
-//! The tolerance: no curve passes within the margin of x (a conservative
-//! test, [`crate::boundary::BoundaryCurves::near`]), so the disc of that
-//! radius about x holds no boundary point either, and being connected and
-//! outside at its centre it misses W: no joint vector comes within the
-//! tolerance of x. The segments tried are the ray from x away from the base
+//! The tolerance: no curve passes within tol.position + reach
+//! tol.orientation of x (a conservative test,
+//! [`crate::boundary::BoundaryCurves::near`]), so the disc of that radius
+//! about x holds no boundary point either, and being connected and outside
+//! at its centre it misses W. An answer within the tolerance would end
+//! within tol.position of x at an orientation within tol.orientation of
+//! phi; turning its joints back to phi moves the end by at most the reach
+//! times that, into W and into the disc: so no joint vector comes within
+//! the tolerance of x. The segments tried are the ray from x away from the base
 //! and seven more directions round it, each to beyond the maximum reach,
 //! and the segment to the point whose distance from the base is provably
 //! too small (the base itself for a position target, the point that puts
@@ -162,7 +166,16 @@ impl Solver {
         // Long enough to end beyond the maximum reach: |y - base| >= len -
         // |x - base|.
         let len = offset.length() + reach + 2.0 * margin;
-        let clear = !curves.near(self, x, margin);
+        // The disc the proof must clear is smaller: an answer within the
+        // tolerance puts the end within tol.position of x at an
+        // orientation within tol.orientation of phi, and turning the
+        // joints back by that moves the end by at most the reach times it,
+        // to a point of W_phi; so W_phi misses the disc of radius
+        // tol.position + reach tol.orientation (with room for rounding)
+        // about an unreachable x. The doubled margin left a snake-12 box
+        // target 4e-6 from the nearest curve unproven (issue 21).
+        let room = tol.position + tol.orientation * reach + 1e-12 * reach;
+        let clear = !curves.near(self, x, room);
         let mut outward = curves.on_segment(self, x, radial, len);
         if clear && outward.is_empty() {
             return Some(Decision::Unreachable(Unreachable::Exhaustive));

@@ -119,3 +119,29 @@ proptest! {
         }
     }
 }
+
+/// The last `failed` box target (issue 21; 20,000 pose targets of seed 21
+/// on snake-12): its ray at its orientation meets no curve, but some arc's
+/// whole circle passed within twice the tolerance of it, so the proof was
+/// not taken, and the joint box (11 dimensions) is too large to search.
+/// The nearest curve piece is between 4e-6 and 6.2e-6 away: out of reach
+/// by more than the tolerance, proven by the arcs' ranges and the exact
+/// margin (`decide.rs`), and checked here by the dense search.
+#[test]
+fn the_snake_target_near_a_curve_is_proven_unreachable() {
+    let solver = &solvers()[3];
+    assert_eq!(solver.robot().name(), "snake-12");
+    let target = Target::Pose {
+        position: DVec2::new(-88.6077976960094, -20.57562900392908),
+        phi: -0.39560286422699686,
+    };
+    let outcome = solver.solve(&target);
+    let Outcome::Unreachable(_) = outcome else {
+        panic!("{target:?}: {outcome:?}");
+    };
+    let nearest = dense_nearest(solver, &target);
+    assert!(
+        nearest > solver.options().tolerance.position,
+        "met to {nearest}"
+    );
+}
