@@ -140,6 +140,12 @@ pub struct OrientedFamilies {
     /// What is left of the visit and item budgets.
     visits: usize,
     items: usize,
+    /// The tails of the whole chain (no turning joint) at orientation 0:
+    /// their end orientations, wrapped and sorted, and what they cost in
+    /// items (`None` past the item budget). At phi such a tail counts only
+    /// where its orientation turned by phi meets the base's, so
+    /// [`OrientedCurves::build`] enumerates them only where one may.
+    whole0: Option<(Vec<f64>, usize)>,
 }
 
 /// A boundary segment: the end at `start + s dir`, s in [0, len], with
@@ -248,6 +254,17 @@ fn walk_tail(
     true
 }
 
+/// The end orientation of `robot` at `q`, radians: exactly
+/// `robot.fk(q).angle` (the same sum in the same order), without the
+/// positions' sines and cosines.
+fn end_angle(robot: &Robot, q: &[f64]) -> f64 {
+    let mut c = robot.base().angle;
+    for (joint, &v) in robot.joints().iter().zip(q) {
+        c += joint.theta(v);
+    }
+    c
+}
+
 /// The corners of the sub-chain grown by `joint`: each corner with the
 /// joint at either limit (once when fixed). `None` past `budget` (words;
 /// the corners given were paid for, and their cost is given back, as
@@ -293,6 +310,7 @@ impl OrientedFamilies {
             scale,
             visits: WORK_BUDGET,
             items: ITEM_BUDGET,
+            whole0: None,
         };
         families.complete = families.build(robot).is_some();
         if !families.complete {
@@ -343,7 +361,30 @@ impl OrientedFamilies {
             }
             sub_corners = grow(&sub_corners, turning, &mut self.items)?;
         }
+        let mut spare = ITEM_BUDGET;
+        self.whole0 = tails(joints, 0, 0.0, &mut spare).map(|found| {
+            let mut turns: Vec<f64> = found.iter().map(|t| wrap_angle(t.c)).collect();
+            turns.sort_by(f64::total_cmp);
+            (turns, ITEM_BUDGET - spare)
+        });
         Some(())
+    }
+
+    /// Whether a tail of the whole chain may end at the base's orientation
+    /// when the end's is `phi`, within [`ANGLE_EPS`] (what
+    /// [`OrientedCurves::build`] keeps), and the items those tails cost;
+    /// `None` where not known. The tails' orientations at phi are phi plus
+    /// those at 0 up to rounding (the same subtractions from another
+    /// start), which the slack of 1e-9 rad covers many times over.
+    fn whole_may_meet(&self, phi: f64, base: f64) -> Option<(bool, usize)> {
+        let (turns, cost) = self.whole0.as_ref()?;
+        let slack = ANGLE_EPS + 1e-9;
+        let want = wrap_angle(base - phi);
+        let meets = [want - TAU, want, want + TAU].into_iter().any(|v| {
+            let from = turns.partition_point(|c| *c < v - slack);
+            turns.get(from).is_some_and(|c| *c <= v + slack)
+        });
+        Some((meets, *cost))
     }
 
     /// Whether the enumeration stayed within its budgets.
@@ -447,8 +488,17 @@ impl OrientedCurves {
             self.levels.push(level);
         }
         // No turning joint: every revolute joint at a limit, their sum
-        // meeting phi.
-        for tail in tails(joints, 0, phi, &mut items)? {
+        // meeting phi. Where none can (the common case: phi is not one of
+        // the finitely many limit sums), the enumeration is skipped and
+        // only its items charged, so the budget ends as it did.
+        let whole = match families.whole_may_meet(phi, base.angle) {
+            Some((false, cost)) => {
+                items = items.checked_sub(cost)?;
+                Vec::new()
+            }
+            _ => tails(joints, 0, phi, &mut items)?,
+        };
+        for tail in whole {
             if wrap_angle(tail.c - base.angle).abs() > ANGLE_EPS {
                 continue;
             }
@@ -674,7 +724,7 @@ impl OrientedCurves {
             let (sub, curves) = &**found;
             for tail in &level.tails {
                 curves.crossings(sub, origin - tail.shift, u, len, &mut |found| {
-                    let c = sub.fk(&found.q).angle;
+                    let c = end_angle(sub, &found.q);
                     match self.turn(robot, level, &found.q, c, tail) {
                         Some(q) => visit(Candidate { r: found.r, q }),
                         None => ControlFlow::Continue(()),
@@ -753,6 +803,51 @@ mod tests {
                 "r = {r} not among {found:?}"
             );
         }
+    }
+
+    /// The skip of the whole chain's tails in [`OrientedCurves::build`]:
+    /// where a tail ends at the base's orientation the walk runs (and
+    /// keeps it), elsewhere nothing is lost, and the items charged are
+    /// the walk's.
+    #[test]
+    fn the_whole_chain_tails_are_skipped_only_where_none_counts() {
+        let robot = Robot::new(
+            "mixed",
+            Transform2::new(0.4, DVec2::new(1.0, -2.0)),
+            vec![
+                Joint::revolute_deg(1.0, [-30.0, 60.0]).unwrap(),
+                Joint::prismatic_deg(25.0, [0.5, 1.5]).unwrap(),
+                Joint::revolute_deg(0.7, [-45.0, 20.0]).unwrap(),
+                Joint::revolute_deg(0.3, [10.0, 170.0]).unwrap(),
+            ],
+        )
+        .unwrap();
+        let families = OrientedFamilies::new(&robot);
+        assert!(families.is_complete());
+        let base = robot.base().angle;
+        let sums: Vec<f64> = [-30.0f64, 60.0]
+            .iter()
+            .flat_map(|a| [-45.0f64, 20.0].map(|b| a + b))
+            .flat_map(|ab| [10.0f64, 170.0].map(|c| (ab + c + 25.0).to_radians()))
+            .collect();
+        let mut phis: Vec<f64> = sums
+            .iter()
+            .flat_map(|s| [base + s, base + s + 1e-7, base + s - 1e-7])
+            .collect();
+        phis.extend((0..50).map(|k| -3.0 + 0.123 * f64::from(k)));
+        let mut kept = 0;
+        for phi in phis {
+            let mut items = ITEM_BUDGET;
+            let walked = tails(robot.joints(), 0, phi, &mut items).unwrap();
+            let counts = walked
+                .iter()
+                .any(|t| wrap_angle(t.c - base).abs() <= ANGLE_EPS);
+            let (meets, cost) = families.whole_may_meet(phi, base).unwrap();
+            assert_eq!(meets, counts, "phi {phi}");
+            assert_eq!(cost, ITEM_BUDGET - items);
+            kept += usize::from(counts);
+        }
+        assert_eq!(kept, sums.len());
     }
 
     #[test]
