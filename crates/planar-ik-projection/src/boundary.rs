@@ -62,7 +62,15 @@ enum State {
 enum Sweep {
     /// Revolute first free joint: `centre` = p_s (world), `w` = e - p_s in the
     /// frame of joint s at theta_s = 0.
-    Arc { centre: DVec2, frame: f64, w: DVec2 },
+    /// `rho` and `aw` are `w`'s length and direction (`w.length()`,
+    /// `angle_of(w)`), kept with it: every ray asks for them.
+    Arc {
+        centre: DVec2,
+        frame: f64,
+        w: DVec2,
+        rho: f64,
+        aw: f64,
+    },
     /// Prismatic first free joint: the end at h_s = 0 and the unit slide
     /// direction (world).
     Segment { start: DVec2, dir: DVec2 },
@@ -772,11 +780,10 @@ fn arc_near(
     family: &Family,
     centre: DVec2,
     frame: f64,
-    w: DVec2,
+    (rho, aw): (f64, f64),
     point: DVec2,
     m: f64,
 ) -> bool {
-    let rho = w.length();
     let v = point - centre;
     let dist = v.length();
     if (dist - rho).abs() > m {
@@ -790,8 +797,8 @@ fn arc_near(
     if hi - lo >= std::f64::consts::TAU || dist <= m {
         return true;
     }
-    let at = |theta: f64| centre + rho * dir(frame + theta + angle_of(w));
-    let theta = angle_of(v) - frame - angle_of(w);
+    let at = |theta: f64| centre + rho * dir(frame + theta + aw);
+    let theta = angle_of(v) - frame - aw;
     fit(theta, lo, hi, 0.0).is_some() || at(lo).distance(point) <= m || at(hi).distance(point) <= m
 }
 
@@ -941,6 +948,8 @@ impl BoundaryCurves {
                             centre: p,
                             frame: c,
                             w: end,
+                            rho: end.length(),
+                            aw: angle_of(end),
                         }
                     };
                     families.push(Family {
@@ -1062,7 +1071,13 @@ impl BoundaryCurves {
                         crossings[0] = Some((joint.min(), m.dot(u), at, None));
                     }
                 }
-                Sweep::Arc { centre, frame, w } => {
+                Sweep::Arc {
+                    centre,
+                    frame,
+                    rho,
+                    aw,
+                    ..
+                } => {
                     // In the ray's frame: the centre lies `along` the ray
                     // and `off` to its left, and a crossing at r = along + h
                     // is h u - off u_perp from the centre, with
@@ -1070,7 +1085,6 @@ impl BoundaryCurves {
                     // differences of squares of the distance to the origin:
                     // an arc of radius 1e-6 a million units out keeps its
                     // precision (its squares there round to 1e-4).
-                    let rho = w.length();
                     let m = centre - origin;
                     let along = m.dot(u);
                     let off = u.perp_dot(m);
@@ -1088,12 +1102,12 @@ impl BoundaryCurves {
                             continue;
                         }
                         let x = h * u - off * u.perp();
-                        let theta = angle_of(x) - frame - angle_of(w);
+                        let theta = angle_of(x) - frame - aw;
                         if let Some(theta) = fit(theta, joint.min(), hi, eps) {
                             // The normal of the configuration reported
                             // (theta clamped into the range), on which the
                             // prefix's sign test is taken.
-                            let normal = dir(frame + theta + angle_of(w));
+                            let normal = dir(frame + theta + aw);
                             *slot = Some((theta, r, centre + x, Some(normal)));
                         }
                     }
@@ -1159,7 +1173,13 @@ impl BoundaryCurves {
         }
         self.families.iter().any(|family| match family.sweep {
             Sweep::Point { at } => at.distance(point) <= m,
-            Sweep::Arc { centre, frame, w } => arc_near(robot, family, centre, frame, w, point, m),
+            Sweep::Arc {
+                centre,
+                frame,
+                rho,
+                aw,
+                ..
+            } => arc_near(robot, family, centre, frame, (rho, aw), point, m),
             Sweep::Segment { start, dir: d } => {
                 let joint = robot.joints()[family.s];
                 let h = (point - start).dot(d).clamp(joint.min(), joint.max());
@@ -1187,6 +1207,7 @@ impl BoundaryCurves {
                     centre,
                     frame,
                     w: v,
+                    ..
                 } => {
                     let rho = v.length();
                     let hi = joint.max() + width(robot, family.sweep_slack);
