@@ -62,7 +62,15 @@ enum State {
 enum Sweep {
     /// Revolute first free joint: `centre` = p_s (world), `w` = e - p_s in the
     /// frame of joint s at theta_s = 0.
-    Arc { centre: DVec2, frame: f64, w: DVec2 },
+    /// `rho` and `aw` are `w`'s length and direction (`w.length()`,
+    /// `angle_of(w)`), kept with it: every ray asks for them.
+    Arc {
+        centre: DVec2,
+        frame: f64,
+        w: DVec2,
+        rho: f64,
+        aw: f64,
+    },
     /// Prismatic first free joint: the end at h_s = 0 and the unit slide
     /// direction (world).
     Segment { start: DVec2, dir: DVec2 },
@@ -758,6 +766,42 @@ fn rotate(v: DVec2, a: f64) -> DVec2 {
 }
 
 /// `t` inside `[lo, hi]` widened by `eps` (then clamped), if it is.
+/// Whether the arc of `family` (the end at `centre + rot(frame + theta) w`,
+/// theta over the sweeping joint's range widened by the joints that turn
+/// with it, as [`BoundaryCurves::crossings`] sweeps it) passes within `m`
+/// of `point`: the exact distance from a point to an arc, the circle's
+/// where the point's direction from the centre lies in the arc's angular
+/// range, else the nearer end's. The whole circle, as this test once was,
+/// is near some point of every box target of a long chain (snake-12 has
+/// thousands of arcs per orientation), which left targets 1e-4 from any
+/// boundary unproven (issue 21).
+fn arc_near(
+    robot: &Robot,
+    family: &Family,
+    centre: DVec2,
+    frame: f64,
+    (rho, aw): (f64, f64),
+    point: DVec2,
+    m: f64,
+) -> bool {
+    let v = point - centre;
+    let dist = v.length();
+    if (dist - rho).abs() > m {
+        return false;
+    }
+    let joint = robot.joints()[family.s];
+    let lo = joint.min();
+    let hi = joint.max() + width(robot, family.sweep_slack);
+    // A full turn, or a point so near the centre that its direction means
+    // nothing: the circle's test stands.
+    if hi - lo >= std::f64::consts::TAU || dist <= m {
+        return true;
+    }
+    let at = |theta: f64| centre + rho * dir(frame + theta + aw);
+    let theta = angle_of(v) - frame - aw;
+    fit(theta, lo, hi, 0.0).is_some() || at(lo).distance(point) <= m || at(hi).distance(point) <= m
+}
+
 fn fit_linear(t: f64, lo: f64, hi: f64, eps: f64) -> Option<f64> {
     (t >= lo - eps && t <= hi + eps).then(|| t.clamp(lo, hi))
 }
@@ -904,6 +948,8 @@ impl BoundaryCurves {
                             centre: p,
                             frame: c,
                             w: end,
+                            rho: end.length(),
+                            aw: angle_of(end),
                         }
                     };
                     families.push(Family {
@@ -1025,7 +1071,13 @@ impl BoundaryCurves {
                         crossings[0] = Some((joint.min(), m.dot(u), at, None));
                     }
                 }
-                Sweep::Arc { centre, frame, w } => {
+                Sweep::Arc {
+                    centre,
+                    frame,
+                    rho,
+                    aw,
+                    ..
+                } => {
                     // In the ray's frame: the centre lies `along` the ray
                     // and `off` to its left, and a crossing at r = along + h
                     // is h u - off u_perp from the centre, with
@@ -1033,7 +1085,6 @@ impl BoundaryCurves {
                     // differences of squares of the distance to the origin:
                     // an arc of radius 1e-6 a million units out keeps its
                     // precision (its squares there round to 1e-4).
-                    let rho = w.length();
                     let m = centre - origin;
                     let along = m.dot(u);
                     let off = u.perp_dot(m);
@@ -1051,12 +1102,12 @@ impl BoundaryCurves {
                             continue;
                         }
                         let x = h * u - off * u.perp();
-                        let theta = angle_of(x) - frame - angle_of(w);
+                        let theta = angle_of(x) - frame - aw;
                         if let Some(theta) = fit(theta, joint.min(), hi, eps) {
                             // The normal of the configuration reported
                             // (theta clamped into the range), on which the
                             // prefix's sign test is taken.
-                            let normal = dir(frame + theta + angle_of(w));
+                            let normal = dir(frame + theta + aw);
                             *slot = Some((theta, r, centre + x, Some(normal)));
                         }
                     }
@@ -1110,9 +1161,10 @@ impl BoundaryCurves {
     }
 
     /// Whether some curve may pass within `margin` of `point`: a
-    /// conservative test (an arc's whole circle, a segment's whole range,
-    /// no sign test), so `false` proves that the disc of radius `margin`
-    /// about `point` holds no boundary point of the workspace.
+    /// conservative test (an arc's whole range of its sweeping joint, a
+    /// segment's whole range, no sign test), so `false` proves that the
+    /// disc of radius `margin` about `point` holds no boundary point of the
+    /// workspace.
     pub fn near(&self, robot: &Robot, point: DVec2, margin: f64) -> bool {
         let m = margin + POSITION_EPS * self.scale;
         let (centre, radius) = self.extent;
@@ -1121,7 +1173,13 @@ impl BoundaryCurves {
         }
         self.families.iter().any(|family| match family.sweep {
             Sweep::Point { at } => at.distance(point) <= m,
-            Sweep::Arc { centre, w, .. } => (centre.distance(point) - w.length()).abs() <= m,
+            Sweep::Arc {
+                centre,
+                frame,
+                rho,
+                aw,
+                ..
+            } => arc_near(robot, family, centre, frame, (rho, aw), point, m),
             Sweep::Segment { start, dir: d } => {
                 let joint = robot.joints()[family.s];
                 let h = (point - start).dot(d).clamp(joint.min(), joint.max());
@@ -1149,6 +1207,7 @@ impl BoundaryCurves {
                     centre,
                     frame,
                     w: v,
+                    ..
                 } => {
                     let rho = v.length();
                     let hi = joint.max() + width(robot, family.sweep_slack);
