@@ -93,11 +93,14 @@ impl TimeCost {
 
 /// Random shortcuts, `attempts` times: two random points on the path (on
 /// segments, not only at vertices) are joined where that lowers the cost
-/// and every new motion is proven free. Half the attempts replace the
-/// whole configuration between the points by a straight motion; the other
-/// half only one joint's motion (a partial shortcut: that joint moves
-/// linearly, in step with the path, while the others keep theirs), which
-/// straightens paths whose joints are blocked at different places. The
+/// and every new motion is proven free. Most attempts replace the whole
+/// configuration between the points by a straight motion; the others
+/// (half on arms of fewer than [`LONG_CHAIN`] joints, a quarter on longer ones)
+/// only one joint's motion (a partial shortcut: that joint moves linearly,
+/// in step with the path, while the others keep theirs), which
+/// straightens paths whose joints are blocked at different places. A
+/// partial shortcut makes a motion per vertex it spans, each checked: on
+/// a long chain, where every check costs more, fewer of them pay. The
 /// endpoints stay. A quarter of `attempts` in a row without a shortcut
 /// ends the search, and so does a window of `attempts / WINDOWS` attempts
 /// that lowered the cost by less than [`PAYING`] (0.2%) of it: the search
@@ -106,14 +109,47 @@ impl TimeCost {
 /// work; past `budget`'s deadline the search stops (and the plan is
 /// cancelled).
 ///
-/// New motions are accepted on samples `resolution` apart (no point of
-/// the arm moves farther between two), which rejects most blocked ones
-/// cheaply, and certified in batches of [`BATCH`] shortcuts: most accepted
-/// motions are replaced by later ones before the batch ends, so only the
-/// survivors are certified. Where a batch's result fails, its shortcuts
-/// are certified one by one and the batch ends before the first that
-/// fails. `path`'s own motions must be certified; so are the result's.
+/// **Lazy certification.** New motions are accepted on samples
+/// `resolution` apart (no point of the arm moves farther between two),
+/// which rejects most blocked ones cheaply, and certified later, only as
+/// the motions of the last path accepted: most accepted motions are
+/// replaced by later ones and never certified. On a long chain that is
+/// done once, when the search stops; on a shorter arm every [`BATCH`]
+/// accepted shortcuts (there the sampled checks pass motions that
+/// certification rejects several times per search, and a batch bounds
+/// what that undoes). Where one of the last path's motions is blocked,
+/// the newest earlier path that certifies is taken instead (paths holding
+/// a motion known to be blocked are passed over without a check), and the
+/// search goes on from it; on a long chain whose attempts are spent, with
+/// a window more (at most [`MAX_RESUMES`] times).
+/// `path`'s own motions must be certified; so are the result's.
 pub(crate) fn shortcut(
+    checker: &CollisionChecker,
+    cost: &TimeCost,
+    path: Vec<Vec<f64>>,
+    attempts: usize,
+    resolution: f64,
+    rng: &mut Xoshiro256PlusPlus,
+    budget: &Budget,
+) -> Vec<Vec<f64>> {
+    shortcut_counted(checker, cost, path, attempts, resolution, rng, budget).0
+}
+
+/// The work [`shortcut`] did: motions checked by samples and certified.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct ShortcutWork {
+    /// Motions checked by samples (`free_prefix`).
+    pub(crate) sampled: usize,
+    /// Motions certified (`check_motion`), free or blocked.
+    pub(crate) certified: usize,
+    /// Of those, the blocked ones.
+    pub(crate) blocked: usize,
+    /// Shortcuts accepted by samples.
+    pub(crate) accepted: usize,
+}
+
+/// [`shortcut`], with the work it did.
+pub(crate) fn shortcut_counted(
     checker: &CollisionChecker,
     cost: &TimeCost,
     mut path: Vec<Vec<f64>>,
@@ -121,95 +157,145 @@ pub(crate) fn shortcut(
     resolution: f64,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
-) -> Vec<Vec<f64>> {
+) -> (Vec<Vec<f64>>, ShortcutWork) {
+    let (mut sampled, mut total_accepted) = (0, 0);
     let dof = path.first().map_or(0, Vec::len);
     let space = Space::new(checker.robot());
     let wraps = space.has_continuous();
     let mut certified = Certified::new(checker);
     let mut settled = path.clone();
     let mut pending: Vec<Vec<Vec<f64>>> = Vec::new();
+    // Full shortcuts per partial one: partial shortcuts make a motion per
+    // vertex they span, each checked, so long chains try fewer of them.
+    // On a long chain, certified only once the search stops (see above).
+    let long = dof >= LONG_CHAIN;
+    let full_per_partial = if long { 3 } else { 1 };
+    let batch = if long { usize::MAX } else { BATCH };
     // Stop early once a quarter of the attempts in a row found nothing.
     let (patience, mut in_vain) = (attempts / 4, 0);
     // Stop once it stops paying: a window of attempts that lowered the
     // cost by less than PAYING of it ends the search (the cost of the
-    // path as it stands, certified or pending).
+    // path as it stands, lazily accepted).
     let window = (attempts / WINDOWS).max(1);
     let mut window_cost = cost.path(&path);
-    for attempt in 0..attempts {
-        if in_vain > patience || budget.expired() {
-            break;
-        }
-        if attempt > 0 && attempt % window == 0 {
-            let now = cost.path(&path);
-            if stops_paying(window_cost, now) {
+    let (mut attempt, mut in_window, mut resumes) = (0, 0, 0);
+    let mut attempts = attempts;
+    loop {
+        while attempt < attempts {
+            if in_vain > patience || budget.expired() {
                 break;
             }
-            window_cost = now;
-        }
-        in_vain += 1;
-        let segments = path.len().saturating_sub(1);
-        if segments < 2 {
-            break;
-        }
-        let mut i = rng.random_range(0..segments);
-        let mut j = rng.random_range(0..segments);
-        let joint = rng.random_range(0..2 * dof.max(1));
-        if i == j {
-            continue;
-        }
-        if i > j {
-            std::mem::swap(&mut i, &mut j);
-        }
-        let (u, v) = (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
-        let a = Space::lerp(&path[i], &path[i + 1], u);
-        let b = Space::lerp(&path[j], &path[j + 1], v);
-        // The part replaced: a -> path[i+1] -> ... -> path[j] -> b.
-        let mut old_part = vec![a.clone()];
-        old_part.extend_from_slice(&path[i + 1..=j]);
-        old_part.push(b.clone());
-        // The whole turns that make the new motion go the short way round;
-        // the rest of the path moves by them too.
-        let shift = if wraps {
-            turns(&space, &a, &b, (joint < dof).then_some(joint))
-        } else {
-            Vec::new()
-        };
-        let turned = shift.iter().any(|&t| t != 0.0);
-        let new_part = if joint < dof {
-            let mut part = old_part.clone();
-            if turned {
-                let last = part.len() - 1;
-                part[last] = shifted(&part[last], &shift);
+            if in_window == window {
+                let now = cost.path(&path);
+                if stops_paying(window_cost, now) {
+                    break;
+                }
+                window_cost = now;
+                in_window = 0;
             }
-            partial(&part, joint)
-        } else if turned {
-            vec![a, shifted(&b, &shift)]
-        } else {
-            vec![a, b]
-        };
-        if cost.path(&new_part) >= cost.path(&old_part) - 1e-9 {
-            continue;
+            attempt += 1;
+            in_window += 1;
+            in_vain += 1;
+            let segments = path.len().saturating_sub(1);
+            if segments < 2 {
+                break;
+            }
+            let mut i = rng.random_range(0..segments);
+            let mut j = rng.random_range(0..segments);
+            // A joint index below `dof` is a partial shortcut of that joint;
+            // at or above it, a full one.
+            let joint = rng.random_range(0..(1 + full_per_partial) * dof.max(1));
+            if i == j {
+                continue;
+            }
+            if i > j {
+                std::mem::swap(&mut i, &mut j);
+            }
+            let (u, v) = (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+            let a = Space::lerp(&path[i], &path[i + 1], u);
+            let b = Space::lerp(&path[j], &path[j + 1], v);
+            // The part replaced: a -> path[i+1] -> ... -> path[j] -> b.
+            let mut old_part = vec![a.clone()];
+            old_part.extend_from_slice(&path[i + 1..=j]);
+            old_part.push(b.clone());
+            // The whole turns that make the new motion go the short way round;
+            // the rest of the path moves by them too.
+            let shift = if wraps {
+                turns(&space, &a, &b, (joint < dof).then_some(joint))
+            } else {
+                Vec::new()
+            };
+            let turned = shift.iter().any(|&t| t != 0.0);
+            let new_part = if joint < dof {
+                let mut part = old_part.clone();
+                if turned {
+                    let last = part.len() - 1;
+                    part[last] = shifted(&part[last], &shift);
+                }
+                partial(&part, joint)
+            } else if turned {
+                vec![a, shifted(&b, &shift)]
+            } else {
+                vec![a, b]
+            };
+            if cost.path(&new_part) >= cost.path(&old_part) - 1e-9 {
+                continue;
+            }
+            let free = new_part.windows(2).all(|w| {
+                sampled += 1;
+                free_prefix(checker, &w[0], &w[1], resolution) == 1.0
+            });
+            if !free {
+                continue;
+            }
+            let mut next = Vec::with_capacity(path.len());
+            next.extend_from_slice(&path[..=i]);
+            next.extend(new_part);
+            if turned {
+                next.extend(path[j + 1..].iter().map(|q| shifted(q, &shift)));
+            } else {
+                next.extend_from_slice(&path[j + 1..]);
+            }
+            path = next;
+            in_vain = 0;
+            pending.push(path.clone());
+            total_accepted += 1;
+            if pending.len() == batch {
+                path = certified.settle(&mut settled, &mut pending);
+            }
         }
-        let sampled = |w: &[Vec<f64>]| free_prefix(checker, &w[0], &w[1], resolution) == 1.0;
-        if !new_part.windows(2).all(sampled) {
-            continue;
+        // Certified once, lazily: only the motions of the last path
+        // accepted (or, where one of them is blocked, of the newest
+        // earlier path without a blocked motion).
+        let accepted = pending.len();
+        let reached = path;
+        path = certified.settle(&mut settled, &mut pending);
+        let fell_back = accepted > 0 && path != reached;
+        if !long {
+            resumes = MAX_RESUMES;
         }
-        let mut next = Vec::with_capacity(path.len());
-        next.extend_from_slice(&path[..=i]);
-        next.extend(new_part);
-        if turned {
-            next.extend(path[j + 1..].iter().map(|q| shifted(q, &shift)));
-        } else {
-            next.extend_from_slice(&path[j + 1..]);
+        if fell_back && attempt >= attempts && resumes < MAX_RESUMES {
+            // The attempts ran out before the search stopped paying: a
+            // window more to make up for what the fallback undid.
+            attempts = attempt + window;
         }
-        path = next;
+        resumes += usize::from(fell_back);
+        if !fell_back || attempt >= attempts || resumes > MAX_RESUMES || budget.expired() {
+            let work = ShortcutWork {
+                sampled,
+                certified: certified.checks,
+                blocked: certified.blocked.len(),
+                accepted: total_accepted,
+            };
+            return (path, work);
+        }
+        // A shortcut that samples passed but certification did not undid
+        // the ones after it: go on from the certified path, with the
+        // attempts left and a fresh window.
         in_vain = 0;
-        pending.push(path.clone());
-        if pending.len() == BATCH {
-            path = certified.settle(&mut settled, &mut pending);
-        }
+        in_window = 0;
+        window_cost = cost.path(&path);
     }
-    certified.settle(&mut settled, &mut pending)
 }
 
 /// Whether a window of shortcut attempts that took the cost from `before`
@@ -218,11 +304,22 @@ fn stops_paying(before: f64, now: f64) -> bool {
     before - now < PAYING * now
 }
 
-/// Shortcuts certified together; see [`shortcut`]. 64: most accepted
-/// motions are replaced within a batch, so longer batches certify fewer
-/// transient paths (16 certified several times as many); a batch whose
-/// last path fails is certified shortcut by shortcut, as before.
+/// How many times [`shortcut`] goes on after its certification fell back
+/// to an earlier path (each time with at least a window of attempts).
+pub(crate) const MAX_RESUMES: usize = 3;
+
+/// Accepted shortcuts certified together on arms of up to
+/// [`LONG_CHAIN`] joints; see [`shortcut`]. 64: most accepted motions are
+/// replaced within a batch, so longer batches certify fewer transient
+/// paths (16 certified several times as many).
 pub(crate) const BATCH: usize = 64;
+
+/// Arms of at least this many joints are long chains for [`shortcut`]: a
+/// quarter of its attempts are partial shortcuts (else half), and their
+/// shortcuts are certified only when the search stops (else in batches of
+/// [`BATCH`]). 15, as for the projection planner: on the 12-joint
+/// cluttered.toml the batches kept motions 3% shorter over 5 seeds.
+pub(crate) const LONG_CHAIN: usize = 15;
 
 /// [`shortcut`]'s attempts come in this many windows; one that lowers the
 /// cost by less than [`PAYING`] of it ends the search (300 attempts on an
@@ -233,10 +330,19 @@ pub(crate) const WINDOWS: usize = 5;
 /// for the search to go on (0.2%).
 pub(crate) const PAYING: f64 = 0.002;
 
-/// The motions certified free so far, by their endpoints' bits.
+/// The motions certified so far, free or blocked, by their endpoints'
+/// bits.
 struct Certified<'a> {
     checker: &'a CollisionChecker,
     known: HashSet<Vec<u64>>,
+    blocked: HashSet<Vec<u64>>,
+    /// Certified checks made.
+    checks: usize,
+}
+
+/// A motion's key: its endpoints' bits.
+fn motion_key(a: &[f64], b: &[f64]) -> Vec<u64> {
+    a.iter().chain(b).map(|x| x.to_bits()).collect()
 }
 
 impl<'a> Certified<'a> {
@@ -244,39 +350,61 @@ impl<'a> Certified<'a> {
         Certified {
             checker,
             known: HashSet::new(),
+            blocked: HashSet::new(),
+            checks: 0,
         }
     }
 
-    /// Whether every motion of `path` is certified free.
+    /// Whether a motion of `path` is already known to be blocked (no
+    /// check made).
+    fn known_blocked(&self, path: &[Vec<f64>]) -> bool {
+        !self.blocked.is_empty()
+            && path
+                .windows(2)
+                .any(|w| self.blocked.contains(&motion_key(&w[0], &w[1])))
+    }
+
+    /// Whether every motion of `path` is certified free (the known ones
+    /// are not checked again).
     fn path_free(&mut self, path: &[Vec<f64>]) -> bool {
+        if self.known_blocked(path) {
+            return false;
+        }
         path.windows(2).all(|w| {
-            let key: Vec<u64> = w[0].iter().chain(&w[1]).map(|x| x.to_bits()).collect();
+            let key = motion_key(&w[0], &w[1]);
             if self.known.contains(&key) {
                 return true;
             }
+            self.checks += 1;
             let free = self.checker.check_motion(&w[0], &w[1]).is_free();
             if free {
                 self.known.insert(key);
+            } else {
+                self.blocked.insert(key);
             }
             free
         })
     }
 
     /// Ends a batch: `settled` becomes the last of the `pending` paths
-    /// whose predecessors and itself are all certified; returns it.
+    /// that is certified (walking back from the newest, the paths that
+    /// hold a motion found blocked are passed over without a check);
+    /// returns it. Each is a path whose motions are all free, so the
+    /// result is certified whichever it is.
     fn settle(
         &mut self,
         settled: &mut Vec<Vec<f64>>,
         pending: &mut Vec<Vec<Vec<f64>>>,
     ) -> Vec<Vec<f64>> {
-        match pending.last() {
-            Some(last) if self.path_free(last) => *settled = last.clone(),
-            _ => {
-                for p in pending.iter() {
-                    if !self.path_free(p) {
+        if let Some(last) = pending.last() {
+            if self.path_free(last) {
+                *settled = last.clone();
+            } else {
+                for p in pending.iter().rev().skip(1) {
+                    if self.path_free(p) {
+                        *settled = p.clone();
                         break;
                     }
-                    *settled = p.clone();
                 }
             }
         }
@@ -481,6 +609,88 @@ mod tests {
             let out = shortcut(&checker, &cost, path.clone(), 200, 0.01, &mut rng, &budget);
             short_way(&out, &path[0], &path[4]);
             assert!(cost.path(&out) < cost.path(&path), "{out:?}");
+        }
+    }
+
+    /// A two-joint arm (links 1 and 0.5) and a block on the +x axis from
+    /// x = 1.2 on: the arm stretched along +x (q = [0, 0]) is in it.
+    fn blocked_checker() -> CollisionChecker {
+        let joints = vec![
+            Joint::revolute(1.0, [-3.0, 3.0]).unwrap(),
+            Joint::revolute(0.5, [-3.0, 3.0]).unwrap(),
+        ];
+        let robot = Robot::new("b", Transform2::IDENTITY, joints).unwrap();
+        let block = planar_geometry::Polygon::new(vec![
+            planar_geometry::DVec2::new(1.2, -0.2),
+            planar_geometry::DVec2::new(2.0, -0.2),
+            planar_geometry::DVec2::new(2.0, 0.2),
+            planar_geometry::DVec2::new(1.2, 0.2),
+        ])
+        .unwrap();
+        CollisionChecker::new(robot, vec![block], 0.0).unwrap()
+    }
+
+    /// Where the last path of a batch has a blocked motion, the batch ends
+    /// at the newest path that certifies (here the last but one, whose
+    /// shortcut replaced the blocked motion's), not before the first path
+    /// that fails (the first one).
+    #[test]
+    fn a_failed_batch_keeps_its_newest_certified_path() {
+        let checker = blocked_checker();
+        let (a, b) = (vec![1.0, 0.0], vec![2.0, 0.0]);
+        let blocked_from = vec![1.0, 0.0];
+        let blocked_to = vec![-1.0, 0.0];
+        assert!(!checker.check_motion(&blocked_from, &blocked_to).is_free());
+        let p0 = vec![a.clone(), vec![1.5, 0.3], b.clone()];
+        let p1 = vec![a.clone(), vec![1.5, 0.1], b.clone()];
+        let p2 = vec![a.clone(), blocked_to.clone(), b.clone()];
+        let p3 = vec![a.clone(), vec![1.4, 0.0], b.clone()];
+        let p4 = vec![blocked_from, blocked_to, b.clone()];
+        for p in [&p0, &p1, &p3] {
+            assert!(
+                p.windows(2)
+                    .all(|w| checker.check_motion(&w[0], &w[1]).is_free())
+            );
+        }
+        let mut certified = Certified::new(&checker);
+        let mut settled = p0;
+        let mut pending = vec![p1, p2, p3.clone(), p4];
+        let out = certified.settle(&mut settled, &mut pending);
+        assert_eq!(out, p3);
+        assert_eq!(settled, p3);
+        assert!(pending.is_empty());
+    }
+
+    /// Lazy certification on a long chain (16 joints): in free space
+    /// (nothing blocked) the only motions certified are those of the result
+    /// that the input did not have, each once, however many shortcuts were
+    /// accepted on the way.
+    #[test]
+    fn only_the_final_paths_new_motions_are_certified() {
+        let joints = vec![Joint::revolute(0.3, [-3.0, 3.0]).unwrap(); 16];
+        let robot = Robot::new("z", Transform2::IDENTITY, joints).unwrap();
+        let checker = CollisionChecker::new(robot, vec![], 0.0).unwrap();
+        let cost = TimeCost::new(&[1.0; 16]);
+        let budget = Budget::new(Duration::from_secs(10));
+        for seed in 0..4 {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            // A zigzag of 200 vertices, each joint within +-1 rad.
+            let path: Vec<Vec<f64>> = (0..200)
+                .map(|_| (0..16).map(|_| rng.random_range(-1.0..1.0)).collect())
+                .collect();
+            let (out, work) =
+                shortcut_counted(&checker, &cost, path.clone(), 1500, 0.01, &mut rng, &budget);
+            assert!(cost.path(&out) < 0.5 * cost.path(&path));
+            let old: HashSet<Vec<u64>> =
+                path.windows(2).map(|w| motion_key(&w[0], &w[1])).collect();
+            let new: HashSet<Vec<u64>> = out
+                .windows(2)
+                .map(|w| motion_key(&w[0], &w[1]))
+                .filter(|k| !old.contains(k))
+                .collect();
+            assert_eq!(work.blocked, 0);
+            assert_eq!(work.certified, new.len(), "seed {seed}: {work:?}");
+            assert!(work.accepted > 10, "{work:?}");
         }
     }
 
