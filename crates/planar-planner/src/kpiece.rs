@@ -64,7 +64,10 @@ pub struct KpieceOptions {
     /// Half-width of the box around a node a target is drawn from, per
     /// joint, as a fraction of the joint space's extent (the diagonal of
     /// the limits box in the weighted metric of [`Space`]), clamped to the
-    /// limits. OMPL's 0.2 makes it nearly the whole box on a long chain.
+    /// limits. 0.1: OMPL's 0.2 makes it nearly the whole box on a long
+    /// chain (each joint of horn-30 within +-6.9 rad), where almost every
+    /// target is a knotted chain; half of it took horn-30-self's median
+    /// from over 400,000 expansions to 44,000 (seeds 0-4).
     pub range: f64,
     /// Most expansions (one lazily checked motion each, blocked or not)
     /// before giving up: the planner's count of work.
@@ -120,7 +123,7 @@ pub struct KpieceOptions {
 impl Default for KpieceOptions {
     fn default() -> KpieceOptions {
         KpieceOptions {
-            range: 0.2,
+            range: 0.1,
             max_expansions: 2_000_000,
             resolution: 0.1,
             cell_size: 0.15,
