@@ -452,6 +452,25 @@ fn half_widths(
         .collect()
 }
 
+/// A target around `q`: each joint uniform within `widths` of its value,
+/// clamped to its limits (a continuous joint is not clamped).
+fn draw_target(
+    space: &Space,
+    q: &[f64],
+    widths: &[f64],
+    rng: &mut Xoshiro256PlusPlus,
+    target: &mut [f64],
+) {
+    for (i, t) in target.iter_mut().enumerate() {
+        let x = q[i] + widths[i] * (2.0 * rng.random::<f64>() - 1.0);
+        *t = if space.is_continuous(i) {
+            x
+        } else {
+            x.clamp(space.min()[i], space.max()[i])
+        };
+    }
+}
+
 /// A standard normal deviate (Box–Muller).
 fn normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
     let u: f64 = 1.0 - rng.random::<f64>();
@@ -686,15 +705,7 @@ fn attempt(
             } else {
                 &half_width
             };
-            for (i, t) in target.iter_mut().enumerate() {
-                let h = widths[i];
-                let x = q[i] + h * (2.0 * rng.random::<f64>() - 1.0);
-                *t = if space.is_continuous(i) {
-                    x
-                } else {
-                    x.clamp(space.min()[i], space.max()[i])
-                };
-            }
+            draw_target(space, &q, widths, rng, &mut target);
         }
         // A motion blocked at the least fraction kept is rejected whatever
         // comes before: one configuration decides most expansions.
@@ -1052,6 +1063,40 @@ mod tests {
             assert!((x - expected).abs() < 1e-12, "{a:?}");
             assert!((y - expected).abs() < 1e-12, "{b:?}");
         }
+    }
+
+    /// On horn-30-self (30 joints of +-180 degrees) the default range
+    /// keeps most of a target's joint values off the limits: OMPL's 0.2
+    /// (+-6.9 rad, clamped) put 54% of them on a limit, knotted chains
+    /// that almost every expansion failed towards.
+    #[test]
+    fn long_chain_targets_stay_mostly_off_the_limits() {
+        let scene = config_scene("horn-30-self");
+        let space = Space::new(scene.robot());
+        let options = KpieceOptions::default();
+        let widths = half_widths(scene.robot(), &space, &options, options.wide);
+        let mut rng = seeded_rng(5);
+        let q = scene.start().to_vec();
+        let mut target = vec![0.0; q.len()];
+        let (mut at_limits, mut all) = (0, 0);
+        for _ in 0..200 {
+            draw_target(&space, &q, &widths, &mut rng, &mut target);
+            for (i, &t) in target.iter().enumerate() {
+                all += 1;
+                if t == space.min()[i] || t == space.max()[i] {
+                    at_limits += 1;
+                }
+            }
+        }
+        let share = at_limits as f64 / all as f64;
+        assert!(
+            share < 0.15,
+            "{:.0}% of the values on a limit",
+            100.0 * share
+        );
+        // Still a wide draw: joints move by about a radian or more.
+        let moved: f64 = target.iter().zip(&q).map(|(t, x)| (t - x).abs()).sum();
+        assert!(moved / q.len() as f64 > 0.5, "{moved}");
     }
 
     #[test]
