@@ -74,6 +74,7 @@ mod error;
 mod goal;
 pub mod kpiece;
 mod nodes;
+mod options;
 pub mod paper;
 mod plan;
 pub mod rrt;
@@ -88,11 +89,9 @@ pub use astar::AStarOptions;
 pub use compensator::Compensator;
 pub use error::{AStarFailure, OptionsError, PaperFailure, PlanError, PlanErrorKind};
 pub use kpiece::KpieceOptions;
+pub use options::{DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, PlannerOptions};
 pub use paper::PaperOptions;
-pub use plan::{
-    DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, PLANNING_MARGIN, PROJECTION_MIN_JOINTS, Plan,
-    Planner, PlannerOptions, Stage,
-};
+pub use plan::{PLANNING_MARGIN, PROJECTION_MIN_JOINTS, Plan, Planner, Stage};
 pub use rrt::RrtOptions;
 pub use space::Space;
 pub use timing::{PathError, Timing, Waypoint};
