@@ -43,6 +43,7 @@ mod map;
 mod options;
 mod paper;
 mod polar;
+mod samples;
 
 pub use map::{Interval, PolarMap, area};
 pub use options::{
@@ -53,7 +54,8 @@ pub use paper::{paper_max, paper_min};
 /// them; re-exported here, where the polar workspace is built on them.
 pub use planar_ik_projection::boundary::{self, BoundaryCurves, Candidate};
 pub use planar_ik_projection::oriented;
-pub use polar::{Workspace, monte_carlo_radii};
+pub use polar::Workspace;
+pub use samples::monte_carlo_radii;
 
 /// The README's example, compiled and run as a doc test.
 #[doc = include_str!("../README.md")]
