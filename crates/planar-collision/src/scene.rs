@@ -60,6 +60,8 @@ pub struct Scene {
     checker: CollisionChecker,
     start: Vec<f64>,
     goal: Goal,
+    /// The units the start and goal were given in (and messages use).
+    units: Units,
 }
 
 impl Scene {
@@ -199,6 +201,7 @@ impl Scene {
             checker,
             start,
             goal,
+            units,
         })
     }
 
@@ -231,6 +234,15 @@ impl Scene {
     /// The start joint vector (internal units).
     pub fn start(&self) -> &[f64] {
         &self.start
+    }
+
+    /// Whether the start and goal came from a scene file, in its units
+    /// (degrees for revolute angles; [`Scene::load`], [`Scene::from_toml_str`]),
+    /// rather than from code in internal units ([`Scene::new`],
+    /// [`Scene::with_task`]): the units messages about them use. Both are
+    /// stored in internal units either way.
+    pub fn from_file(&self) -> bool {
+        self.units == Units::File
     }
 
     /// The goal (internal units).

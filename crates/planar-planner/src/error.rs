@@ -44,17 +44,21 @@ pub enum PlanError {
     GoalUnreachable(#[source] UnreachableGoal),
     /// A joint-vector goal outside the joint limits.
     #[error(
-        "the goal q{joint} = {value} is outside its limits [{min}, {max}]: give a goal within the limits"
+        "the goal q{joint} = {value}{unit} is outside its limits [{min}, {max}]{unit}: give a goal within the limits"
     )]
     GoalOutsideLimits {
         /// 1-based joint number.
         joint: usize,
-        /// The value, file units.
+        /// The value, in the caller's units: file units (degrees) for a
+        /// scene from a file, internal units (radians) for one built in
+        /// code ([`Scene::from_file`](planar_collision::Scene::from_file)).
         value: f64,
-        /// Lower limit, file units.
+        /// Lower limit, the same units.
         min: f64,
-        /// Upper limit, file units.
+        /// Upper limit, the same units.
         max: f64,
+        /// ` deg` or ` rad` for a revolute joint, empty for a prismatic one.
+        unit: &'static str,
     },
     /// A joint-vector goal that is in collision.
     #[error("the goal configuration is not collision-free: {0}; give a free goal")]

@@ -86,12 +86,25 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, PlanEr
         Goal::Q(q) => {
             if let Err(v) = robot.check_limits(q, 0.0) {
                 let joint = &robot.joints()[v.index];
-                let [min, max] = joint.file_limits();
+                // In the caller's units: the file's, or radians from code.
+                let revolute = joint.is_revolute();
+                let (value, [min, max], unit) = if scene.from_file() {
+                    let unit = if revolute { " deg" } else { "" };
+                    (
+                        joint.value_to_file_units(v.value),
+                        joint.file_limits(),
+                        unit,
+                    )
+                } else {
+                    let unit = if revolute { " rad" } else { "" };
+                    (v.value, [joint.min(), joint.max()], unit)
+                };
                 return Err(PlanError::GoalOutsideLimits {
                     joint: v.index + 1,
-                    value: joint.value_to_file_units(v.value),
+                    value,
                     min,
                     max,
+                    unit,
                 });
             }
             if let Err(v) = checker.check(q) {

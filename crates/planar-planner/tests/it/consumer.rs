@@ -99,3 +99,44 @@ fn a_user_gets_typed_errors_with_causes() {
     // Library messages name no command-line flag.
     assert!(!err.to_string().contains("--"), "{err}");
 }
+
+/// A goal outside the limits is reported in the units the caller gave it:
+/// radians for a scene built in code, degrees for one read from a file.
+#[test]
+fn a_goal_outside_the_limits_is_told_in_the_callers_units() {
+    let scene = scene();
+    assert!(!scene.from_file());
+    let planner = Planner::new(scene.clone(), PlannerOptions::default());
+    let err = planner
+        .plan_between(scene.start(), Goal::Q(vec![0.0, 2.75, 0.0, 0.0]))
+        .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "the goal q2 = 2.75 rad is outside its limits [-2.5, 2.5] rad: give a goal within the limits",
+    );
+    assert_eq!(err.kind(), PlanErrorKind::NoPath);
+    // The same robot from a file, limits in degrees.
+    let dir = std::env::temp_dir().join(format!("planar-units-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("arm.toml"),
+        "name = \"arm\"\n[[joints]]\ntype = \"revolute\"\nlink = 0.5\nlimits_deg = [-90.0, 90.0]\n[[joints]]\ntype = \"revolute\"\nlink = 0.4\nlimits_deg = [-90.0, 90.0]\n",
+    )
+    .unwrap();
+    let text = "robot = \"arm.toml\"\nsafety_distance = 0.0\n[start]\nq = [0.0, 0.0]\n[goal]\nq = [0.0, 100.0]\n";
+    let loaded = Scene::from_toml_str(text, &dir).unwrap();
+    assert!(loaded.from_file());
+    let err = Planner::new(loaded.clone(), PlannerOptions::default())
+        .plan()
+        .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "the goal q2 = 100 deg is outside its limits [-90, 90] deg: give a goal within the limits",
+    );
+    let err = Planner::new(loaded.clone(), PlannerOptions::default())
+        .plan_between(loaded.start(), Goal::Q(vec![0.0, 100f64.to_radians()]))
+        .unwrap_err();
+    // plan_between takes internal units, so its goal is in radians too.
+    assert!(err.to_string().contains(" rad is outside"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
