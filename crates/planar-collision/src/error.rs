@@ -9,8 +9,8 @@
 
 use std::path::PathBuf;
 
-use planar_kinematics::RobotError;
 use planar_kinematics::toml_util::{clip, number_text, size_text};
+use planar_kinematics::{QLengthError, RobotError};
 
 /// Formats a number for a message: rounded to 1e-9, shortest form, no `-0`.
 pub(crate) fn num(value: f64) -> String {
@@ -204,10 +204,30 @@ pub enum SceneError {
         /// The value.
         value: f64,
     },
-    /// An array has the wrong number of values.
+    /// A joint vector (`start.q`, `goal.q`, or the start and goal given to
+    /// [`Scene::new`](crate::Scene::new)) without one value per joint: the
+    /// joint-vector length error every crate shares ([`QLengthError`]),
+    /// with the key and the robot.
+    #[error(
+        "key `{key}` has {} values, expected {} (one per joint of robot `{robot}`)",
+        .length.found,
+        .length.expected
+    )]
+    QLength {
+        /// The key, `start.q` or `goal.q`.
+        key: &'static str,
+        /// The robot's name (clipped for the message).
+        robot: String,
+        /// The robot's joints and the values given.
+        #[source]
+        length: QLengthError,
+    },
+    /// An array that is not a joint vector (`goal.pose`, `goal.position`)
+    /// has the wrong number of values; joint vectors give
+    /// [`SceneError::QLength`].
     #[error("key `{key}` has {found} values, expected {expected} ({what})")]
     WrongLength {
-        /// The key, e.g. `start.q`.
+        /// The key, e.g. `goal.pose`.
         key: &'static str,
         /// The number expected.
         expected: usize,

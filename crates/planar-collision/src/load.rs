@@ -109,11 +109,10 @@ fn within_bounds(key: &'static str, values: &[f64]) -> Result<(), SceneError> {
 fn joint_vector(robot: &Robot, values: &[f64], key: &'static str) -> Result<Vec<f64>, SceneError> {
     robot
         .q_from_file_units(values)
-        .map_err(|e| SceneError::WrongLength {
+        .map_err(|length| SceneError::QLength {
             key,
-            expected: e.expected,
-            found: e.found,
-            what: format!("one per joint of robot `{}`", clip(robot.name())),
+            robot: clip(robot.name()),
+            length,
         })
 }
 

@@ -270,16 +270,24 @@ impl Scene {
             .collect()
     }
 
+    /// How far inside a safety zone a point or segment must be to be
+    /// clearly held by it, length units: 1e-9 of the robot's reach, at
+    /// least 1e-9 ([`Scene::zone_holding`], and the planner's check of a
+    /// pose goal's last link).
+    pub fn zone_edge_tolerance(&self) -> f64 {
+        1e-9 * self.robot().max_reach().max(1.0)
+    }
+
     /// The first obstacle (0-based index) whose safety zone clearly holds
     /// `point`, with the point's distance from it, length units: closer
-    /// than k by more than 1e-9 of the reach (at least 1e-9), or for
+    /// than k by more than [`Scene::zone_edge_tolerance`], or for
     /// k = 0 strictly inside the polygon by that much. A point on the
     /// zone's edge is not held: no configuration whose end point is there
     /// is free, but the search decides, so `planar check` and `planar
     /// plan` both leave it to the planner.
     pub fn zone_holding(&self, point: DVec2) -> Option<(usize, f64)> {
         let k = self.safety_distance();
-        let eps = 1e-9 * self.robot().max_reach().max(1.0);
+        let eps = self.zone_edge_tolerance();
         self.obstacles()
             .iter()
             .enumerate()
@@ -320,30 +328,22 @@ fn finite(key: &'static str, values: &[f64]) -> Result<(), SceneError> {
 /// The form of a start and goal for `robot`: one finite value per joint,
 /// a finite goal.
 fn check_task(robot: &Robot, start: &[f64], goal: &Goal) -> Result<(), SceneError> {
-    let what = || {
-        format!(
-            "one per joint of robot `{}`",
-            planar_kinematics::toml_util::clip(robot.name())
-        )
+    let length = |key: &'static str, found: usize| SceneError::QLength {
+        key,
+        robot: planar_kinematics::toml_util::clip(robot.name()),
+        length: planar_kinematics::QLengthError {
+            expected: robot.dof(),
+            found,
+        },
     };
     if start.len() != robot.dof() {
-        return Err(SceneError::WrongLength {
-            key: "start.q",
-            expected: robot.dof(),
-            found: start.len(),
-            what: what(),
-        });
+        return Err(length("start.q", start.len()));
     }
     finite("start.q", start)?;
     match goal {
         Goal::Q(q) => {
             if q.len() != robot.dof() {
-                return Err(SceneError::WrongLength {
-                    key: "goal.q",
-                    expected: robot.dof(),
-                    found: q.len(),
-                    what: what(),
-                });
+                return Err(length("goal.q", q.len()));
             }
             finite("goal.q", q)?;
         }

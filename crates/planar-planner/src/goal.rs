@@ -128,7 +128,7 @@ pub(crate) fn analyse(scene: &Scene, solver: &Solver) -> Result<GoalSpec, PlanEr
             safety_distance: k,
         });
     }
-    let eps = 1e-9 * robot.max_reach().max(1.0);
+    let eps = scene.zone_edge_tolerance();
     if let (Target::Pose { position, phi }, Some(last)) = (target, robot.joints().last())
         && last.is_revolute()
         && k > 0.0

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 
 use crate::common::cases;
 use crate::common::scenes_dir;
-use planar_kinematics::Target;
+use planar_kinematics::{QLengthError, Target};
 
 const GOOD: &str = r#"
 robot = "../robots/paper-5dof.toml"
@@ -449,10 +449,12 @@ fn start_wrong_length() {
     );
     assert!(matches!(
         e,
-        SceneError::WrongLength {
+        SceneError::QLength {
             key: "start.q",
-            expected: 5,
-            found: 3,
+            length: QLengthError {
+                expected: 5,
+                found: 3
+            },
             ..
         }
     ));
@@ -644,7 +646,7 @@ fn goal_wrong_lengths() {
         "q = [1, 2]",
         &["`goal.q`", "expected 5"],
     );
-    assert!(matches!(e, SceneError::WrongLength { key: "goal.q", .. }));
+    assert!(matches!(e, SceneError::QLength { key: "goal.q", .. }));
 }
 
 #[test]

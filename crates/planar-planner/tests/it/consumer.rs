@@ -85,7 +85,7 @@ fn a_user_gets_typed_errors_with_causes() {
         .plan_between(&[0.0; 3], Goal::Q(vec![0.0; 4]))
         .unwrap_err();
     assert!(
-        matches!(err, PlanError::InvalidTask(SceneError::WrongLength { .. })),
+        matches!(err, PlanError::InvalidTask(SceneError::QLength { .. })),
         "{err}"
     );
     // Invalid input is told apart from "no path".
