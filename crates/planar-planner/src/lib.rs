@@ -91,7 +91,9 @@ pub use error::{AStarFailure, OptionsError, PaperFailure, PlanError, PlanErrorKi
 pub use kpiece::KpieceOptions;
 pub use options::{DEFAULT_SEED, DEFAULT_TIMEOUT_MS, Method, PlannerOptions};
 pub use paper::PaperOptions;
-pub use plan::{PLANNING_MARGIN, PROJECTION_MIN_JOINTS, Plan, Planner, Stage};
+pub use plan::{
+    PLANNING_MARGIN, PROJECTION_MIN_JOINTS, PROJECTION_MIN_JOINTS_WALLS, Plan, Planner, Stage,
+};
 pub use rrt::RrtOptions;
 pub use space::Space;
 pub use timing::{PathError, Timing, Waypoint};

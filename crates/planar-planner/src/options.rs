@@ -24,8 +24,10 @@ pub enum Method {
     /// The paper's method first; where it fails, RRT-Connect from the start
     /// to several goal configurations (the projection planner of
     /// [`crate::kpiece`] for self-collision arms of
-    /// [`PROJECTION_MIN_JOINTS`](crate::PROJECTION_MIN_JOINTS) joints or more); then shortcutting (the
-    /// default).
+    /// [`PROJECTION_MIN_JOINTS`](crate::PROJECTION_MIN_JOINTS) joints or
+    /// more, other arms of
+    /// [`PROJECTION_MIN_JOINTS_WALLS`](crate::PROJECTION_MIN_JOINTS_WALLS));
+    /// then shortcutting (the default).
     #[default]
     Full,
     /// The paper's method alone (Section 4.2): no fallback, no shortcuts.

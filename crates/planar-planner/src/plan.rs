@@ -33,9 +33,16 @@ pub const PLANNING_MARGIN: f64 = 1e-6;
 /// projection planner ([`crate::kpiece`]) rather than RRT-Connect, on arms
 /// whose links may not cross: on the 15- to 30-link self-collision horns
 /// it plans where RRT-Connect mostly runs out of time; on 10 links
-/// RRT-Connect is as fast, and on the walls-only horns its motions are
-/// shorter (docs/planner.md).
+/// RRT-Connect is as fast (docs/planner.md).
 pub const PROJECTION_MIN_JOINTS: usize = 15;
+
+/// The least joint count for which [`Method::Full`] searches with the
+/// projection planner on arms whose links may cross (walls only): from
+/// 25 links on, RRT-Connect's trees grow large and the projection planner
+/// takes 0.65x (horn-25) and 0.4x (horn-30) of its CPU time; on 15 and
+/// 20 links and OMPL's 20-link corridor RRT-Connect is cheaper
+/// (docs/planner.md).
+pub const PROJECTION_MIN_JOINTS_WALLS: usize = 25;
 
 /// Which part of the planner found the path. With the `serde` feature it
 /// serialises as its [`name`](Stage::name).
@@ -515,14 +522,19 @@ impl Planner {
     /// Whether the sampling stage runs the projection planner
     /// ([`crate::kpiece`]) rather than RRT-Connect: always for
     /// [`Method::Kpiece`]; for [`Method::Full`] on self-collision arms of
-    /// at least [`PROJECTION_MIN_JOINTS`] joints, where it wins (measured,
+    /// at least [`PROJECTION_MIN_JOINTS`] joints and other arms of at
+    /// least [`PROJECTION_MIN_JOINTS_WALLS`], where it wins (measured,
     /// docs/planner.md); never for [`Method::Rrt`].
     fn uses_projection(&self) -> bool {
         match self.options.method {
             Method::Kpiece => true,
             Method::Full => {
-                self.scene.checker().self_collision()
-                    && self.scene.robot().dof() >= PROJECTION_MIN_JOINTS
+                let least = if self.scene.checker().self_collision() {
+                    PROJECTION_MIN_JOINTS
+                } else {
+                    PROJECTION_MIN_JOINTS_WALLS
+                };
+                self.scene.robot().dof() >= least
             }
             _ => false,
         }
