@@ -89,6 +89,9 @@
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+// State validity checks made during a solve (goal sampling threads included).
+static std::atomic<long> g_checks(0);
+
 namespace {
 
 const double PI = M_PI;
@@ -206,6 +209,7 @@ public:
         : ob::StateValidityChecker(si), selfCollision_(selfCollision) {}
 
     bool isValid(const ob::State *state) const override {
+        g_checks.fetch_add(1, std::memory_order_relaxed);
         const auto *space = si_->getStateSpace()->as<KinematicChainSpace>();
         const auto *s = state->as<KinematicChainSpace::StateType>();
         unsigned int n = si_->getStateDimension();
@@ -619,6 +623,7 @@ public:
         : ob::StateValidityChecker(si), manip_(manip), world_(world), selfCollision_(selfCollision) {}
 
     bool isValid(const ob::State *state) const override {
+        g_checks.fetch_add(1, std::memory_order_relaxed);
         const double *angles = state->as<ob::RealVectorStateSpace::StateType>()->values;
         std::vector<Eigen::Affine2d> frames;
         manip_.FK(angles, frames);
@@ -802,7 +807,7 @@ int main(int argc, char **argv) {
                 watched = solving.load() ? current.load() : -1;
                 since = now;
             } else if (seconds(now - since) > timeout + 10.0) {
-                std::printf("run %ld hung %.6f 0 0 -\n", watched, seconds(now - since));
+                std::printf("run %ld hung %.6f 0 0 - 0 0\n", watched, seconds(now - since));
                 std::fflush(stdout);
                 std::_Exit(3);
             }
@@ -826,6 +831,7 @@ int main(int argc, char **argv) {
         ss->getProblemDefinition()->clearSolutionPaths();
         if (goal) goal->startSampling();
 
+        g_checks.store(0);
         const auto t0 = std::chrono::steady_clock::now();
         solving.store(true);
         ob::PlannerStatus status = ss->solve(ob::timedPlannerTerminationCondition(timeout));
@@ -834,6 +840,11 @@ int main(int argc, char **argv) {
         if (goal) goal->stopSampling();
         (void)status;
 
+        // The search's work: its tree's vertices and the states it checked.
+        const long checks = g_checks.load();
+        ob::PlannerData data(ss->getSpaceInformation());
+        ss->getPlanner()->getPlannerData(data);
+        const unsigned int vertices = data.numVertices();
         const bool exact = ss->haveExactSolutionPath();
         const char *label = exact ? "exact" : (ss->haveSolutionPath() ? "approximate" : "none");
         double simplify = 0.0;
@@ -865,7 +876,8 @@ int main(int argc, char **argv) {
                 }
             }
         }
-        std::printf("run %ld %s %.6f %.6f %zu %s\n", run, label, seconds(t1 - t0), simplify, states, dense);
+        std::printf("run %ld %s %.6f %.6f %zu %s %u %ld\n", run, label, seconds(t1 - t0), simplify, states, dense,
+                    vertices, checks);
         std::fflush(stdout);
     }
     return 0;

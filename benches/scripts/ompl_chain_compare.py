@@ -113,7 +113,8 @@ def ompl_version():
 
 
 def run_ompl(problem, n, collision, planner, runs, timeout):
-    """Per run: (status, solve s, simplify s, dense-valid or None). A run
+    """Per run: (status, solve s, simplify s, dense-valid or None, tree
+    vertices, states checked while solving). A run
     that hangs (ompl_chain's watchdog ends the process) counts as a failure
     and the remaining runs go on in a new process, seeded 1 + runs done."""
     paths = None
@@ -134,10 +135,11 @@ def run_ompl(problem, n, collision, planner, runs, timeout):
         first = len(out)
         for line in done.stdout.splitlines():
             word = line.split()
-            if len(word) != 7 or word[0] != "run":
+            if len(word) != 9 or word[0] != "run":
                 sys.exit(f"ompl_chain_compare: unexpected ompl_chain output: {line!r}")
             dense = {"ok": True, "bad": False}.get(word[6])
-            out.append((word[2], float(word[3]), float(word[4]), dense))
+            # The search's work: tree vertices and states checked.
+            out.append((word[2], float(word[3]), float(word[4]), dense, int(word[7]), int(word[8])))
         if paths:
             # Runs renumbered from the whole row's count.
             rows = part.read_text().splitlines()
@@ -175,6 +177,14 @@ def ms_range(values):
         return "-"
     ms = sorted(v * 1e3 for v in values)
     return f"{fmt(statistics.median(ms))} ({fmt(ms[0])}–{fmt(ms[-1])})"
+
+
+def count_range(values):
+    """'median (min–max)' of counts, or '-'."""
+    if not values:
+        return "-"
+    v = sorted(values)
+    return f"{statistics.median(v):,.0f} ({v[0]:,}–{v[-1]:,})"
 
 
 def fmt(ms):
@@ -285,7 +295,9 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
         "as time and simplification time), medians and ranges over the exactly solved "
         "runs. \"Dense\" counts the simplified paths whose every motion is still valid "
         "for OMPL's own checker at 100 times its motion resolution (OMPL certifies states "
-        "a step apart, not the motion between them). \"Hung\": runs whose solve was still "
+        "a step apart, not the motion between them). Tree vertices and states checked: the "
+        "planner's data after the solve and its validity checks while solving (goal "
+        "sampling included), the size of the search. \"Hung\": runs whose solve was still "
         "running 10 s past its budget, not checking its termination condition any more "
         "(RRT-Connect on the self-collision horns: a nearest-neighbour query on a state of "
         "garbage values); they count as failures, and the row's remaining runs go on in a new "
@@ -293,8 +305,8 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
     lines.append("")
     if ompl:
         lines.append("| problem | links | collision | planner | solved | solve ms | simplify ms | "
-                     "solve + simplify ms | dense |")
-        lines.append("|---|---:|---|---|---:|---:|---:|---:|---:|")
+                     "solve + simplify ms | dense | tree vertices | states checked |")
+        lines.append("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|")
         for key in problems:
             for planner in planners:
                 runs = ompl[key + (planner,)]
@@ -307,7 +319,9 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
                     f"{ms_range([r[1] for r in solved])} | "
                     f"{ms_range([r[2] for r in solved])} | "
                     f"{ms_range([r[1] + r[2] for r in solved])} | "
-                    f"{f'{dense}/{len(solved)}' if solved else '-'} |")
+                    f"{f'{dense}/{len(solved)}' if solved else '-'} | "
+                    f"{count_range([r[4] for r in solved if len(r) > 5])} | "
+                    f"{count_range([r[5] for r in solved if len(r) > 5])} |")
         lines.append("")
     lines.append(
         f"`planar plan SCENE --seed S`, S = 0..{k}, its default budget (5 s), the wall time of "
