@@ -50,19 +50,19 @@ impl Projection {
                 r.iter_mut().for_each(|x| *x /= norm);
                 rows.push(r);
             }
+            // The projection is of the weighted joint values (a prismatic
+            // joint's stroke counts as an angle's 2 rad): the weights are
+            // folded into the rows, so the cells and the coordinates agree.
+            for r in &mut rows {
+                r.iter_mut().zip(space.weights()).for_each(|(x, w)| *x *= w);
+            }
             // Cells: a twentieth of the extent of 100 samples (OMPL's
             // default cell sizes).
             let samples: Vec<Vec<f64>> = (0..100).map(|_| robot.sample(rng)).collect();
             for r in rows {
                 let p: Vec<f64> = samples
                     .iter()
-                    .map(|q| {
-                        q.iter()
-                            .zip(&r)
-                            .zip(space.weights())
-                            .map(|((x, y), w)| x * y * w)
-                            .sum()
-                    })
+                    .map(|q| q.iter().zip(&r).map(|(x, y)| x * y).sum())
                     .collect();
                 let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -117,6 +117,51 @@ impl Projection {
                 ]
             }
             None => [cell(tip.x, self.cell), cell(tip.y, self.cell), 0, 0],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use planar_collision::{Goal, Scene};
+    use planar_geometry::Transform2;
+    use planar_kinematics::{Joint, Robot, seeded_rng};
+
+    use super::*;
+
+    /// The random projection's cells are sized over the same (weighted)
+    /// values its coordinates are taken of: random configurations of an
+    /// arm with a long prismatic stroke fall within a few dozen cells per
+    /// axis (the cells are a 13th of the samples' extent), not thousands.
+    #[test]
+    fn random_cells_fit_the_coordinates_of_a_long_stroke() {
+        let mut joints: Vec<Joint> = (0..14)
+            .map(|_| Joint::revolute(1.0, [-3.0, 3.0]).unwrap())
+            .collect();
+        joints.insert(3, Joint::prismatic(0.0, [0.0, 500.0]).unwrap());
+        let robot = Robot::new("stroke", Transform2::IDENTITY, joints).unwrap();
+        let start = vec![0.0; robot.dof()];
+        let scene = Scene::new(robot, vec![], 0.0, start.clone(), Goal::Q(start)).unwrap();
+        let space = Space::new(scene.robot());
+        let mut rng = seeded_rng(7);
+        let projection =
+            Projection::new(scene.checker(), &space, &KpieceOptions::default(), &mut rng);
+        assert!(projection.dims() >= 2);
+        let mut scratch = Vec::new();
+        let coords: Vec<Coord> = (0..400)
+            .map(|_| {
+                let q = scene.robot().sample(&mut rng);
+                projection.coord(scene.checker(), &q, &mut scratch)
+            })
+            .collect();
+        for axis in 0..projection.dims() {
+            let lo = coords.iter().map(|c| c[axis]).min().unwrap();
+            let hi = coords.iter().map(|c| c[axis]).max().unwrap();
+            assert!(
+                hi - lo <= 40,
+                "axis {axis}: coordinates span {} cells",
+                hi - lo
+            );
         }
     }
 }
