@@ -788,6 +788,13 @@ int main(int argc, char **argv) {
         return usage();
     }
 
+    // OMPL_CHAIN_RESOLUTION: the motion resolution (a fraction of the
+    // space's extent) in place of the problem's, for runs at a finer one.
+    if (const char *resolution = std::getenv("OMPL_CHAIN_RESOLUTION")) {
+        const double r = std::strtod(resolution, &end);
+        if (*end != '\0' || !(r > 0 && r < 1)) return usage();
+        ss->getSpaceInformation()->setStateValidityCheckingResolution(r);
+    }
     if (!makePlanner(plannerName, ss->getSpaceInformation())) return usage();
     const bool lazyGoal = problem != "horn";
 

@@ -36,6 +36,8 @@ for a later TOPP-RA timing (benches/scripts/toppra_compare.py has the
 machinery).
 
 Options: --ompl-timeout S (default 5), --planners kpiece,stride,rrtconnect,
+--fine-resolution R (KPIECE1 again on the self-collision horns of 20-30
+links at motion resolution R, default 0.001; 0: not),
 --only SUBSTRING (rows whose OMPL problem or scene contains it), --skip-ompl
 (the planar side alone, for a quick look), --print-only, --resume (reuse
 the results of an interrupted run with the same SEEDS and --ompl-timeout,
@@ -84,6 +86,11 @@ PAIRS = (
 
 # Issue 20's targets: planar's median at most this fraction of KPIECE1's
 # median solve + simplify, measured in the same run.
+# KPIECE1 again at a finer motion resolution on these problems (OMPL's
+# default, 1% of the extent, lets links pass through the walls and through
+# each other between two checked states: the dense column).
+FINE = {("horn", 20, "self"), ("horn", 25, "self"), ("horn", 30, "self")}
+
 TARGETS = {("horn", 20, "self"): 1 / 3, ("horn", 25, "self"): 1 / 3, ("horn", 30, "self"): 1 / 3,
            ("horn", 25, "walls"): 1.0, ("horn", 30, "walls"): 1.0}
 
@@ -112,13 +119,13 @@ def ompl_version():
         return "unknown"
 
 
-def run_ompl(problem, n, collision, planner, runs, timeout):
+def run_ompl(problem, n, collision, planner, runs, timeout, resolution=None):
     """Per run: (status, solve s, simplify s, dense-valid or None, tree
     vertices, states checked while solving). A run
     that hangs (ompl_chain's watchdog ends the process) counts as a failure
     and the remaining runs go on in a new process, seeded 1 + runs done."""
     paths = None
-    if planner == "kpiece":
+    if planner == "kpiece" and resolution is None:
         (PEER_DIR / "paths").mkdir(parents=True, exist_ok=True)
         paths = PEER_DIR / "paths" / f"{problem}-{n}-{collision}-kpiece.csv"
     out = []
@@ -128,7 +135,12 @@ def run_ompl(problem, n, collision, planner, runs, timeout):
         if paths:
             part = paths.with_suffix(f".part{len(out)}")
             command.append(str(part))
-        done = subprocess.run(command, capture_output=True, text=True,
+        env = dict(os.environ)
+        if resolution is not None:
+            env["OMPL_CHAIN_RESOLUTION"] = f"{resolution:g}"
+        else:
+            env.pop("OMPL_CHAIN_RESOLUTION", None)
+        done = subprocess.run(command, capture_output=True, text=True, env=env,
                               timeout=(runs - len(out)) * (timeout + 30) + 60)
         if done.returncode not in (0, 3):
             sys.exit(f"ompl_chain_compare: {' '.join(command)} failed: {done.stderr.strip()}")
@@ -179,6 +191,12 @@ def ms_range(values):
     return f"{fmt(statistics.median(ms))} ({fmt(ms[0])}–{fmt(ms[-1])})"
 
 
+def planner_label(planner, opts):
+    if planner == "kpiece-fine":
+        return f"KPIECE1, resolution {opts.fine_resolution:g}"
+    return PLANNERS[planner]
+
+
 def count_range(values):
     """'median (min–max)' of counts, or '-'."""
     if not values:
@@ -204,6 +222,8 @@ def main():
     parser.add_argument("--skip-ompl", action="store_true")
     parser.add_argument("--print-only", action="store_true")
     parser.add_argument("--resume", action="store_true")
+    parser.add_argument("--fine-resolution", type=float, default=0.001,
+                        help="KPIECE1's motion resolution in the extra rows (0: no extra rows)")
     opts = parser.parse_args()
     planners = [p for p in opts.planners.split(",") if p]
     for p in planners:
@@ -253,6 +273,11 @@ def main():
                 solved = [r for r in runs if r[0] == "exact"]
                 print(f"ompl {key} {planner}: {len(solved)}/{len(runs)} solved, solve "
                       f"{ms_range([r[1] for r in solved])} ms", file=sys.stderr, flush=True)
+                if planner == "kpiece" and key in FINE and opts.fine_resolution > 0:
+                    r = opts.fine_resolution
+                    ompl[key + ("kpiece-fine",)] = cached(
+                        f"ompl {key} kpiece resolution {r:g}",
+                        lambda: run_ompl(*key, planner, opts.seeds, opts.ompl_timeout, r))
             for label, scene, pair_key in pairs:
                 if pair_key != key or scene is None or label in planar:
                     continue
@@ -308,13 +333,15 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
                      "solve + simplify ms | dense | tree vertices | states checked |")
         lines.append("|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|")
         for key in problems:
-            for planner in planners:
-                runs = ompl[key + (planner,)]
+            for planner in planners + ["kpiece-fine"]:
+                runs = ompl.get(key + (planner,))
+                if runs is None:
+                    continue
                 solved = [r for r in runs if r[0] == "exact"]
                 dense = sum(1 for r in solved if r[3])
                 hung = sum(1 for r in runs if r[0] == "hung")
                 lines.append(
-                    f"| {key[0]} | {key[1]} | {key[2]} | {PLANNERS[planner]} | "
+                    f"| {key[0]} | {key[1]} | {key[2]} | {planner_label(planner, opts)} | "
                     f"{len(solved)}/{len(runs)}{f' ({hung} hung)' if hung else ''} | "
                     f"{ms_range([r[1] for r in solved])} | "
                     f"{ms_range([r[2] for r in solved])} | "
@@ -330,9 +357,17 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
         f"configs/robots/planar-2r.toml`) takes {ms_range(floor)} ms. The ratio is our "
         "median over KPIECE1's median solve + simplify; the target is issue 20's.")
     lines.append("")
+    if opts.fine_resolution > 0:
+        lines.append(
+            f"The last column: our median over KPIECE1's at motion resolution "
+            f"{opts.fine_resolution:g} ({opts.fine_resolution / 0.01:g} of OMPL's default "
+            "step, 0.01 of the extent), where its search can no longer step through walls "
+            "and links as easily (its dense column in the table above).")
+        lines.append("")
     lines.append("| scene | OMPL problem | `planar plan` solved | `planar plan` ms | "
-                 "KPIECE1 solve + simplify ms | ratio | target |")
-    lines.append("|---|---|---:|---:|---:|---:|---:|")
+                 "KPIECE1 solve + simplify ms | ratio | target | ratio to KPIECE1 at the "
+                 "finer resolution |")
+    lines.append("|---|---|---:|---:|---:|---:|---:|---:|")
     for label, scene, key in pairs:
         problem = f"{key[0]}-{key[1]} {key[2]}"
         runs = ompl.get(key + ("kpiece",))
@@ -340,9 +375,11 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
         theirs = statistics.median(solved) if solved else None
         target = TARGETS.get(key)
         target_text = "-" if target is None else ("≤ 1/3" if target < 1 else "≤ 1")
+        fine_runs = ompl.get(key + ("kpiece-fine",))
+        fine = [r[1] + r[2] for r in fine_runs if r[0] == "exact"] if fine_runs else []
         if scene is None:
             lines.append(f"| {label} | {problem} | not yet | - | "
-                         f"{ms_range(solved) if runs else '-'} | - | {target_text} |")
+                         f"{ms_range(solved) if runs else '-'} | - | {target_text} | - |")
             continue
         ours = [t for good, t in planar[label] if good]
         ratio = "-"
@@ -350,8 +387,12 @@ def report(opts, planners, problems, pairs, ompl, planar, floor, load):
             ratio = f"{statistics.median(ours) / theirs:.2f}"
             if target is not None:
                 ratio += " ✓" if statistics.median(ours) / theirs <= target else " ✗"
+        fine_ratio = "-"
+        if ours and fine:
+            fine_ratio = f"{statistics.median(ours) / statistics.median(fine):.2f}"
         lines.append(f"| {label} | {problem} | {len(ours)}/{len(planar[label])} | {ms_range(ours)} | "
-                     f"{ms_range(solved) if runs else '-'} | {ratio} | {target_text} |")
+                     f"{ms_range(solved) if runs else '-'} | {ratio} | {target_text} | "
+                     f"{fine_ratio} |")
     lines.append("")
     lines.append(
         "KPIECE1's simplified paths are in `target/ompl-peer/paths/` "
