@@ -252,6 +252,10 @@ pub(crate) fn configurations(
         consider(q, &mut configs);
     }
     let mid = robot.mid_configuration();
+    // Links that may not cross: half the seeds are near the start (free,
+    // so untangled), whose IK answers keep its shape (see
+    // NEAR_START_SCALES).
+    let near_start = checker.self_collision();
     for attempt in 0..max_attempts {
         if configs.len() >= count || (attempt > 0 && budget.expired()) {
             break;
@@ -259,6 +263,9 @@ pub(crate) fn configurations(
 
         let seed = if attempt == 0 {
             mid.clone()
+        } else if near_start && attempt % 2 == 1 {
+            let scale = NEAR_START_SCALES[(attempt / 2) % NEAR_START_SCALES.len()];
+            near(robot, scene.start(), scale, rng)
         } else {
             robot.sample(rng)
         };
@@ -306,6 +313,33 @@ pub(crate) fn configurations(
         },
         None => PlanError::GoalNotSolved,
     })
+}
+
+/// Half-widths of the seeds drawn near the start for an arm whose links
+/// may not cross, in radians for a joint of a whole turn (a joint's share
+/// of its range otherwise), used in turn. A uniform joint vector of a long
+/// chain is mostly a knot, and so is the IK's answer seeded by it: on
+/// corridor-20-self no such answer was free, and a free goal configuration
+/// came only from clearance ascent, on 10 of 20 seeds (the other 10 found
+/// none and failed); the answers seeded near the (free, untangled) start
+/// keep its shape, and free ones are found on every seed.
+const NEAR_START_SCALES: [f64; 3] = [0.3, 0.6, 1.0];
+
+/// A joint vector around `q`: each joint uniform within `scale` / (2 pi)
+/// of its range either way (a continuous joint's range is its turn),
+/// clamped to the limits.
+fn near(robot: &Robot, q: &[f64], scale: f64, rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
+    use rand::RngExt;
+    let moved: Vec<f64> = robot
+        .joints()
+        .iter()
+        .zip(q)
+        .map(|(j, &x)| {
+            let span = (j.max() - j.min()) / std::f64::consts::TAU;
+            x + scale * span * (2.0 * rng.random::<f64>() - 1.0)
+        })
+        .collect();
+    robot.clamp(&moved)
 }
 
 /// How far a configuration is from being free: for every link and
@@ -581,5 +615,46 @@ mod tests {
                 "move the goal",
             ],
         );
+    }
+
+    /// Issue 20: on corridor-20-self (20 links that may not cross, a
+    /// position goal up a narrow gap) the IK seeded by uniform joint
+    /// vectors answers with knots; on seeds 1 and 3 (of the 10 of 0-19)
+    /// no free goal configuration was found and the plan failed. Half the
+    /// seeds now lie near the (untangled) start, and free ones are found.
+    #[test]
+    fn a_chain_that_may_not_cross_finds_free_goal_configurations() {
+        use std::time::Duration;
+
+        use planar_ik_projection::Solver;
+        use planar_kinematics::seeded_rng;
+
+        use crate::budget::Budget;
+        use crate::compensator::{Compensator, quick_options};
+
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../configs/scenes/corridor-20-self.toml");
+        let scene = Scene::load(path).unwrap();
+        let solver = Solver::new(scene.robot());
+        let quick = solver.with_options_of(quick_options());
+        let compensator = Compensator::from_solver(&solver);
+        let goal = super::analyse(&scene, &solver).unwrap();
+        for seed in [1, 3] {
+            let found = super::configurations(
+                &scene,
+                &quick,
+                &compensator,
+                &goal,
+                4,
+                &mut seeded_rng(seed),
+                &Budget::new(Duration::from_secs(60)),
+            )
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+            assert!(!found.configs.is_empty());
+            for q in &found.configs {
+                assert!(goal.met_by(&solver, q), "seed {seed}: misses the goal");
+                assert!(scene.checker().is_free(q), "seed {seed}: not free");
+            }
+        }
     }
 }
