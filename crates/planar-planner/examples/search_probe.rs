@@ -6,7 +6,8 @@
 //! [`planar_planner::KpieceOptions`] for tuning: KP_RANGE, KP_CELL,
 //! KP_MINF (min_valid_fraction), KP_BIAS, KP_UNI (1: one tree),
 //! KP_RANDOM (1: random projection), KP_WIDE, KP_RES, KP_MAX,
-//! KP_RESTART, KP_RNODES and KP_BORDER. Each plan has 60 s.
+//! KP_RESTART, KP_RNODES and KP_BORDER; GOALS the goal configurations. Each plan has 60 s, or PROBE_MS
+//! milliseconds.
 #![allow(clippy::unwrap_used)]
 
 use planar_collision::Scene;
@@ -30,7 +31,12 @@ fn main() {
             let mut options = PlannerOptions {
                 method,
                 seed,
-                timeout: std::time::Duration::from_secs(60),
+                timeout: std::time::Duration::from_millis(
+                    std::env::var("PROBE_MS")
+                        .ok()
+                        .and_then(|v| v.parse().ok())
+                        .unwrap_or(60_000),
+                ),
                 ..PlannerOptions::default()
             };
             let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
@@ -72,6 +78,9 @@ fn main() {
             }
             if let Some(v) = env("KP_LRANGE") {
                 options.kpiece.local_range = v;
+            }
+            if let Some(v) = env("GOALS") {
+                options.goal_configurations = v as usize;
             }
             if let Some(v) = env("KP_BORDER") {
                 options.kpiece.border_fraction = v;

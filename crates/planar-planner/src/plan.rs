@@ -382,8 +382,25 @@ impl Planner {
                 ) =>
             {
                 // Free goal configurations are rare: look for them from
-                // the start tree's nodes that come near the goal, up to
-                // `rrt.max_nodes` nodes.
+                // the start tree's nodes that come near the goal: the
+                // projection planner's on the arms it searches (up to its
+                // expansions), else RRT's (up to `rrt.max_nodes` nodes).
+                if self.uses_projection() {
+                    return match self.projection_search(
+                        checker,
+                        &goal,
+                        &start_branch,
+                        &[],
+                        &mut rng,
+                        budget,
+                    ) {
+                        Some(path) => {
+                            let path = self.shorten(checker, &goal, path, &mut rng, budget);
+                            self.certified(path, Stage::Kpiece, started)
+                        }
+                        None => Err(e),
+                    };
+                }
                 return match self.towards_rare_goal(checker, &goal, &start_branch, &mut rng, budget)
                 {
                     Some(path) => self.certified(path, Stage::Rrt, started),
@@ -451,36 +468,7 @@ impl Planner {
             .collect();
         let projection = self.uses_projection();
         let found = if projection {
-            // A task-space goal is also met by configurations the IK finds
-            // from the tree's nodes, as for rare goals.
-            let target = match &goal {
-                goal::GoalSpec::Target { target, .. } => Some(*target),
-                _ => None,
-            };
-            let solver = self.quick();
-            let mut find = |q: &[f64]| -> Option<Vec<f64>> {
-                let target = target.as_ref()?;
-                let planar_ik_projection::Outcome::Solved(s) = solver.solve_seeded(target, q)
-                else {
-                    return None;
-                };
-                (goal.met_by(&self.solver, &s.q) && exact.is_free(&s.q) && checker.is_free(&s.q))
-                    .then_some(s.q)
-            };
-            let mut hook = target.as_ref().map(|t| kpiece::TargetGoal {
-                point: t.position(),
-                find: &mut find,
-            });
-            kpiece::plan(
-                checker,
-                &self.space,
-                &start_branch,
-                &branches,
-                hook.as_mut(),
-                &self.options.kpiece,
-                &mut rng,
-                budget,
-            )
+            self.projection_search(checker, &goal, &start_branch, &branches, &mut rng, budget)
         } else {
             rrt::plan(
                 checker,
@@ -526,6 +514,77 @@ impl Planner {
             }
             _ => false,
         }
+    }
+
+    /// The projection planner ([`kpiece::plan`]) from the start branch to
+    /// the goal branches (none where free goal configurations are rare);
+    /// a task-space goal is also met by configurations found from the
+    /// tree's nodes that come near it (see [`Planner::goal_near`]).
+    fn projection_search(
+        &self,
+        checker: &CollisionChecker,
+        goal: &goal::GoalSpec,
+        start_branch: &[Vec<f64>],
+        branches: &[Vec<Vec<f64>>],
+        rng: &mut rand::rngs::Xoshiro256PlusPlus,
+        budget: &Budget,
+    ) -> Option<Vec<Vec<f64>>> {
+        let target = match goal {
+            goal::GoalSpec::Target { target, .. } => Some(*target),
+            _ => None,
+        };
+        let mut find =
+            |q: &[f64]| -> Option<Vec<f64>> { self.goal_near(checker, goal, target.as_ref()?, q) };
+        let mut hook = target.as_ref().map(|t| kpiece::TargetGoal {
+            point: t.position(),
+            find: &mut find,
+        });
+        kpiece::plan(
+            checker,
+            &self.space,
+            start_branch,
+            branches,
+            hook.as_mut(),
+            &self.options.kpiece,
+            rng,
+            budget,
+        )
+    }
+
+    /// A free configuration meeting the task-space `target` near `q`
+    /// (free for `checker` and for the scene's exact checker): damped
+    /// least squares from `q` (the least joint motion, so the straight
+    /// motion from `q` is short and likely free), else the IK seeded by
+    /// `q`.
+    fn goal_near(
+        &self,
+        checker: &CollisionChecker,
+        goal: &goal::GoalSpec,
+        target: &planar_ik_projection::Target,
+        q: &[f64],
+    ) -> Option<Vec<f64>> {
+        let exact = self.scene.checker();
+        let ok = |g: &[f64]| {
+            goal.met_by(&self.solver, g)
+                && self.scene.robot().within_limits(g, 0.0)
+                && exact.is_free(g)
+                && checker.is_free(g)
+        };
+        let local = planar_ik_projection::DlsOptions {
+            restarts: 0,
+            iterations: 30,
+            ..planar_ik_projection::DlsOptions::default()
+        };
+        if let Some(g) =
+            planar_ik_projection::dls_solve(self.scene.robot(), target, Some(q), &local)
+            && ok(&g)
+        {
+            return Some(self.space.toward(q, &g));
+        }
+        let planar_ik_projection::Outcome::Solved(s) = self.quick().solve_seeded(target, q) else {
+            return None;
+        };
+        ok(&s.q).then(|| self.space.toward(q, &s.q))
     }
 
     /// RRT from the start towards a task-space goal whose free

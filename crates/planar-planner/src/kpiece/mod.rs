@@ -101,6 +101,14 @@ pub struct KpieceOptions {
     /// Whether the goal tree grows too (else only the start tree grows,
     /// as in KPIECE1, and the goal branches are targets).
     pub bidirectional: bool,
+    /// Whether the goal tree grows for a task-space goal (a pose or a
+    /// position) whatever [`KpieceOptions::bidirectional`] says. Its goal
+    /// configurations are a few of the goal's many, the IK's, not the goal
+    /// itself, so leaning one tree towards them (KPIECE1's goal distance)
+    /// guides less than for a joint-vector goal, and the region around
+    /// them is often as narrow as the start's: on constricted-20-self one
+    /// tree solved 0 of 20 seeds in the default budget.
+    pub bidirectional_targets: bool,
     /// Whether the grid is over a random projection of the joint values
     /// (cells `cell_size` / 2 of the extent of samples) rather than the
     /// chain's points.
@@ -113,9 +121,9 @@ pub struct KpieceOptions {
     /// long again as the last (0: one search). A search's time to success
     /// has a long tail, which restarts cut.
     pub restart_expansions: usize,
-    /// A search whose trees hold more nodes than this starts again (0: no
-    /// bound): spreading over a wide free region without meeting is the
-    /// usual way a search fails.
+    /// A search whose trees hold more nodes than this per growing tree
+    /// starts again (0: no bound): spreading over a wide free region
+    /// without meeting is the usual way a search fails.
     pub restart_nodes: usize,
     /// The fraction of expansions that draw their target near the node
     /// instead: each joint moving the points beyond it by about
@@ -138,6 +146,7 @@ impl Default for KpieceOptions {
             failed_expansion_factor: 0.5,
             goal_bias: 0.05,
             bidirectional: false,
+            bidirectional_targets: true,
             random_projection: true,
             wide: true,
             restart_expansions: 30_000,
@@ -277,9 +286,17 @@ fn attempt(
             parent = Some(b.add(q, parent, true, c, dims, 0, 0.0));
         }
     }
-    if a.len() == 0 || b.len() == 0 {
+    // Without goal configurations (rare ones, none found beforehand) the
+    // task-space goal alone ends the search: one tree.
+    if a.len() == 0 || (b.len() == 0 && goal_point.is_none()) {
         return Err(expansions);
     }
+    let bidirectional = (options.bidirectional
+        || (goal_point.is_some() && options.bidirectional_targets))
+        && b.len() > 0;
+    let node_bound = options
+        .restart_nodes
+        .saturating_mul(if bidirectional { 2 } else { 1 });
     let robot = checker.robot();
     let resolution = (options.resolution * robot.max_reach()).max(f64::MIN_POSITIVE);
     let reach = robot.max_reach().max(f64::MIN_POSITIVE);
@@ -308,7 +325,7 @@ fn attempt(
         if iteration.is_multiple_of(8) && budget.expired() {
             return Err(expansions);
         }
-        if options.restart_nodes > 0 && a.len() + b.len() > options.restart_nodes {
+        if node_bound > 0 && a.len() + b.len() > node_bound {
             // The trees spread over a wide free region without meeting.
             return Err(iteration);
         }
@@ -319,11 +336,14 @@ fn attempt(
         // other tree's nearest root (KPIECE1's goal bias).
         let q = a.node(from).to_vec();
         let toward_other = rng.random::<f64>() < options.goal_bias;
-        if toward_other {
+        let root = if toward_other {
             let roots = (0..b.len()).filter(|&k| b.parent[k].is_none());
-            if let Some(r) = b.nearest_of(space, &q, roots) {
-                target = space.toward(&q, b.node(r));
-            }
+            b.nearest_of(space, &q, roots)
+        } else {
+            None
+        };
+        if let Some(r) = root {
+            target = space.toward(&q, b.node(r));
         } else {
             let widths = if rng.random::<f64>() < options.local_fraction {
                 &near_width
@@ -356,8 +376,18 @@ fn attempt(
             // KPIECE1 favours new cells near the goal (one tree only):
             // the chain's distance from the nearest goal root, the joint
             // centres' distances summed, in reaches.
-            let d = if options.bidirectional {
+            let d = if bidirectional {
                 0.0
+            } else if goal_centres.is_empty() {
+                // Only a task-space goal: the end point's distance from
+                // it, in reaches, counted as if every joint centre were
+                // that far in proportion to its place on the chain (the
+                // sum over the centres of i / n x the gap is about n / 2
+                // gaps), so it weighs as the centres' sum does.
+                goal_point.as_deref().map_or(0.0, |g| {
+                    let gap = robot.fk(&new_q).translation.distance(g.point);
+                    0.5 * dof as f64 * gap / reach
+                })
             } else {
                 robot.joint_centres_into(&new_q, &mut scratch);
                 goal_centres
@@ -415,7 +445,7 @@ fn attempt(
                 }
             }
         }
-        if options.bidirectional {
+        if bidirectional {
             std::mem::swap(&mut a, &mut b);
             a_is_start = !a_is_start;
         }
@@ -751,5 +781,53 @@ mod tests {
         assert!(short.len() < path.len(), "{} vertices", short.len());
         assert_eq!(short.first(), path.first());
         assert_eq!(short.last(), path.last());
+    }
+
+    /// Without goal configurations (free ones rare, none found beforehand)
+    /// a task-space goal alone ends the search: one tree grows, nodes that
+    /// come near the goal are handed to `find`. The search gave up at once
+    /// before (no goal tree), and the planner fell back on RRT, which
+    /// rarely solves long chains that may not cross.
+    #[test]
+    fn a_task_space_goal_without_goal_configurations_is_searched_for() {
+        let scene = config_scene("corridor-10-self");
+        let Goal::Target(target) = *scene.goal() else {
+            panic!("a task-space goal")
+        };
+        let checker = scene.checker();
+        let robot = scene.robot();
+        let local = planar_ik_projection::DlsOptions {
+            restarts: 0,
+            iterations: 30,
+            ..planar_ik_projection::DlsOptions::default()
+        };
+        for seed in 0..2 {
+            let mut asked = 0;
+            let mut find = |q: &[f64]| {
+                asked += 1;
+                planar_ik_projection::dls_solve(robot, &target, Some(q), &local)
+                    .filter(|g| checker.is_free(g))
+            };
+            let mut goal = TargetGoal {
+                point: target.position(),
+                find: &mut find,
+            };
+            let path = plan(
+                checker,
+                &Space::new(robot),
+                &[scene.start().to_vec()],
+                &[],
+                Some(&mut goal),
+                &KpieceOptions::default(),
+                &mut seeded_rng(seed),
+                &Budget::new(Duration::from_secs(60)),
+            )
+            .expect("a path");
+            assert!(asked > 0);
+            assert_eq!(path[0].as_slice(), scene.start());
+            let end = robot.fk(path.last().unwrap()).translation;
+            assert!(end.distance(target.position()) < 1e-6, "{end:?}");
+            assert_certified(&scene, &path);
+        }
     }
 }
