@@ -6,7 +6,8 @@
 //! [`planar_planner::KpieceOptions`] for tuning: KP_RANGE, KP_CELL,
 //! KP_MINF (min_valid_fraction), KP_BIAS, KP_UNI (1: one tree),
 //! KP_RANDOM (1: random projection), KP_WIDE, KP_RES, KP_MAX,
-//! KP_RESTART, KP_RNODES and KP_BORDER; GOALS the goal configurations. Each plan has 60 s, or PROBE_MS
+//! KP_RESTART, KP_RNODES and KP_BORDER; GOALS the goal configurations;
+//! PROBE_SEEDS (e.g. 1,6,8) the seeds. Each plan has 60 s, or PROBE_MS
 //! milliseconds.
 #![allow(clippy::unwrap_used)]
 
@@ -27,7 +28,13 @@ fn main() {
         let mut durations = Vec::new();
         let mut stages = std::collections::BTreeMap::new();
         let mut failed = 0;
-        for seed in 0..seeds {
+        // PROBE_SEEDS=1,6,8 plans those seeds instead of 0..SEEDS.
+        let list: Vec<u64> = match std::env::var("PROBE_SEEDS") {
+            Ok(v) => v.split(',').filter_map(|x| x.trim().parse().ok()).collect(),
+            Err(_) => (0..seeds).collect(),
+        };
+        let seeds = list.len() as u64;
+        for &seed in &list {
             let mut options = PlannerOptions {
                 method,
                 seed,

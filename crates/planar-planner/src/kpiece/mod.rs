@@ -109,6 +109,13 @@ pub struct KpieceOptions {
     /// them is often as narrow as the start's: on constricted-20-self one
     /// tree solved 0 of 20 seeds in the default budget.
     pub bidirectional_targets: bool,
+    /// Whether the grid of a task-space goal's search is over the chain's
+    /// points in the plane (its middle joint and end point) whatever
+    /// [`KpieceOptions::random_projection`] says: where the goal is a
+    /// point of the plane, where the chain lies is what tells cells apart
+    /// (constricted-20-self: 9 of seeds 0-9 solved in 5 s, median 1.7 s,
+    /// against 7, median 2.9 s, with the random projection).
+    pub workspace_targets: bool,
     /// Whether the grid is over a random projection of the joint values
     /// (cells `cell_size` / 2 of the extent of samples) rather than the
     /// chain's points.
@@ -147,6 +154,7 @@ impl Default for KpieceOptions {
             goal_bias: 0.05,
             bidirectional: false,
             bidirectional_targets: true,
+            workspace_targets: true,
             random_projection: true,
             wide: true,
             restart_expansions: 30_000,
@@ -269,7 +277,16 @@ fn attempt(
     expansions: usize,
 ) -> Result<Vec<Vec<f64>>, usize> {
     let dof = space.dof();
-    let projection = Projection::new(checker, space, options, rng);
+    // A task-space goal: the grid over the chain's points in the plane.
+    let projection = if goal_point.is_some() && options.workspace_targets {
+        let workspace = KpieceOptions {
+            random_projection: false,
+            ..*options
+        };
+        Projection::new(checker, space, &workspace, rng)
+    } else {
+        Projection::new(checker, space, options, rng)
+    };
     let dims = projection.dims();
     let mut scratch = Vec::with_capacity(dof + 1);
     let mut a = Tree::new(dof);
