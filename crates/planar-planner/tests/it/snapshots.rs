@@ -38,8 +38,8 @@ struct Report {
 /// on a machine with a load of 7 on 2 cores.)
 const NOT_YET_PLANNED: [&str; 6] = [
     "constricted-10-self", // 1.7 s
-    "constricted-20-self", // 1 of 5 seeds in 5 s (the projection planner), 3.7 s
-    "corridor-20-self",    // 3 of 5 seeds in 5 s, median 1.0 s (loaded)
+    "constricted-20-self", // 19 of 20 seeds in 5 s (the projection planner), median 1.6 s
+    "corridor-20-self",    // 20 of 20 seeds in 5 s, median 0.7 s (loaded)
     "horn-25-self",        // 5 of 5 seeds in 5 s, median 1.3 s: too slow here
     "horn-30-self",        // 4 of 5 seeds in 5 s, median 1.5 s
     "horn-30-continuous",  // 5 of 5 seeds, median 1.2 s: too slow here
