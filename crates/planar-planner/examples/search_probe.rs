@@ -6,7 +6,9 @@
 //! [`planar_planner::KpieceOptions`] for tuning: KP_RANGE, KP_CELL,
 //! KP_MINF (min_valid_fraction), KP_BIAS, KP_UNI (1: one tree),
 //! KP_RANDOM (1: random projection), KP_WIDE, KP_RES, KP_MAX,
-//! KP_RESTART, KP_RNODES and KP_BORDER. Each plan has 60 s.
+//! KP_RESTART, KP_RNODES and KP_BORDER; GOALS the goal configurations;
+//! PROBE_SEEDS (e.g. 1,6,8) the seeds. Each plan has 60 s, or PROBE_MS
+//! milliseconds.
 #![allow(clippy::unwrap_used)]
 
 use planar_collision::Scene;
@@ -26,11 +28,22 @@ fn main() {
         let mut durations = Vec::new();
         let mut stages = std::collections::BTreeMap::new();
         let mut failed = 0;
-        for seed in 0..seeds {
+        // PROBE_SEEDS=1,6,8 plans those seeds instead of 0..SEEDS.
+        let list: Vec<u64> = match std::env::var("PROBE_SEEDS") {
+            Ok(v) => v.split(',').filter_map(|x| x.trim().parse().ok()).collect(),
+            Err(_) => (0..seeds).collect(),
+        };
+        let seeds = list.len() as u64;
+        for &seed in &list {
             let mut options = PlannerOptions {
                 method,
                 seed,
-                timeout: std::time::Duration::from_secs(60),
+                timeout: std::time::Duration::from_millis(
+                    std::env::var("PROBE_MS")
+                        .ok()
+                        .and_then(|v| v.parse().ok())
+                        .unwrap_or(60_000),
+                ),
                 ..PlannerOptions::default()
             };
             let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
@@ -72,6 +85,9 @@ fn main() {
             }
             if let Some(v) = env("KP_LRANGE") {
                 options.kpiece.local_range = v;
+            }
+            if let Some(v) = env("GOALS") {
+                options.goal_configurations = v as usize;
             }
             if let Some(v) = env("KP_BORDER") {
                 options.kpiece.border_fraction = v;
