@@ -88,20 +88,27 @@ impl Nodes {
     /// Certifies the edges from the root to `i`, root side first; the
     /// first that fails is cut off (with its subtree) and `false` returned.
     pub(crate) fn certify(&mut self, checker: &CollisionChecker, i: usize) -> bool {
-        for j in self.branch(i) {
-            if self.certified[j] {
-                continue;
-            }
-            let Some(p) = self.parent[j] else {
-                continue;
-            };
-            if checker.check_motion(self.node(p), self.node(j)).is_free() {
-                self.certified[j] = true;
-            } else {
-                self.cut(j);
-                return false;
-            }
+        self.branch(i)
+            .into_iter()
+            .all(|j| self.certify_edge(checker, j))
+    }
+
+    /// Certifies the one edge from `j`'s parent to `j` (no check where it
+    /// is certified already, or `j` is a root); where it fails, `j` is cut
+    /// off (with its subtree) and `false` returned.
+    pub(crate) fn certify_edge(&mut self, checker: &CollisionChecker, j: usize) -> bool {
+        if self.certified[j] {
+            return true;
         }
-        true
+        let Some(p) = self.parent[j] else {
+            return true;
+        };
+        if checker.check_motion(self.node(p), self.node(j)).is_free() {
+            self.certified[j] = true;
+            true
+        } else {
+            self.cut(j);
+            false
+        }
     }
 }

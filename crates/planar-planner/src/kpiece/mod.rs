@@ -26,8 +26,12 @@
 //! **Lazy certification**, as in [`crate::rrt`]: while searching, a motion
 //! is judged by its configurations at a spacing of
 //! [`KpieceOptions::resolution`] (no point of the arm moves farther than
-//! that between two of them); when the trees meet, every edge of the path
-//! is certified by [`CollisionChecker::check_motion`] (each edge once). An
+//! that between two of them); when the trees meet, the path is
+//! pre-shortened ([`pre_shorten`]: from each vertex the farthest later one
+//! a straight motion reaches) and only the motions it keeps are certified
+//! by [`CollisionChecker::check_motion`]: its long jumps, and the search's
+//! own edges where no jump passes (each edge once, in its tree). Most of
+//! the search's many short edges are jumped over and never certified. An
 //! edge that fails cuts its child's subtree off its tree and the search
 //! goes on; so every motion returned is proven free.
 //!
@@ -387,12 +391,26 @@ fn attempt(
             };
             if let Some(o) = other {
                 let found = if a_is_start {
-                    join(checker, space, (&mut a, new), (&mut b, o), resolution)
+                    join(
+                        checker,
+                        space,
+                        (&mut a, new),
+                        (&mut b, o),
+                        resolution,
+                        budget,
+                    )
                 } else {
-                    join(checker, space, (&mut b, o), (&mut a, new), resolution)
+                    join(
+                        checker,
+                        space,
+                        (&mut b, o),
+                        (&mut a, new),
+                        resolution,
+                        budget,
+                    )
                 };
                 if let Some(path) = found {
-                    return Ok(pre_shorten(checker, space, path, resolution, budget));
+                    return Ok(path);
                 }
             }
             if a_is_start && let Some(goal) = goal_point.as_deref_mut() {
@@ -402,15 +420,21 @@ fn attempt(
                     if let Some(g) = (goal.find)(&new_q)
                         && free_prefix(checker, &new_q, &g, resolution) >= 1.0
                         && checker.check_motion(&new_q, &g).is_free()
-                        && a.certify(checker, new)
                     {
-                        let mut path: Vec<Vec<f64>> = a
-                            .branch(new)
-                            .into_iter()
-                            .map(|k| a.node(k).to_vec())
-                            .collect();
+                        // The branch's edges are certified lazily, only
+                        // where pre-shortening keeps them (see `join`).
+                        let nodes = a.branch(new);
+                        let mut path: Vec<Vec<f64>> =
+                            nodes.iter().map(|&k| a.node(k).to_vec()).collect();
                         path.push(g);
-                        return Ok(pre_shorten(checker, space, path, resolution, budget));
+                        let last = nodes.len() - 1;
+                        let shortened =
+                            pre_shorten(checker, space, path, resolution, budget, |k, _, _| {
+                                k == last || a.certify_edge(checker, nodes[k + 1])
+                            });
+                        if let Some(path) = shortened {
+                            return Ok(path);
+                        }
                     }
                 }
             }
@@ -427,22 +451,28 @@ fn attempt(
 /// towards random targets): from each vertex, the farthest later vertex
 /// that one straight motion reaches, judged lazily first and then
 /// certified; a motion that fails certification is passed over for a
-/// nearer vertex, down to the next one, whose motion is already
-/// certified. Every motion of the result is certified.
+/// nearer vertex, down to the next one, whose motion the path had:
+/// `certify_edge(k, a, b)` certifies the path's own motion from vertex
+/// `k` (`a`) to `k + 1` (`b`), or says it is certified already, and where it fails the path
+/// is given up (`None`). So the path's own motions need not be certified
+/// beforehand: only those the shortening keeps are, which on a long chain
+/// are few of the search's many short edges. Every motion of the result
+/// is certified.
 pub(crate) fn pre_shorten(
     checker: &CollisionChecker,
     space: &Space,
     path: Vec<Vec<f64>>,
     resolution: f64,
     budget: &Budget,
-) -> Vec<Vec<f64>> {
-    if path.len() <= 2 {
-        return path;
-    }
-    let mut out = vec![path[0].clone()];
+    mut certify_edge: impl FnMut(usize, &[f64], &[f64]) -> bool,
+) -> Option<Vec<Vec<f64>>> {
+    let Some(first) = path.first() else {
+        return Some(path);
+    };
+    let mut out = vec![first.clone()];
     let mut i = 0;
     while i + 1 < path.len() {
-        let mut next = i + 1;
+        let mut next = None;
         if !budget.expired() {
             for j in (i + 2..path.len()).rev() {
                 // Whole turns of continuous joints stay as the path has
@@ -454,15 +484,20 @@ pub(crate) fn pre_shorten(
                 if free_prefix(checker, a, b, resolution) >= 1.0
                     && checker.check_motion(a, b).is_free()
                 {
-                    next = j;
+                    next = Some(j);
                     break;
                 }
             }
         }
+        let next = match next {
+            Some(j) => j,
+            None if certify_edge(i, &path[i], &path[i + 1]) => i + 1,
+            None => return None,
+        };
         out.push(path[next].clone());
         i = next;
     }
-    out
+    Some(out)
 }
 
 /// A task-space goal (a pose or position of the end point), besides its
@@ -481,24 +516,22 @@ pub(crate) struct TargetGoal<'a> {
 
 /// Tries to join node `si` of the start tree to node `gi` of the goal
 /// tree by one straight motion (to the image of `gi` nearest `si`),
-/// certifying both branches and the joining motion; the path from the
-/// start to a goal, or `None` (failed edges cut off their subtrees).
+/// judged by samples; the path from the start to a goal, pre-shortened
+/// ([`pre_shorten`]), or `None`. The branches' edges and the joining
+/// motion are certified lazily, only where the pre-shortened path keeps
+/// them (each edge once, in its tree); a failed edge cuts its subtree off
+/// and gives `None`, and the search goes on.
 fn join(
     checker: &CollisionChecker,
     space: &Space,
     (start, si): (&mut Tree, usize),
     (goal, gi): (&mut Tree, usize),
     resolution: f64,
+    budget: &Budget,
 ) -> Option<Vec<Vec<f64>>> {
     let qs = start.node(si).to_vec();
     let image = space.toward(&qs, goal.node(gi));
     if free_prefix(checker, &qs, &image, resolution) < 1.0 {
-        return None;
-    }
-    if !(start.certify(checker, si) && goal.certify(checker, gi)) {
-        return None;
-    }
-    if !checker.check_motion(&qs, &image).is_free() {
         return None;
     }
     // The goal tree's branch from `gi` to its root, shifted by the whole
@@ -509,11 +542,10 @@ fn join(
         .map(|(x, y)| x - y)
         .collect();
     let shifted = shift.iter().any(|&d| d != 0.0);
-    let mut back: Vec<Vec<f64>> = goal
-        .branch(gi)
-        .into_iter()
-        .rev()
-        .map(|k| {
+    let back_nodes: Vec<usize> = goal.branch(gi).into_iter().rev().collect();
+    let mut back: Vec<Vec<f64>> = back_nodes
+        .iter()
+        .map(|&k| {
             let mut q = goal.node(k).to_vec();
             if shifted {
                 for (x, d) in q.iter_mut().zip(&shift) {
@@ -524,22 +556,28 @@ fn join(
         })
         .collect();
     back[0] = image;
-    // A shift by whole turns leaves every configuration as it was, but
-    // rounds the values: certify the shifted motions again.
-    if shifted
-        && !back
-            .windows(2)
-            .all(|w| checker.check_motion(&w[0], &w[1]).is_free())
-    {
-        return None;
-    }
-    let mut path: Vec<Vec<f64>> = start
-        .branch(si)
-        .into_iter()
-        .map(|k| start.node(k).to_vec())
+    let start_nodes = start.branch(si);
+    let mut path: Vec<Vec<f64>> = start_nodes
+        .iter()
+        .map(|&k| start.node(k).to_vec())
         .collect();
     path.extend(back);
-    Some(path)
+    // The path's motion from vertex k to k + 1: the start tree's edge into
+    // its node k + 1, then the joining motion, then the goal tree's edge
+    // from its node to that node's parent.
+    let joining = start_nodes.len() - 1;
+    pre_shorten(checker, space, path, resolution, budget, |k, a, b| {
+        if k < joining {
+            start.certify_edge(checker, start_nodes[k + 1])
+        } else if k == joining {
+            checker.check_motion(a, b).is_free()
+        } else {
+            // A shift by whole turns leaves every configuration as it
+            // was, but rounds the values: certify the shifted motion too.
+            goal.certify_edge(checker, back_nodes[k - joining - 1])
+                && (!shifted || checker.check_motion(a, b).is_free())
+        }
+    })
 }
 
 #[cfg(test)]
@@ -746,10 +784,96 @@ mod tests {
             path.clone(),
             0.1 * scene.robot().max_reach(),
             &Budget::new(Duration::from_secs(60)),
-        );
+            |_, _, _| true,
+        )
+        .unwrap();
         assert_certified(&scene, &short);
         assert!(short.len() < path.len(), "{} vertices", short.len());
         assert_eq!(short.first(), path.first());
         assert_eq!(short.last(), path.last());
+    }
+
+    /// A chain of nodes `path[1..]` hung below a root `path[0]`, none of
+    /// their edges certified, all in one cell.
+    fn chain_tree(path: &[Vec<f64>]) -> Tree {
+        let mut tree = Tree::new(path[0].len());
+        let mut parent = None;
+        for q in path {
+            parent = Some(tree.add(q, parent, false, [0; 4], 2, 0, 0.0));
+        }
+        tree
+    }
+
+    /// Joining certifies lazily: the search's short edges that the
+    /// pre-shortened path jumps over are never certified (here most of a
+    /// zigzag of 12), and the path returned is certified all the same.
+    #[test]
+    fn a_join_certifies_only_the_edges_it_keeps() {
+        let scene = config_scene("horn-10-self");
+        let checker = scene.checker();
+        let space = Space::new(scene.robot());
+        let start = scene.start().to_vec();
+        let mut zigzag = vec![start.clone()];
+        for k in 0..6 {
+            let mut q = start.clone();
+            q[k % 3 + 7] += 0.02;
+            zigzag.push(q);
+            zigzag.push(start.clone());
+        }
+        let mut goal_root = start.clone();
+        goal_root[9] -= 0.02;
+        let mut a = chain_tree(&zigzag);
+        let mut b = chain_tree(&[goal_root.clone()]);
+        let last = zigzag.len() - 1;
+        let resolution = 0.1 * scene.robot().max_reach();
+        let budget = Budget::new(Duration::from_secs(60));
+        let path = join(
+            checker,
+            &space,
+            (&mut a, last),
+            (&mut b, 0),
+            resolution,
+            &budget,
+        )
+        .expect("a path");
+        assert_certified(&scene, &path);
+        assert_eq!(path.first(), Some(&start));
+        assert_eq!(path.last(), Some(&goal_root));
+        let certified = (1..a.len()).filter(|&k| a.certified[k]).count();
+        assert!(certified < 3, "{certified} of {last} edges certified");
+    }
+
+    /// Where the pre-shortened path keeps an edge of the search that is
+    /// blocked, the join gives up and cuts the edge's subtree off (the
+    /// search goes on without it): a two-link arm swinging its first link
+    /// through a block on the +x axis.
+    #[test]
+    fn a_join_through_a_blocked_edge_cuts_it_off() {
+        let robot = Robot::new(
+            "b",
+            Transform2::IDENTITY,
+            vec![
+                Joint::revolute(1.0, [-3.0, 3.0]).unwrap(),
+                Joint::revolute(0.5, [-3.0, 3.0]).unwrap(),
+            ],
+        )
+        .unwrap();
+        let block = Polygon::new(vec![
+            DVec2::new(1.2, -0.2),
+            DVec2::new(2.0, -0.2),
+            DVec2::new(2.0, 0.2),
+            DVec2::new(1.2, 0.2),
+        ])
+        .unwrap();
+        let checker = CollisionChecker::new(robot, vec![block], 0.0).unwrap();
+        let space = Space::new(checker.robot());
+        let (a0, a1, g) = (vec![0.5, 0.0], vec![-0.5, 0.0], vec![-0.6, 0.0]);
+        assert!(!checker.check_motion(&a0, &a1).is_free());
+        let mut a = chain_tree(&[a0, a1]);
+        let mut b = chain_tree(&[g]);
+        let budget = Budget::new(Duration::from_secs(60));
+        let found = join(&checker, &space, (&mut a, 1), (&mut b, 0), 0.01, &budget);
+        assert_eq!(found, None);
+        assert!(a.alive[0] && !a.alive[1]);
     }
 }
