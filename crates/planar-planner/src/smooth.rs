@@ -27,7 +27,6 @@ use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 
 use crate::budget::Budget;
-use crate::rrt::free_prefix;
 use crate::space::Space;
 
 /// The whole turns (multiples of 2 pi, 0 elsewhere) that bring `b`'s
@@ -138,7 +137,7 @@ pub(crate) fn shortcut(
 /// The work [`shortcut`] did: motions checked by samples and certified.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) struct ShortcutWork {
-    /// Motions checked by samples (`free_prefix`).
+    /// Motions checked by samples ([`sampled_free`]).
     pub(crate) sampled: usize,
     /// Motions certified (`check_motion`), free or blocked.
     pub(crate) certified: usize,
@@ -243,7 +242,7 @@ pub(crate) fn shortcut_counted(
             }
             let free = new_part.windows(2).all(|w| {
                 sampled += 1;
-                free_prefix(checker, &w[0], &w[1], resolution) == 1.0
+                sampled_free(checker, &w[0], &w[1], resolution)
             });
             if !free {
                 continue;
@@ -296,6 +295,62 @@ pub(crate) fn shortcut_counted(
         in_window = 0;
         window_cost = cost.path(&path);
     }
+}
+
+/// Whether the straight motion from `a` to `b` is free at its samples
+/// `resolution` apart (no point of the arm moves farther between two; the
+/// configurations at t = k / n, k = 1..=n, as
+/// [`CollisionChecker::first_blocked_sample`] takes them), judged coarse
+/// to fine: first the end, then every sample at a stride of the largest
+/// power of two below n, then the ones halfway between, and so on. The
+/// answer is the same as in order (every sample is judged, once, where the
+/// motion is free), but a motion blocked over a stretch of samples is
+/// found after a few of them wherever the stretch lies, not after all the
+/// samples before it. A motion from or to a configuration outside the
+/// joint limits (or not finite) is not free; between two within them, every
+/// sample is (the limits are a box).
+pub(crate) fn sampled_free(
+    checker: &CollisionChecker,
+    a: &[f64],
+    b: &[f64],
+    resolution: f64,
+) -> bool {
+    let joints = checker.robot().joints();
+    let within = |q: &[f64]| {
+        joints
+            .iter()
+            .zip(q)
+            .all(|(j, &x)| x.is_finite() && j.within_limits(x, 0.0))
+    };
+    if !(within(a) && within(b)) {
+        return false;
+    }
+    let sweep = checker.motion_bounds(a, b).last().copied().unwrap_or(0.0);
+    let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+    let at = |k: usize| checker.is_free(&Space::lerp(a, b, k as f64 / n as f64));
+    if !at(n) {
+        return false;
+    }
+    let mut stride = 1usize << (usize::BITS - 1 - n.leading_zeros());
+    if stride == n {
+        stride /= 2;
+    }
+    // The first level: every multiple of the stride; then, level by level,
+    // the odd multiples of the halved stride.
+    let mut first = true;
+    while stride >= 1 {
+        let step = if first { stride } else { 2 * stride };
+        let mut k = stride;
+        while k < n {
+            if !at(k) {
+                return false;
+            }
+            k += step;
+        }
+        first = false;
+        stride /= 2;
+    }
+    true
 }
 
 /// Whether a window of shortcut attempts that took the cost from `before`
@@ -471,7 +526,7 @@ pub(crate) fn retarget_end(
         // whole turns).
         let goal = space.toward(&path[k], &goal);
         if cost.segment(&path[k], &goal) >= cost.path(&path[k..]) - 1e-9
-            || free_prefix(checker, &path[k], &goal, resolution) < 1.0
+            || !sampled_free(checker, &path[k], &goal, resolution)
             || !checker.check_motion(&path[k], &goal).is_free()
         {
             continue;
@@ -527,7 +582,7 @@ pub(crate) fn greedy(
             } else {
                 (path[j].clone(), Vec::new())
             };
-            if free_prefix(checker, &here, &there, resolution) == 1.0
+            if sampled_free(checker, &here, &there, resolution)
                 && checker.check_motion(&here, &there).is_free()
             {
                 next = (j, there, moved);
@@ -703,5 +758,32 @@ mod tests {
         assert!(!stops_paying(1.01, 1.0));
         assert!(stops_paying(1.0, 1.0));
         assert!(stops_paying(1.0, 1.1));
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: planar_kinematics::proptest_cases(64),
+            ..proptest::prelude::ProptestConfig::default()
+        })]
+
+        /// Judged coarse to fine, a motion is free exactly where the
+        /// samples in order are (`first_blocked_sample` at the same
+        /// count), on random motions of the two-link arm by the block,
+        /// some blocked all along, some at a stretch, some free; and not
+        /// free from outside the limits.
+        #[test]
+        fn coarse_to_fine_samples_agree_with_samples_in_order(
+            a in proptest::collection::vec(-3.0f64..3.0, 2),
+            b in proptest::collection::vec(-3.0f64..3.0, 2),
+            resolution in 0.005f64..0.5,
+        ) {
+            let checker = blocked_checker();
+            let sweep = checker.motion_bounds(&a, &b).last().copied().unwrap_or(0.0);
+            let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+            let in_order = checker.first_blocked_sample(&a, &b, n).is_none();
+            proptest::prop_assert_eq!(sampled_free(&checker, &a, &b, resolution), in_order);
+            let outside = vec![a[0], 3.5];
+            proptest::prop_assert!(!sampled_free(&checker, &outside, &b, resolution));
+        }
     }
 }

@@ -59,6 +59,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use crate::budget::Budget;
 use crate::nodes::Nodes;
 use crate::rrt::free_prefix;
+use crate::smooth::sampled_free;
 use crate::space::Space;
 
 mod projection;
@@ -481,9 +482,7 @@ pub(crate) fn pre_shorten(
                 if space.distance2(a, b) == 0.0 && a != b {
                     continue;
                 }
-                if free_prefix(checker, a, b, resolution) >= 1.0
-                    && checker.check_motion(a, b).is_free()
-                {
+                if sampled_free(checker, a, b, resolution) && checker.check_motion(a, b).is_free() {
                     next = Some(j);
                     break;
                 }
