@@ -175,9 +175,10 @@ impl Planner {
         path: Vec<Vec<f64>>,
         rng: &mut rand::rngs::Xoshiro256PlusPlus,
         budget: &Budget,
+        proven: &mut smooth::Proven,
     ) -> Vec<Vec<f64>> {
         let spacing = self.sample_spacing();
-        let retarget = |path: Vec<Vec<f64>>| {
+        let retarget = |path: Vec<Vec<f64>>, proven: &mut smooth::Proven| {
             let goal::GoalSpec::Target { target, .. } = goal else {
                 return path;
             };
@@ -198,9 +199,9 @@ impl Planner {
                 (goal.met_by(&self.solver, &g) && self.scene.checker().is_free(&g))
                     .then(|| self.space.toward(q, &g))
             };
-            smooth::retarget_end(checker, &self.cost, path, spacing, nearest, budget)
+            smooth::retarget_end(checker, &self.cost, path, spacing, nearest, budget, proven)
         };
-        let path = retarget(path);
+        let path = retarget(path, proven);
         let path = smooth::shortcut(
             checker,
             &self.cost,
@@ -209,8 +210,10 @@ impl Planner {
             spacing,
             rng,
             budget,
+            proven,
         );
-        smooth::greedy(checker, &retarget(path), spacing, budget)
+        let path = retarget(path, proven);
+        smooth::greedy(checker, &path, spacing, budget, proven)
     }
 
     /// The spacing of the sampled motion checks, workspace units.
@@ -335,22 +338,27 @@ impl Planner {
             start_branch = prefix.clone();
             match attempt.map(|()| prefix) {
                 Ok(path) => {
+                    let mut proven = smooth::Proven::default();
                     let path = if self.options.method == Method::Full {
-                        smooth::greedy(checker, &path, self.sample_spacing(), budget)
+                        smooth::greedy(checker, &path, self.sample_spacing(), budget, &mut proven)
                     } else {
                         path
                     };
-                    return self.certified(path, Stage::Paper, started);
+                    return self.certified(path, Stage::Paper, started, &proven);
                 }
                 Err(failure) => {
                     if self.options.method == Method::Full
                         && let Some(path) = self.paper_via(scene, &goal, &mut rng, budget)
                     {
-                        return self.certified(
-                            smooth::greedy(checker, &path, self.sample_spacing(), budget),
-                            Stage::PaperVia,
-                            started,
+                        let mut proven = smooth::Proven::default();
+                        let path = smooth::greedy(
+                            checker,
+                            &path,
+                            self.sample_spacing(),
+                            budget,
+                            &mut proven,
                         );
+                        return self.certified(path, Stage::PaperVia, started, &proven);
                     }
                     if self.options.method == Method::Paper {
                         return Err(if budget.expired() {
@@ -384,9 +392,17 @@ impl Planner {
                 // Free goal configurations are rare: look for them from
                 // the start tree's nodes that come near the goal, up to
                 // `rrt.max_nodes` nodes.
-                return match self.towards_rare_goal(checker, &goal, &start_branch, &mut rng, budget)
-                {
-                    Some(path) => self.certified(path, Stage::Rrt, started),
+                let mut proven = smooth::Proven::default();
+                let found = self.towards_rare_goal(
+                    checker,
+                    &goal,
+                    &start_branch,
+                    &mut rng,
+                    budget,
+                    &mut proven,
+                );
+                return match found {
+                    Some(path) => self.certified(path, Stage::Rrt, started, &proven),
                     None => Err(e),
                 };
             }
@@ -410,7 +426,7 @@ impl Planner {
                 &self.options.astar,
                 budget,
             ) {
-                Ok(path) => self.certified(path, Stage::AStar, started),
+                Ok(path) => self.certified(path, Stage::AStar, started, &smooth::Proven::default()),
                 Err(_) if budget.expired() => Err(timeout),
                 Err(e) => Err(PlanError::AStarFailed(e)),
             };
@@ -428,7 +444,8 @@ impl Planner {
             // joints go the short way round.
             let end = self.space.toward(&start, &configs[i]);
             if checker.check_motion(&start, &end).is_free() {
-                return self.certified(vec![start, end], Stage::Direct, started);
+                let proven = smooth::Proven::default();
+                return self.certified(vec![start, end], Stage::Direct, started, &proven);
             }
         }
 
@@ -499,8 +516,9 @@ impl Planner {
         };
         match found {
             Some(path) => {
-                let path = self.shorten(checker, &goal, path, &mut rng, budget);
-                self.certified(path, stage, started)
+                let mut proven = smooth::Proven::default();
+                let path = self.shorten(checker, &goal, path, &mut rng, budget, &mut proven);
+                self.certified(path, stage, started, &proven)
             }
             None if budget.expired() => Err(timeout),
             None if projection => Err(PlanError::ProjectionExhausted {
@@ -537,6 +555,7 @@ impl Planner {
         start_branch: &[Vec<f64>],
         rng: &mut rand::rngs::Xoshiro256PlusPlus,
         budget: &Budget,
+        proven: &mut smooth::Proven,
     ) -> Option<Vec<Vec<f64>>> {
         let target = goal.target(self.scene.robot());
         let solver = self.quick();
@@ -578,7 +597,7 @@ impl Planner {
             rng,
             budget,
         )?;
-        Some(self.shorten(checker, goal, path, rng, budget))
+        Some(self.shorten(checker, goal, path, rng, budget, proven))
     }
 
     /// The paper's method through one via point of the end point: free
@@ -627,16 +646,25 @@ impl Planner {
         None
     }
 
-    /// Re-checks every motion of the path (certified) and times it.
+    /// Re-checks every motion of the path (certified) and times it; the
+    /// motions in `proven` (these very values) were certified by the
+    /// checker that planned them and are not checked again. That checker
+    /// is the scene's, or the same with a wider safety distance (the
+    /// planning margin): a motion it proves free keeps the wider distance
+    /// from every obstacle, so it is proven free in the scene too.
     fn certified(
         &self,
         path: Vec<Vec<f64>>,
         stage: Stage,
         started: Instant,
+        proven: &smooth::Proven,
     ) -> Result<Plan, PlanError> {
         let path = self.space.simplify(path);
         let checker = self.scene.checker();
         for w in path.windows(2) {
+            if proven.contains(&w[0], &w[1]) {
+                continue;
+            }
             if let MotionCheck::Blocked { t, cause, .. } = checker.check_motion(&w[0], &w[1]) {
                 // Every accepted edge was checked when it was made; this is a
                 // bug, reported rather than emitted.

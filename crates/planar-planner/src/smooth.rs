@@ -121,7 +121,10 @@ impl TimeCost {
 /// a motion known to be blocked are passed over without a check), and the
 /// search goes on from it; on a long chain whose attempts are spent, with
 /// a window more (at most [`MAX_RESUMES`] times).
-/// `path`'s own motions must be certified; so are the result's.
+/// `path`'s own motions must be certified; so are the result's. The
+/// motions known certified free (the input's, those in `proven` and those
+/// certified here) are not certified again, and are in `proven` after.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shortcut(
     checker: &CollisionChecker,
     cost: &TimeCost,
@@ -130,8 +133,33 @@ pub(crate) fn shortcut(
     resolution: f64,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> Vec<Vec<f64>> {
-    shortcut_counted(checker, cost, path, attempts, resolution, rng, budget).0
+    shortcut_counted(
+        checker, cost, path, attempts, resolution, rng, budget, proven,
+    )
+    .0
+}
+
+/// Motions proven free by `check_motion` of the checker that planned them,
+/// by their endpoints' bits; the shortening passes ([`shortcut`],
+/// [`greedy`], [`retarget_end`]) add the ones they certify (and
+/// [`shortcut`] its input's, which must be certified), so that the
+/// planner's last check of the path does not certify them again.
+#[derive(Debug, Default)]
+pub(crate) struct Proven(HashSet<Vec<u64>>);
+
+impl Proven {
+    /// Records the motion from `a` to `b` as certified free.
+    pub(crate) fn insert(&mut self, a: &[f64], b: &[f64]) {
+        self.0.insert(motion_key(a, b));
+    }
+
+    /// Whether the motion from `a` to `b` (these very values) was
+    /// recorded as certified free.
+    pub(crate) fn contains(&self, a: &[f64], b: &[f64]) -> bool {
+        self.0.contains(&motion_key(a, b))
+    }
 }
 
 /// The work [`shortcut`] did: motions checked by samples and certified.
@@ -148,6 +176,7 @@ pub(crate) struct ShortcutWork {
 }
 
 /// [`shortcut`], with the work it did.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shortcut_counted(
     checker: &CollisionChecker,
     cost: &TimeCost,
@@ -156,12 +185,18 @@ pub(crate) fn shortcut_counted(
     resolution: f64,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> (Vec<Vec<f64>>, ShortcutWork) {
     let (mut sampled, mut total_accepted) = (0, 0);
     let dof = path.first().map_or(0, Vec::len);
     let space = Space::new(checker.robot());
     let wraps = space.has_continuous();
     let mut certified = Certified::new(checker);
+    // The input's motions are certified (the contract): never again.
+    certified.known = std::mem::take(&mut proven.0);
+    certified
+        .known
+        .extend(path.windows(2).map(|w| motion_key(&w[0], &w[1])));
     let mut settled = path.clone();
     let mut pending: Vec<Vec<Vec<f64>>> = Vec::new();
     // Full shortcuts per partial one: partial shortcuts make a motion per
@@ -286,6 +321,7 @@ pub(crate) fn shortcut_counted(
                 blocked: certified.blocked.len(),
                 accepted: total_accepted,
             };
+            proven.0 = std::mem::take(&mut certified.known);
             return (path, work);
         }
         // A shortcut that samples passed but certification did not undid
@@ -500,8 +536,9 @@ fn partial(part: &[Vec<f64>], joint: usize) -> Vec<Vec<f64>> {
 /// goal is met by many configurations): for vertices from the start on
 /// (at most 8, evenly spread), `nearest_goal` gives the goal configuration near it (`None` where
 /// it finds none); the first whose straight motion from that vertex
-/// lowers the cost and is proven free ends the path there. Past `budget`'s
-/// deadline no further vertex is tried (and the plan is cancelled).
+/// lowers the cost and is proven free ends the path there (that motion is
+/// added to `proven`). Past `budget`'s deadline no further vertex is tried
+/// (and the plan is cancelled).
 pub(crate) fn retarget_end(
     checker: &CollisionChecker,
     cost: &TimeCost,
@@ -509,6 +546,7 @@ pub(crate) fn retarget_end(
     resolution: f64,
     mut nearest_goal: impl FnMut(&[f64]) -> Option<Vec<f64>>,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> Vec<Vec<f64>> {
     // At most TRIES vertices, evenly spread, on a long path.
     const TRIES: usize = 8;
@@ -531,6 +569,7 @@ pub(crate) fn retarget_end(
         {
             continue;
         }
+        proven.insert(&path[k], &goal);
         path.truncate(k + 1);
         path.push(goal);
         break;
@@ -544,12 +583,14 @@ pub(crate) fn retarget_end(
 /// rest of the path is kept as it is. A motion to a vertex that the path
 /// reaches by turning a continuous joint more than pi heads for the
 /// vertex's image nearest instead, and the rest of the path follows by the
-/// same whole turns (see the module documentation).
+/// same whole turns (see the module documentation). The motions it
+/// certifies are added to `proven` (and one found there is not checked).
 pub(crate) fn greedy(
     checker: &CollisionChecker,
     path: &[Vec<f64>],
     resolution: f64,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> Vec<Vec<f64>> {
     let Some(first) = path.first() else {
         return Vec::new();
@@ -582,9 +623,11 @@ pub(crate) fn greedy(
             } else {
                 (path[j].clone(), Vec::new())
             };
-            if sampled_free(checker, &here, &there, resolution)
-                && checker.check_motion(&here, &there).is_free()
+            if proven.contains(&here, &there)
+                || (sampled_free(checker, &here, &there, resolution)
+                    && checker.check_motion(&here, &there).is_free())
             {
+                proven.insert(&here, &there);
                 next = (j, there, moved);
                 break;
             }
@@ -638,7 +681,7 @@ mod tests {
         let checker = checker();
         let path = vec![vec![0.0, 0.0], vec![2.0, 0.5], vec![4.0, 0.0]];
         let budget = Budget::new(Duration::from_secs(10));
-        let out = greedy(&checker, &path, 0.01, &budget);
+        let out = greedy(&checker, &path, 0.01, &budget, &mut Proven::default());
         assert_eq!(out.len(), 2, "{out:?}");
         short_way(&out, &path[0], &path[2]);
         assert!((out[1][0] - (4.0 - 2.0 * PI)).abs() < 1e-12);
@@ -661,7 +704,16 @@ mod tests {
         let budget = Budget::new(Duration::from_secs(10));
         for seed in 0..8 {
             let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-            let out = shortcut(&checker, &cost, path.clone(), 200, 0.01, &mut rng, &budget);
+            let out = shortcut(
+                &checker,
+                &cost,
+                path.clone(),
+                200,
+                0.01,
+                &mut rng,
+                &budget,
+                &mut Proven::default(),
+            );
             short_way(&out, &path[0], &path[4]);
             assert!(cost.path(&out) < cost.path(&path), "{out:?}");
         }
@@ -733,8 +785,16 @@ mod tests {
             let path: Vec<Vec<f64>> = (0..200)
                 .map(|_| (0..16).map(|_| rng.random_range(-1.0..1.0)).collect())
                 .collect();
-            let (out, work) =
-                shortcut_counted(&checker, &cost, path.clone(), 1500, 0.01, &mut rng, &budget);
+            let (out, work) = shortcut_counted(
+                &checker,
+                &cost,
+                path.clone(),
+                1500,
+                0.01,
+                &mut rng,
+                &budget,
+                &mut Proven::default(),
+            );
             assert!(cost.path(&out) < 0.5 * cost.path(&path));
             let old: HashSet<Vec<u64>> =
                 path.windows(2).map(|w| motion_key(&w[0], &w[1])).collect();
@@ -758,6 +818,46 @@ mod tests {
         assert!(!stops_paying(1.01, 1.0));
         assert!(stops_paying(1.0, 1.0));
         assert!(stops_paying(1.0, 1.1));
+    }
+
+    /// After shortcutting and the greedy pass, every motion of the path is
+    /// in `proven` and is certified free: the planner's last check of the
+    /// path has nothing left to certify (a zigzag around the block).
+    #[test]
+    fn shortening_proves_every_motion_it_returns() {
+        let checker = blocked_checker();
+        let cost = TimeCost::new(&[1.0, 1.0]);
+        let budget = Budget::new(Duration::from_secs(10));
+        let path = vec![
+            vec![1.0, 0.0],
+            vec![1.4, 0.6],
+            vec![2.0, 0.2],
+            vec![2.6, 0.6],
+            vec![3.0, 0.0],
+        ];
+        for w in path.windows(2) {
+            assert!(checker.check_motion(&w[0], &w[1]).is_free());
+        }
+        for seed in 0..4 {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let mut proven = Proven::default();
+            let out = shortcut(
+                &checker,
+                &cost,
+                path.clone(),
+                200,
+                0.01,
+                &mut rng,
+                &budget,
+                &mut proven,
+            );
+            let out = greedy(&checker, &out, 0.01, &budget, &mut proven);
+            assert!(out.len() < path.len(), "{out:?}");
+            for w in out.windows(2) {
+                assert!(proven.contains(&w[0], &w[1]), "{out:?}");
+                assert!(checker.check_motion(&w[0], &w[1]).is_free());
+            }
+        }
     }
 
     proptest::proptest! {
