@@ -165,7 +165,7 @@ impl Proven {
 /// The work [`shortcut`] did: motions checked by samples and certified.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) struct ShortcutWork {
-    /// Motions checked by samples ([`sampled_free`]).
+    /// Motions judged by samples ([`sampled_free_path`]).
     pub(crate) sampled: usize,
     /// Motions certified (`check_motion`), free or blocked.
     pub(crate) certified: usize,
@@ -275,10 +275,8 @@ pub(crate) fn shortcut_counted(
             if cost.path(&new_part) >= cost.path(&old_part) - 1e-9 {
                 continue;
             }
-            let free = new_part.windows(2).all(|w| {
-                sampled += 1;
-                sampled_free(checker, &w[0], &w[1], resolution)
-            });
+            sampled += new_part.len() - 1;
+            let free = sampled_free_path(checker, &new_part, resolution);
             if !free {
                 continue;
             }
@@ -334,21 +332,33 @@ pub(crate) fn shortcut_counted(
 }
 
 /// Whether the straight motion from `a` to `b` is free at its samples
-/// `resolution` apart (no point of the arm moves farther between two; the
-/// configurations at t = k / n, k = 1..=n, as
-/// [`CollisionChecker::first_blocked_sample`] takes them), judged coarse
-/// to fine: first the end, then every sample at a stride of the largest
-/// power of two below n, then the ones halfway between, and so on. The
-/// answer is the same as in order (every sample is judged, once, where the
-/// motion is free), but a motion blocked over a stretch of samples is
-/// found after a few of them wherever the stretch lies, not after all the
-/// samples before it. A motion from or to a configuration outside the
-/// joint limits (or not finite) is not free; between two within them, every
-/// sample is (the limits are a box).
+/// `resolution` apart; see [`sampled_free_path`].
 pub(crate) fn sampled_free(
     checker: &CollisionChecker,
     a: &[f64],
     b: &[f64],
+    resolution: f64,
+) -> bool {
+    sampled_free_path(checker, &[a, b], resolution)
+}
+
+/// Whether every straight motion of the polyline `path` is free at its
+/// samples `resolution` apart (no point of the arm moves farther between
+/// two; the configurations at t = k / n, k = 1..=n, as
+/// [`CollisionChecker::first_blocked_sample`] takes them), judged coarse
+/// to fine over the whole polyline: first every vertex, then in each
+/// motion every sample at a stride of the largest power of two below its
+/// n, then the ones halfway between, and so on. The answer is the same as
+/// in order (every sample is judged, once, where the motions are free),
+/// but a stretch of blocked samples is found after a few of them wherever
+/// it lies, not after all the samples before it (and a partial shortcut
+/// blocked in its fifth motion does not first judge its first four in
+/// full). A motion from or to a configuration outside the joint limits (or
+/// not finite) is not free; between two within them, every sample is (the
+/// limits are a box).
+pub(crate) fn sampled_free_path<Q: AsRef<[f64]>>(
+    checker: &CollisionChecker,
+    path: &[Q],
     resolution: f64,
 ) -> bool {
     let joints = checker.robot().joints();
@@ -358,35 +368,59 @@ pub(crate) fn sampled_free(
             .zip(q)
             .all(|(j, &x)| x.is_finite() && j.within_limits(x, 0.0))
     };
-    if !(within(a) && within(b)) {
+    if !path.iter().all(|q| within(q.as_ref())) {
         return false;
     }
-    let sweep = checker.motion_bounds(a, b).last().copied().unwrap_or(0.0);
-    let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
-    let at = |k: usize| checker.is_free(&Space::lerp(a, b, k as f64 / n as f64));
-    if !at(n) {
-        return false;
-    }
-    let mut stride = 1usize << (usize::BITS - 1 - n.leading_zeros());
-    if stride == n {
-        stride /= 2;
-    }
-    // The first level: every multiple of the stride; then, level by level,
-    // the odd multiples of the halved stride.
-    let mut first = true;
-    while stride >= 1 {
-        let step = if first { stride } else { 2 * stride };
-        let mut k = stride;
-        while k < n {
-            if !at(k) {
-                return false;
+    // Each motion's sample count n and the stride of its next level
+    // (0 once judged in full); the first level takes every multiple of the
+    // stride, the later ones the odd multiples.
+    let mut motions: Vec<(usize, usize)> = path
+        .windows(2)
+        .map(|w| {
+            let sweep = checker
+                .motion_bounds(w[0].as_ref(), w[1].as_ref())
+                .last()
+                .copied()
+                .unwrap_or(0.0);
+            let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+            let mut stride = 1usize << (usize::BITS - 1 - n.leading_zeros());
+            if stride == n {
+                stride /= 2;
             }
-            k += step;
+            (n, stride)
+        })
+        .collect();
+    let at = |m: usize, k: usize, n: usize| {
+        let (a, b) = (path[m].as_ref(), path[m + 1].as_ref());
+        checker.is_free(&Space::lerp(a, b, k as f64 / n as f64))
+    };
+    // The vertices (each motion's end, k = n).
+    if !motions.iter().enumerate().all(|(m, &(n, _))| at(m, n, n)) {
+        return false;
+    }
+    let mut first = true;
+    loop {
+        let mut left = false;
+        for (m, (n, stride)) in motions.iter_mut().enumerate() {
+            if *stride == 0 {
+                continue;
+            }
+            let step = if first { *stride } else { 2 * *stride };
+            let mut k = *stride;
+            while k < *n {
+                if !at(m, k, *n) {
+                    return false;
+                }
+                k += step;
+            }
+            *stride /= 2;
+            left |= *stride > 0;
+        }
+        if !left {
+            return true;
         }
         first = false;
-        stride /= 2;
     }
-    true
 }
 
 /// Whether a window of shortcut attempts that took the cost from `before`
@@ -866,15 +900,16 @@ mod tests {
             ..proptest::prelude::ProptestConfig::default()
         })]
 
-        /// Judged coarse to fine, a motion is free exactly where the
-        /// samples in order are (`first_blocked_sample` at the same
-        /// count), on random motions of the two-link arm by the block,
+        /// Judged coarse to fine, a motion (and a polyline of two) is free
+        /// exactly where the samples in order are (`first_blocked_sample`
+        /// at the same count), on random motions of the two-link arm by the block,
         /// some blocked all along, some at a stretch, some free; and not
         /// free from outside the limits.
         #[test]
         fn coarse_to_fine_samples_agree_with_samples_in_order(
             a in proptest::collection::vec(-3.0f64..3.0, 2),
             b in proptest::collection::vec(-3.0f64..3.0, 2),
+            c in proptest::collection::vec(-3.0f64..3.0, 2),
             resolution in 0.005f64..0.5,
         ) {
             let checker = blocked_checker();
@@ -882,6 +917,14 @@ mod tests {
             let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
             let in_order = checker.first_blocked_sample(&a, &b, n).is_none();
             proptest::prop_assert_eq!(sampled_free(&checker, &a, &b, resolution), in_order);
+            // A polyline through c: free where each of its motions is.
+            let path = [a.clone(), b.clone(), c.clone()];
+            let each = path.windows(2).all(|w| {
+                let sweep = checker.motion_bounds(&w[0], &w[1]).last().copied().unwrap_or(0.0);
+                let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+                checker.first_blocked_sample(&w[0], &w[1], n).is_none()
+            });
+            proptest::prop_assert_eq!(sampled_free_path(&checker, &path, resolution), each);
             let outside = vec![a[0], 3.5];
             proptest::prop_assert!(!sampled_free(&checker, &outside, &b, resolution));
         }
