@@ -27,7 +27,6 @@ use rand::RngExt;
 use rand::rngs::Xoshiro256PlusPlus;
 
 use crate::budget::Budget;
-use crate::rrt::free_prefix;
 use crate::space::Space;
 
 /// The whole turns (multiples of 2 pi, 0 elsewhere) that bring `b`'s
@@ -122,7 +121,10 @@ impl TimeCost {
 /// a motion known to be blocked are passed over without a check), and the
 /// search goes on from it; on a long chain whose attempts are spent, with
 /// a window more (at most [`MAX_RESUMES`] times).
-/// `path`'s own motions must be certified; so are the result's.
+/// `path`'s own motions must be certified; so are the result's. The
+/// motions known certified free (the input's, those in `proven` and those
+/// certified here) are not certified again, and are in `proven` after.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shortcut(
     checker: &CollisionChecker,
     cost: &TimeCost,
@@ -131,14 +133,39 @@ pub(crate) fn shortcut(
     resolution: f64,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> Vec<Vec<f64>> {
-    shortcut_counted(checker, cost, path, attempts, resolution, rng, budget).0
+    shortcut_counted(
+        checker, cost, path, attempts, resolution, rng, budget, proven,
+    )
+    .0
+}
+
+/// Motions proven free by `check_motion` of the checker that planned them,
+/// by their endpoints' bits; the shortening passes ([`shortcut`],
+/// [`greedy`], [`retarget_end`]) add the ones they certify (and
+/// [`shortcut`] its input's, which must be certified), so that the
+/// planner's last check of the path does not certify them again.
+#[derive(Debug, Default)]
+pub(crate) struct Proven(HashSet<Vec<u64>>);
+
+impl Proven {
+    /// Records the motion from `a` to `b` as certified free.
+    pub(crate) fn insert(&mut self, a: &[f64], b: &[f64]) {
+        self.0.insert(motion_key(a, b));
+    }
+
+    /// Whether the motion from `a` to `b` (these very values) was
+    /// recorded as certified free.
+    pub(crate) fn contains(&self, a: &[f64], b: &[f64]) -> bool {
+        self.0.contains(&motion_key(a, b))
+    }
 }
 
 /// The work [`shortcut`] did: motions checked by samples and certified.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) struct ShortcutWork {
-    /// Motions checked by samples (`free_prefix`).
+    /// Motions judged by samples ([`sampled_free_path`]).
     pub(crate) sampled: usize,
     /// Motions certified (`check_motion`), free or blocked.
     pub(crate) certified: usize,
@@ -149,6 +176,7 @@ pub(crate) struct ShortcutWork {
 }
 
 /// [`shortcut`], with the work it did.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shortcut_counted(
     checker: &CollisionChecker,
     cost: &TimeCost,
@@ -157,12 +185,18 @@ pub(crate) fn shortcut_counted(
     resolution: f64,
     rng: &mut Xoshiro256PlusPlus,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> (Vec<Vec<f64>>, ShortcutWork) {
     let (mut sampled, mut total_accepted) = (0, 0);
     let dof = path.first().map_or(0, Vec::len);
     let space = Space::new(checker.robot());
     let wraps = space.has_continuous();
     let mut certified = Certified::new(checker);
+    // The input's motions are certified (the contract): never again.
+    certified.known = std::mem::take(&mut proven.0);
+    certified
+        .known
+        .extend(path.windows(2).map(|w| motion_key(&w[0], &w[1])));
     let mut settled = path.clone();
     let mut pending: Vec<Vec<Vec<f64>>> = Vec::new();
     // Full shortcuts per partial one: partial shortcuts make a motion per
@@ -241,10 +275,8 @@ pub(crate) fn shortcut_counted(
             if cost.path(&new_part) >= cost.path(&old_part) - 1e-9 {
                 continue;
             }
-            let free = new_part.windows(2).all(|w| {
-                sampled += 1;
-                free_prefix(checker, &w[0], &w[1], resolution) == 1.0
-            });
+            sampled += new_part.len() - 1;
+            let free = sampled_free_path(checker, &new_part, resolution);
             if !free {
                 continue;
             }
@@ -287,6 +319,7 @@ pub(crate) fn shortcut_counted(
                 blocked: certified.blocked.len(),
                 accepted: total_accepted,
             };
+            proven.0 = std::mem::take(&mut certified.known);
             return (path, work);
         }
         // A shortcut that samples passed but certification did not undid
@@ -295,6 +328,98 @@ pub(crate) fn shortcut_counted(
         in_vain = 0;
         in_window = 0;
         window_cost = cost.path(&path);
+    }
+}
+
+/// Whether the straight motion from `a` to `b` is free at its samples
+/// `resolution` apart; see [`sampled_free_path`].
+pub(crate) fn sampled_free(
+    checker: &CollisionChecker,
+    a: &[f64],
+    b: &[f64],
+    resolution: f64,
+) -> bool {
+    sampled_free_path(checker, &[a, b], resolution)
+}
+
+/// Whether every straight motion of the polyline `path` is free at its
+/// samples `resolution` apart (no point of the arm moves farther between
+/// two; the configurations at t = k / n, k = 1..=n, as
+/// [`CollisionChecker::first_blocked_sample`] takes them), judged coarse
+/// to fine over the whole polyline: first every vertex, then in each
+/// motion every sample at a stride of the largest power of two below its
+/// n, then the ones halfway between, and so on. The answer is the same as
+/// in order (every sample is judged, once, where the motions are free),
+/// but a stretch of blocked samples is found after a few of them wherever
+/// it lies, not after all the samples before it (and a partial shortcut
+/// blocked in its fifth motion does not first judge its first four in
+/// full). A motion from or to a configuration outside the joint limits (or
+/// not finite) is not free; between two within them, every sample is (the
+/// limits are a box).
+pub(crate) fn sampled_free_path<Q: AsRef<[f64]>>(
+    checker: &CollisionChecker,
+    path: &[Q],
+    resolution: f64,
+) -> bool {
+    let joints = checker.robot().joints();
+    let within = |q: &[f64]| {
+        joints
+            .iter()
+            .zip(q)
+            .all(|(j, &x)| x.is_finite() && j.within_limits(x, 0.0))
+    };
+    if !path.iter().all(|q| within(q.as_ref())) {
+        return false;
+    }
+    // Each motion's sample count n and the stride of its next level
+    // (0 once judged in full); the first level takes every multiple of the
+    // stride, the later ones the odd multiples.
+    let mut motions: Vec<(usize, usize)> = path
+        .windows(2)
+        .map(|w| {
+            let sweep = checker
+                .motion_bounds(w[0].as_ref(), w[1].as_ref())
+                .last()
+                .copied()
+                .unwrap_or(0.0);
+            let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+            let mut stride = 1usize << (usize::BITS - 1 - n.leading_zeros());
+            if stride == n {
+                stride /= 2;
+            }
+            (n, stride)
+        })
+        .collect();
+    let at = |m: usize, k: usize, n: usize| {
+        let (a, b) = (path[m].as_ref(), path[m + 1].as_ref());
+        checker.is_free(&Space::lerp(a, b, k as f64 / n as f64))
+    };
+    // The vertices (each motion's end, k = n).
+    if !motions.iter().enumerate().all(|(m, &(n, _))| at(m, n, n)) {
+        return false;
+    }
+    let mut first = true;
+    loop {
+        let mut left = false;
+        for (m, (n, stride)) in motions.iter_mut().enumerate() {
+            if *stride == 0 {
+                continue;
+            }
+            let step = if first { *stride } else { 2 * *stride };
+            let mut k = *stride;
+            while k < *n {
+                if !at(m, k, *n) {
+                    return false;
+                }
+                k += step;
+            }
+            *stride /= 2;
+            left |= *stride > 0;
+        }
+        if !left {
+            return true;
+        }
+        first = false;
     }
 }
 
@@ -445,8 +570,9 @@ fn partial(part: &[Vec<f64>], joint: usize) -> Vec<Vec<f64>> {
 /// goal is met by many configurations): for vertices from the start on
 /// (at most 8, evenly spread), `nearest_goal` gives the goal configuration near it (`None` where
 /// it finds none); the first whose straight motion from that vertex
-/// lowers the cost and is proven free ends the path there. Past `budget`'s
-/// deadline no further vertex is tried (and the plan is cancelled).
+/// lowers the cost and is proven free ends the path there (that motion is
+/// added to `proven`). Past `budget`'s deadline no further vertex is tried
+/// (and the plan is cancelled).
 pub(crate) fn retarget_end(
     checker: &CollisionChecker,
     cost: &TimeCost,
@@ -454,6 +580,7 @@ pub(crate) fn retarget_end(
     resolution: f64,
     mut nearest_goal: impl FnMut(&[f64]) -> Option<Vec<f64>>,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> Vec<Vec<f64>> {
     // At most TRIES vertices, evenly spread, on a long path.
     const TRIES: usize = 8;
@@ -471,11 +598,12 @@ pub(crate) fn retarget_end(
         // whole turns).
         let goal = space.toward(&path[k], &goal);
         if cost.segment(&path[k], &goal) >= cost.path(&path[k..]) - 1e-9
-            || free_prefix(checker, &path[k], &goal, resolution) < 1.0
+            || !sampled_free(checker, &path[k], &goal, resolution)
             || !checker.check_motion(&path[k], &goal).is_free()
         {
             continue;
         }
+        proven.insert(&path[k], &goal);
         path.truncate(k + 1);
         path.push(goal);
         break;
@@ -489,12 +617,14 @@ pub(crate) fn retarget_end(
 /// rest of the path is kept as it is. A motion to a vertex that the path
 /// reaches by turning a continuous joint more than pi heads for the
 /// vertex's image nearest instead, and the rest of the path follows by the
-/// same whole turns (see the module documentation).
+/// same whole turns (see the module documentation). The motions it
+/// certifies are added to `proven` (and one found there is not checked).
 pub(crate) fn greedy(
     checker: &CollisionChecker,
     path: &[Vec<f64>],
     resolution: f64,
     budget: &Budget,
+    proven: &mut Proven,
 ) -> Vec<Vec<f64>> {
     let Some(first) = path.first() else {
         return Vec::new();
@@ -527,9 +657,11 @@ pub(crate) fn greedy(
             } else {
                 (path[j].clone(), Vec::new())
             };
-            if free_prefix(checker, &here, &there, resolution) == 1.0
-                && checker.check_motion(&here, &there).is_free()
+            if proven.contains(&here, &there)
+                || (sampled_free(checker, &here, &there, resolution)
+                    && checker.check_motion(&here, &there).is_free())
             {
+                proven.insert(&here, &there);
                 next = (j, there, moved);
                 break;
             }
@@ -583,7 +715,7 @@ mod tests {
         let checker = checker();
         let path = vec![vec![0.0, 0.0], vec![2.0, 0.5], vec![4.0, 0.0]];
         let budget = Budget::new(Duration::from_secs(10));
-        let out = greedy(&checker, &path, 0.01, &budget);
+        let out = greedy(&checker, &path, 0.01, &budget, &mut Proven::default());
         assert_eq!(out.len(), 2, "{out:?}");
         short_way(&out, &path[0], &path[2]);
         assert!((out[1][0] - (4.0 - 2.0 * PI)).abs() < 1e-12);
@@ -606,7 +738,16 @@ mod tests {
         let budget = Budget::new(Duration::from_secs(10));
         for seed in 0..8 {
             let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-            let out = shortcut(&checker, &cost, path.clone(), 200, 0.01, &mut rng, &budget);
+            let out = shortcut(
+                &checker,
+                &cost,
+                path.clone(),
+                200,
+                0.01,
+                &mut rng,
+                &budget,
+                &mut Proven::default(),
+            );
             short_way(&out, &path[0], &path[4]);
             assert!(cost.path(&out) < cost.path(&path), "{out:?}");
         }
@@ -678,8 +819,16 @@ mod tests {
             let path: Vec<Vec<f64>> = (0..200)
                 .map(|_| (0..16).map(|_| rng.random_range(-1.0..1.0)).collect())
                 .collect();
-            let (out, work) =
-                shortcut_counted(&checker, &cost, path.clone(), 1500, 0.01, &mut rng, &budget);
+            let (out, work) = shortcut_counted(
+                &checker,
+                &cost,
+                path.clone(),
+                1500,
+                0.01,
+                &mut rng,
+                &budget,
+                &mut Proven::default(),
+            );
             assert!(cost.path(&out) < 0.5 * cost.path(&path));
             let old: HashSet<Vec<u64>> =
                 path.windows(2).map(|w| motion_key(&w[0], &w[1])).collect();
@@ -703,5 +852,81 @@ mod tests {
         assert!(!stops_paying(1.01, 1.0));
         assert!(stops_paying(1.0, 1.0));
         assert!(stops_paying(1.0, 1.1));
+    }
+
+    /// After shortcutting and the greedy pass, every motion of the path is
+    /// in `proven` and is certified free: the planner's last check of the
+    /// path has nothing left to certify (a zigzag around the block).
+    #[test]
+    fn shortening_proves_every_motion_it_returns() {
+        let checker = blocked_checker();
+        let cost = TimeCost::new(&[1.0, 1.0]);
+        let budget = Budget::new(Duration::from_secs(10));
+        let path = vec![
+            vec![1.0, 0.0],
+            vec![1.4, 0.6],
+            vec![2.0, 0.2],
+            vec![2.6, 0.6],
+            vec![3.0, 0.0],
+        ];
+        for w in path.windows(2) {
+            assert!(checker.check_motion(&w[0], &w[1]).is_free());
+        }
+        for seed in 0..4 {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let mut proven = Proven::default();
+            let out = shortcut(
+                &checker,
+                &cost,
+                path.clone(),
+                200,
+                0.01,
+                &mut rng,
+                &budget,
+                &mut proven,
+            );
+            let out = greedy(&checker, &out, 0.01, &budget, &mut proven);
+            assert!(out.len() < path.len(), "{out:?}");
+            for w in out.windows(2) {
+                assert!(proven.contains(&w[0], &w[1]), "{out:?}");
+                assert!(checker.check_motion(&w[0], &w[1]).is_free());
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: planar_kinematics::proptest_cases(64),
+            ..proptest::prelude::ProptestConfig::default()
+        })]
+
+        /// Judged coarse to fine, a motion (and a polyline of two) is free
+        /// exactly where the samples in order are (`first_blocked_sample`
+        /// at the same count), on random motions of the two-link arm by the block,
+        /// some blocked all along, some at a stretch, some free; and not
+        /// free from outside the limits.
+        #[test]
+        fn coarse_to_fine_samples_agree_with_samples_in_order(
+            a in proptest::collection::vec(-3.0f64..3.0, 2),
+            b in proptest::collection::vec(-3.0f64..3.0, 2),
+            c in proptest::collection::vec(-3.0f64..3.0, 2),
+            resolution in 0.005f64..0.5,
+        ) {
+            let checker = blocked_checker();
+            let sweep = checker.motion_bounds(&a, &b).last().copied().unwrap_or(0.0);
+            let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+            let in_order = checker.first_blocked_sample(&a, &b, n).is_none();
+            proptest::prop_assert_eq!(sampled_free(&checker, &a, &b, resolution), in_order);
+            // A polyline through c: free where each of its motions is.
+            let path = [a.clone(), b.clone(), c.clone()];
+            let each = path.windows(2).all(|w| {
+                let sweep = checker.motion_bounds(&w[0], &w[1]).last().copied().unwrap_or(0.0);
+                let n = (sweep / resolution).ceil().clamp(1.0, 1e6) as usize;
+                checker.first_blocked_sample(&w[0], &w[1], n).is_none()
+            });
+            proptest::prop_assert_eq!(sampled_free_path(&checker, &path, resolution), each);
+            let outside = vec![a[0], 3.5];
+            proptest::prop_assert!(!sampled_free(&checker, &outside, &b, resolution));
+        }
     }
 }
