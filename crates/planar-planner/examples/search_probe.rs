@@ -4,11 +4,12 @@
 //! `cargo run --release -p planar-planner --example search_probe -- METHOD SEEDS SCENE...`
 //! (METHOD: full, paper, rrt, astar or kpiece). The environment overrides
 //! [`planar_planner::KpieceOptions`] for tuning: KP_RANGE, KP_CELL,
-//! KP_MINF (min_valid_fraction), KP_BIAS, KP_UNI (1: one tree),
+//! KP_MINF (min_valid_fraction), KP_CMINF (continuous_min_valid_fraction),
+//! KP_BIAS, KP_UNI (1: one tree),
 //! KP_RANDOM (1: random projection), KP_WIDE, KP_RES, KP_MAX,
 //! KP_RESTART, KP_RNODES and KP_BORDER; GOALS the goal configurations;
 //! PROBE_SEEDS (e.g. 1,6,8) the seeds. Each plan has 60 s, or PROBE_MS
-//! milliseconds.
+//! milliseconds. PROBE_VERBOSE=1 prints each seed's time and outcome.
 #![allow(clippy::unwrap_used)]
 
 use planar_collision::Scene;
@@ -56,6 +57,9 @@ fn main() {
             if let Some(v) = env("KP_MINF") {
                 options.kpiece.min_valid_fraction = v;
             }
+            if let Some(v) = env("KP_CMINF") {
+                options.kpiece.continuous_min_valid_fraction = v;
+            }
             if let Some(v) = env("KP_BIAS") {
                 options.kpiece.goal_bias = v;
             }
@@ -95,6 +99,14 @@ fn main() {
             let t = std::time::Instant::now();
             let result = Planner::new(scene.clone(), options).plan();
             times.push(t.elapsed().as_secs_f64() * 1e3);
+            // PROBE_VERBOSE=1: each seed's time and outcome on stderr.
+            if std::env::var_os("PROBE_VERBOSE").is_some() {
+                eprintln!(
+                    "seed {seed}: {:.0} ms {}",
+                    times[times.len() - 1],
+                    if result.is_ok() { "solved" } else { "failed" }
+                );
+            }
             match result {
                 Ok(p) => {
                     durations.push(p.waypoints.last().unwrap().t);
