@@ -137,6 +137,10 @@ impl PlannerOptions {
         }
         for (field, value) in [
             ("kpiece.min_valid_fraction", self.kpiece.min_valid_fraction),
+            (
+                "kpiece.continuous_min_valid_fraction",
+                self.kpiece.continuous_min_valid_fraction,
+            ),
             ("kpiece.border_fraction", self.kpiece.border_fraction),
             (
                 "kpiece.failed_expansion_factor",
@@ -181,6 +185,27 @@ impl Default for PlannerOptions {
             goal_configurations: 4,
             shortcut_attempts: 1500,
             retreat: 0.5,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The continuous arms' least valid fraction is checked like the
+    /// others: a fraction, named in the error.
+    #[test]
+    fn the_continuous_least_valid_fraction_is_validated() {
+        let mut options = PlannerOptions::default();
+        assert!(options.validate().is_ok());
+        options.kpiece.continuous_min_valid_fraction = 1.5;
+        match options.validate() {
+            Err(OptionsError::NotAFraction { field, value }) => {
+                assert_eq!(field, "kpiece.continuous_min_valid_fraction");
+                assert_eq!(value, 1.5);
+            }
+            other => panic!("{other:?}"),
         }
     }
 }

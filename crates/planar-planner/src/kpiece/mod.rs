@@ -94,6 +94,15 @@ pub struct KpieceOptions {
     /// The least free fraction of a blocked motion that is kept as a new
     /// node (OMPL: 0.2).
     pub min_valid_fraction: f64,
+    /// [`KpieceOptions::min_valid_fraction`] on an arm with a continuous
+    /// joint. 0.1: its targets are not clamped by limits, so its motions
+    /// are longer and more often blocked early; keeping shorter free parts
+    /// took horn-30-continuous from 5,519,000 expansions to success over
+    /// seeds 0-19 to 645,000 (slowest seed 1,162,000 -> 117,000) and
+    /// horn-20-continuous from 207,000 to 114,000, where on horn-30-self
+    /// (+-180 degree joints) 0.1 was worse than 0.2 (2,086,000 against
+    /// 1,718,000).
+    pub continuous_min_valid_fraction: f64,
     /// The least fraction of expansions from the frontier cells (those
     /// with a missing neighbour) (OMPL: 0.9).
     pub border_fraction: f64,
@@ -154,6 +163,7 @@ impl Default for KpieceOptions {
             resolution: 0.1,
             cell_size: 0.15,
             min_valid_fraction: 0.2,
+            continuous_min_valid_fraction: 0.1,
             border_fraction: 0.9,
             failed_expansion_factor: 0.5,
             goal_bias: 0.05,
@@ -320,6 +330,12 @@ fn attempt(
         .restart_nodes
         .saturating_mul(if bidirectional { 2 } else { 1 });
     let robot = checker.robot();
+    // The least free fraction of a blocked motion kept.
+    let min_valid = if (0..dof).any(|i| space.is_continuous(i)) {
+        options.continuous_min_valid_fraction
+    } else {
+        options.min_valid_fraction
+    };
     let resolution = (options.resolution * robot.max_reach()).max(f64::MIN_POSITIVE);
     let reach = robot.max_reach().max(f64::MIN_POSITIVE);
     let half_width = half_widths(robot, space, options, options.wide);
@@ -376,15 +392,15 @@ fn attempt(
         }
         // A motion blocked at the least fraction kept is rejected whatever
         // comes before: one configuration decides most expansions.
-        let s = if options.min_valid_fraction > 0.0
-            && options.min_valid_fraction < 1.0
-            && !checker.is_free(&Space::lerp(&q, &target, options.min_valid_fraction))
+        let s = if min_valid > 0.0
+            && min_valid < 1.0
+            && !checker.is_free(&Space::lerp(&q, &target, min_valid))
         {
             0.0
         } else {
             free_prefix(checker, &q, &target, resolution)
         };
-        if s < options.min_valid_fraction || s <= 0.0 {
+        if s < min_valid || s <= 0.0 {
             let c = &mut a.cells[cell];
             c.score *= options.failed_expansion_factor;
             a.push(cell, dims);
@@ -667,6 +683,42 @@ mod tests {
                 path.len() - 1
             );
         }
+    }
+
+    /// On an arm of continuous joints blocked motions keep shorter free
+    /// parts ([`KpieceOptions::continuous_min_valid_fraction`]): with the
+    /// limited arms' 0.2, horn-30-continuous needed about 8 times the
+    /// expansions over seeds 0-19 (`search_probe full`), so that a few
+    /// seeds missed the default 5 s.
+    #[test]
+    fn continuous_chains_keep_shorter_free_parts() {
+        let scene = config_scene("horn-30-continuous");
+        let Goal::Q(goal) = scene.goal() else {
+            panic!("a joint goal")
+        };
+        let options = KpieceOptions {
+            max_expansions: 40_000,
+            ..KpieceOptions::default()
+        };
+        let solved = (0..6)
+            .filter(|&seed| {
+                let path = plan(
+                    scene.checker(),
+                    &Space::new(scene.robot()),
+                    &[scene.start().to_vec()],
+                    &[vec![goal.clone()]],
+                    None,
+                    &options,
+                    &mut seeded_rng(seed),
+                    &Budget::new(Duration::from_secs(60)),
+                );
+                if let Some(path) = &path {
+                    assert_certified(&scene, path);
+                }
+                path.is_some()
+            })
+            .count();
+        assert!(solved >= 4, "{solved} of 6 seeds in 40,000 expansions");
     }
 
     #[test]
