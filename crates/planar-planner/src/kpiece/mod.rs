@@ -27,7 +27,7 @@
 //! is judged by its configurations at a spacing of
 //! [`KpieceOptions::resolution`] (no point of the arm moves farther than
 //! that between two of them); when the trees meet, the path is
-//! pre-shortened ([`pre_shorten`]: from each vertex the farthest later one
+//! pre-shortened (`pre_shorten`: from each vertex the farthest later one
 //! a straight motion reaches) and only the motions it keeps are certified
 //! by [`CollisionChecker::check_motion`]: its long jumps, and the search's
 //! own edges where no jump passes (each edge once, in its tree). Most of
