@@ -41,11 +41,7 @@ impl Planner {
                     self.scene.robot(),
                     target,
                     Some(q),
-                    &planar_ik_projection::DlsOptions {
-                        restarts: 0,
-                        iterations: 30,
-                        ..planar_ik_projection::DlsOptions::default()
-                    },
+                    &local_dls(),
                 )?;
                 (goal.met_by(&self.solver, &g) && self.scene.checker().is_free(&g))
                     .then(|| self.space.toward(q, &g))
@@ -147,11 +143,7 @@ impl Planner {
                 && exact.is_free(g)
                 && checker.is_free(g)
         };
-        let local = planar_ik_projection::DlsOptions {
-            restarts: 0,
-            iterations: 30,
-            ..planar_ik_projection::DlsOptions::default()
-        };
+        let local = local_dls();
         if let Some(g) =
             planar_ik_projection::dls_solve(self.scene.robot(), target, Some(q), &local)
             && ok(&g)
@@ -190,11 +182,7 @@ impl Planner {
         };
         // Damped least squares from the node: the smallest joint motion
         // that moves the end point there, spread over the whole arm.
-        let local = planar_ik_projection::DlsOptions {
-            restarts: 0,
-            iterations: 30,
-            ..planar_ik_projection::DlsOptions::default()
-        };
+        let local = local_dls();
         let robot = self.scene.robot();
         let mut toward = |q: &[f64], point: planar_geometry::DVec2| -> Option<Vec<f64>> {
             planar_ik_projection::dls_solve(
@@ -216,5 +204,16 @@ impl Planner {
             budget,
         )?;
         Some(self.shorten(checker, goal, path, rng, budget, proven))
+    }
+}
+
+/// Damped least squares from a nearby configuration (a tree node, a path
+/// vertex): no restarts, at most 30 iterations, so the answer is the
+/// smallest joint motion that meets the target from there, or none.
+fn local_dls() -> planar_ik_projection::DlsOptions {
+    planar_ik_projection::DlsOptions {
+        restarts: 0,
+        iterations: 30,
+        ..planar_ik_projection::DlsOptions::default()
     }
 }
